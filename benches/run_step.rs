@@ -1,0 +1,38 @@
+//! Criterion benchmark of the run-step: one noisy sample integrated and
+//! compared, per error type, 60 s at 128 Hz, one thread.
+//! Target (issue 2): white noise ≤ 15 ns per run-step on one core.
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use gyrodrift::noise::{BiasInstability, NoiseModel, ResidualBias};
+use gyrodrift::signal::Signal;
+use gyrodrift::sim::Prepared;
+
+fn run_step(c: &mut Criterion) {
+    let signal = Signal::constant([0.3, 0.2, 0.1].into(), 60.0, 128.0).unwrap();
+    let runs = 32u64;
+    let models = [
+        ("white_noise", NoiseModel { white_noise: Some(0.05.into()), ..Default::default() }),
+        ("residual_bias", NoiseModel { residual_bias: Some(ResidualBias::Fixed([0.0023; 3].into())), ..Default::default() }),
+        ("bias_instability_rw", NoiseModel { bias_instability: Some(BiasInstability::RandomWalk { step: 0.002.into() }), ..Default::default() }),
+        (
+            "combined",
+            NoiseModel {
+                residual_bias: Some(ResidualBias::Fixed([0.0023; 3].into())),
+                scale_factor: Some(0.025.into()),
+                white_noise: Some(0.05.into()),
+                bias_instability: Some(BiasInstability::RandomWalk { step: 0.002.into() }),
+            },
+        ),
+    ];
+    let mut g = c.benchmark_group("run_step");
+    g.throughput(Throughput::Elements(runs * signal.len() as u64));
+    g.sample_size(20);
+    for (name, model) in models {
+        let p = Prepared::new(&signal, &model, 1, 1000).unwrap();
+        g.bench_function(name, |b| b.iter(|| std::hint::black_box(p.simulate(0..runs, &mut |_| {}))));
+    }
+    g.finish();
+}
+
+criterion_group!(benches, run_step);
+criterion_main!(benches);

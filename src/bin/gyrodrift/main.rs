@@ -1,0 +1,53 @@
+//! `gyrodrift`: the command-line front end.
+//!
+//! Each subcommand lives in its own file and turns its arguments into
+//! library calls: `simulate` builds a [`gyrodrift::Scenario`] (from a JSON
+//! file or from flags) and prints its [`gyrodrift::Summary`]; `bench`
+//! measures the cost of a run-step.
+//!
+//! ```text
+//! gyrodrift simulate --omega 0,0,0 --rb 0.0023094011,0.0023094011,0.0023094011 --json
+//! gyrodrift bench
+//! ```
+
+mod args;
+mod bench;
+mod output;
+mod simulate;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Gyroscope orientation-error calculator (Pasciuto et al., Sensors 2015).
+///
+/// Units: angular rates in rad/s, times in s, rates in Hz, scale factors
+/// as fractions (0.01 = 1 %); results in degrees.
+#[derive(Parser)]
+#[command(name = "gyrodrift", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Simulate a scenario: orientation error (degrees) of a noisy gyro.
+    Simulate(simulate::SimulateArgs),
+    /// Measure the cost of one run-step (ns) on this machine.
+    Bench(bench::BenchArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Simulate(a) => simulate::main(a),
+        Command::Bench(a) => bench::main(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("gyrodrift: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,176 @@
+//! `gyrodrift simulate`: one scenario (or each error type alone plus all
+//! combined, with `--breakdown`), from a JSON file or from flags.
+
+use crate::args::{pair, per_axis, vector3};
+use crate::output;
+use gyrodrift::noise::{BiasInstability, NoiseModel, ResidualBias};
+use gyrodrift::signal::SignalSource;
+use gyrodrift::sim::{parallel, Summary};
+use gyrodrift::Scenario;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Duration;
+
+#[derive(clap::Args)]
+#[command(after_help = "Units: rad/s for rates and biases, s for times, Hz for rates, fractions for scale \
+factors (0.01 = 1 %). White noise and random-walk steps are per-sample standard deviations at the signal's fs. \
+Results are in degrees.")]
+pub struct SimulateArgs {
+    /// Scenario JSON file (signal, duration, fs, noise, runs, seed); the flags below override
+    /// duration, fs, runs and seed.
+    #[arg(long, value_name = "FILE")]
+    scenario: Option<PathBuf>,
+    /// Constant angular velocity ω, rad/s (sensor frame).
+    #[arg(long, value_name = "X,Y,Z", value_parser = vector3, allow_hyphen_values = true)]
+    omega: Option<[f64; 3]>,
+    /// Signal duration, s [default: 60].
+    #[arg(long, value_name = "S")]
+    duration: Option<f64>,
+    /// Sampling rate, Hz [default: 128].
+    #[arg(long, value_name = "HZ")]
+    fs: Option<f64>,
+    /// Residual bias b, rad/s per axis (constant, the same in every run).
+    #[arg(long, value_name = "X,Y,Z", value_parser = vector3, allow_hyphen_values = true)]
+    rb: Option<[f64; 3]>,
+    /// Scale factor s, fraction (0.01 = 1 %); one value or one per axis.
+    #[arg(long, value_name = "S", value_parser = per_axis, allow_hyphen_values = true)]
+    sf: Option<[f64; 3]>,
+    /// White noise: per-sample standard deviation σ, rad/s per axis.
+    #[arg(long, value_name = "SIGMA", value_parser = per_axis)]
+    wn: Option<[f64; 3]>,
+    /// Bias instability as a Gaussian random walk: per-sample step σ, rad/s.
+    #[arg(long, value_name = "SIGMA", value_parser = per_axis, conflicts_with_all = ["bi_rrw", "bi_gm"])]
+    bi_step: Option<[f64; 3]>,
+    /// Bias instability as rate random walk K, rad/s/√s (step σ = K·√Δt).
+    #[arg(long, value_name = "K", value_parser = per_axis, conflicts_with = "bi_gm")]
+    bi_rrw: Option<[f64; 3]>,
+    /// Bias instability as first-order Gauss–Markov: σ_B (rad/s), τ (s).
+    #[arg(long, value_name = "SIGMA,TAU", value_parser = pair)]
+    bi_gm: Option<[f64; 2]>,
+    /// Monte Carlo runs [default: 500; 1 when nothing is random].
+    #[arg(long, value_name = "N")]
+    runs: Option<u64>,
+    /// Seed of the random streams [default: 1].
+    #[arg(long, value_name = "S")]
+    seed: Option<u64>,
+    /// Worker threads (0 = one per core). Results do not depend on it.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    threads: usize,
+    /// Simulate each error type alone, then all combined.
+    #[arg(long)]
+    breakdown: bool,
+    /// Print one JSON object (degrees) instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Leave the θ(t) curve out of the JSON output.
+    #[arg(long)]
+    no_curve: bool,
+    /// Print the scenario as JSON and exit (no simulation).
+    #[arg(long)]
+    print_scenario: bool,
+}
+
+/// The scenario described by the arguments.
+fn scenario(a: &SimulateArgs) -> Result<Scenario, String> {
+    let flags_noise = a.rb.is_some() || a.sf.is_some() || a.wn.is_some() || a.bi_step.is_some() || a.bi_rrw.is_some() || a.bi_gm.is_some();
+    let mut sc = match &a.scenario {
+        Some(path) => {
+            if a.omega.is_some() || flags_noise {
+                return Err("--scenario gives the signal and noise; do not combine it with --omega/--rb/--sf/--wn/--bi-*".into());
+            }
+            let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            Scenario::from_json(&text).map_err(|e| format!("{}: {e}", path.display()))?
+        }
+        None => {
+            let omega = a.omega.ok_or("give --scenario FILE or a signal (--omega X,Y,Z in rad/s)")?;
+            let mut noise = NoiseModel::default();
+            noise.residual_bias = a.rb.map(|b| ResidualBias::Fixed(b.into()));
+            noise.scale_factor = a.sf.map(Into::into);
+            noise.white_noise = a.wn.map(Into::into);
+            noise.bias_instability = match (a.bi_step, a.bi_rrw, a.bi_gm) {
+                (Some(s), _, _) => Some(BiasInstability::RandomWalk { step: s.into() }),
+                (_, Some(k), _) => Some(BiasInstability::RateRandomWalk { k: k.into() }),
+                (_, _, Some([sigma, tau])) => Some(BiasInstability::GaussMarkov { sigma: sigma.into(), tau }),
+                _ => None,
+            };
+            Scenario { noise, ..Scenario::new(SignalSource::Constant { omega: omega.into() }) }
+        }
+    };
+    if a.duration.is_some() {
+        sc.duration = a.duration;
+    }
+    if a.fs.is_some() {
+        sc.fs = a.fs;
+    }
+    if let Some(r) = a.runs {
+        sc.runs = r;
+    }
+    if let Some(s) = a.seed {
+        sc.seed = s;
+    }
+    sc.validate().map_err(|e| e.to_string())?;
+    Ok(sc)
+}
+
+/// Simulates `sc` on `threads` threads with a progress bar on a terminal.
+pub fn simulate(sc: &Scenario, threads: usize, label: &str) -> Result<Summary, String> {
+    let signal = sc.build_signal().map_err(|e| e.to_string())?;
+    let p = sc.prepare_with(&signal).map_err(|e| e.to_string())?;
+    let runs = sc.effective_runs();
+    let done = AtomicU64::new(0);
+    let show = std::io::stderr().is_terminal();
+    let set = std::thread::scope(|scope| {
+        let worker = scope.spawn(|| parallel::simulate(&p, 0..runs, threads, &done));
+        if show {
+            let bar = ProgressBar::new(runs);
+            bar.set_style(
+                ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} runs, {elapsed} (ETA {eta})")
+                    .expect("valid template")
+                    .progress_chars("=> "),
+            );
+            bar.set_message(label.to_string());
+            while !worker.is_finished() {
+                bar.set_position(done.load(Ordering::Relaxed));
+                std::thread::sleep(Duration::from_millis(50));
+            }
+            bar.finish_and_clear();
+        }
+        worker.join().expect("simulation thread panicked")
+    });
+    let set = set.map_err(|e| e.to_string())?;
+    Ok(Summary::from_runs(&set, p.samples(), signal.fs, p.curve_times()))
+}
+
+pub fn main(a: SimulateArgs) -> Result<(), String> {
+    let sc = scenario(&a)?;
+    if a.print_scenario {
+        println!("{}", sc.to_json());
+        return Ok(());
+    }
+    if a.breakdown {
+        let mut parts = Vec::new();
+        for (kind, part) in sc.breakdown() {
+            let label = kind.map_or("combined", |k| k.code());
+            parts.push((kind, simulate(&part, a.threads, label)?));
+        }
+        if a.json {
+            println!("{}", output::breakdown_json(&sc, &parts, !a.no_curve));
+        } else {
+            print!("{}", output::header(&sc));
+            for (kind, s) in &parts {
+                let name = kind.map_or("all combined", |k| k.name());
+                print!("\n{name}\n{}", output::table(s));
+            }
+        }
+    } else {
+        let s = simulate(&sc, a.threads, "simulating")?;
+        if a.json {
+            println!("{}", output::summary_json(&sc, &s, !a.no_curve));
+        } else {
+            print!("{}{}", output::header(&sc), output::table(&s));
+        }
+    }
+    Ok(())
+}

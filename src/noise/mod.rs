@@ -1,0 +1,241 @@
+//! Gyro error models in simulation units, and the per-run generators that
+//! draw them.
+//!
+//! A [`NoiseModel`] says which of the paper's error types corrupt the
+//! reference signal and how strongly; all may be combined. Units are
+//! simulation units: rad/s, per sample, fractions. (Datasheet units are
+//! converted to these elsewhere.) The measured rate at sample k is built in
+//! this fixed order:
+//!
+//! ```text
+//! ω̃_k = (1 + s) ⊙ ω_k      scale factor s (per axis), multiplies the true rate
+//!     + b_rb                residual bias (constant over a run; fixed or drawn per run)
+//!     + b_bi,k              bias instability: random walk or Gauss–Markov, b_bi,0 = 0
+//!     + σ ⊙ n_k             white noise, n_k ~ N(0, I), per-sample σ per axis
+//! ```
+//!
+//! [`NoiseModel::validate`] rejects negative σ, τ ≤ 0 and non-finite values,
+//! naming the parameter. [`NoiseModel::components`] splits a combined model
+//! into each type alone (the per-type tables of the calculator).
+//!
+//! ```
+//! use gyrodrift::noise::{NoiseModel, BiasInstability, NoiseKind};
+//! let noise: NoiseModel = serde_json::from_str(r#"{
+//!     "residual_bias": [0.001, 0.0, 0.0],
+//!     "white_noise": 0.05,
+//!     "bias_instability": {"rate_random_walk": {"k": 1e-4}}
+//! }"#).unwrap();
+//! noise.validate().unwrap();
+//! assert!(noise.is_stochastic());
+//! let kinds: Vec<NoiseKind> = noise.components().iter().map(|(k, _)| *k).collect();
+//! assert_eq!(kinds, [NoiseKind::ResidualBias, NoiseKind::WhiteNoise, NoiseKind::BiasInstability]);
+//! ```
+
+mod generators;
+mod per_axis;
+
+pub use generators::RunNoise;
+pub use per_axis::PerAxis;
+
+use crate::error::{non_negative, positive, Result};
+use serde::{Deserialize, Serialize};
+
+/// One of the paper's four gyro error types.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NoiseKind {
+    /// Constant offset b (rad/s).
+    ResidualBias,
+    /// Relative sensitivity error s (fraction).
+    ScaleFactor,
+    /// Uncorrelated per-sample noise σ (rad/s).
+    WhiteNoise,
+    /// Slowly wandering bias (random walk or Gauss–Markov).
+    BiasInstability,
+}
+
+impl NoiseKind {
+    /// All kinds in the order used for tables.
+    pub const ALL: [NoiseKind; 4] =
+        [NoiseKind::ResidualBias, NoiseKind::ScaleFactor, NoiseKind::WhiteNoise, NoiseKind::BiasInstability];
+
+    /// Short code used by the CLI and the page (`rb`, `sf`, `wn`, `bi`).
+    pub fn code(self) -> &'static str {
+        match self {
+            NoiseKind::ResidualBias => "rb",
+            NoiseKind::ScaleFactor => "sf",
+            NoiseKind::WhiteNoise => "wn",
+            NoiseKind::BiasInstability => "bi",
+        }
+    }
+
+    /// The paper's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            NoiseKind::ResidualBias => "residual bias",
+            NoiseKind::ScaleFactor => "scale factor",
+            NoiseKind::WhiteNoise => "white noise",
+            NoiseKind::BiasInstability => "bias instability",
+        }
+    }
+}
+
+/// Residual bias: what is left of the gyro offset after calibration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum ResidualBias {
+    /// The same bias vector b in every run, rad/s.
+    Fixed(nalgebra::Vector3<f64>),
+    /// A bias drawn per run, b ~ N(0, diag(σ²)); σ per axis, rad/s
+    /// (after a bias capture of N samples, σ = σ_wn/√N).
+    Drawn {
+        /// Per-axis standard deviation of the drawn bias, rad/s.
+        per_run_sigma: PerAxis,
+    },
+}
+
+/// Bias instability: a slowly varying bias that starts at zero in each run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum BiasInstability {
+    /// Gaussian random walk b_{k+1} = b_k + σ_step ⊙ n_k; σ_step per sample, rad/s.
+    RandomWalk {
+        /// Per-sample step standard deviation, rad/s.
+        step: PerAxis,
+    },
+    /// Random walk given by its rate-random-walk coefficient K (rad/s/√s):
+    /// σ_step = K·√Δt.
+    RateRandomWalk {
+        /// Rate random walk coefficient, rad/s/√s.
+        k: PerAxis,
+    },
+    /// First-order Gauss–Markov b_{k+1} = e^{−Δt/τ} b_k + σ_B √(1−e^{−2Δt/τ}) n_k.
+    GaussMarkov {
+        /// Stationary standard deviation σ_B, rad/s.
+        sigma: PerAxis,
+        /// Correlation time τ, s.
+        tau: f64,
+    },
+}
+
+impl BiasInstability {
+    /// (a, c): b_{k+1} = a ⊙ b_k + c ⊙ n_k at sampling interval `dt` (s).
+    pub fn recursion(&self, dt: f64) -> ([f64; 3], [f64; 3]) {
+        match self {
+            BiasInstability::RandomWalk { step } => ([1.0; 3], step.0),
+            BiasInstability::RateRandomWalk { k } => ([1.0; 3], k.0.map(|k| k * dt.sqrt())),
+            BiasInstability::GaussMarkov { sigma, tau } => {
+                let a = libm::exp(-dt / tau);
+                let g = libm::sqrt(1.0 - libm::exp(-2.0 * dt / tau));
+                ([a; 3], sigma.0.map(|s| s * g))
+            }
+        }
+    }
+
+    fn validate(&self) -> Result<()> {
+        match self {
+            BiasInstability::RandomWalk { step } => step.validate_non_negative("bias_instability.random_walk.step"),
+            BiasInstability::RateRandomWalk { k } => k.validate_non_negative("bias_instability.rate_random_walk.k"),
+            BiasInstability::GaussMarkov { sigma, tau } => {
+                sigma.validate_non_negative("bias_instability.gauss_markov.sigma")?;
+                positive("bias_instability.gauss_markov.tau", *tau)
+            }
+        }
+    }
+
+    fn is_zero(&self) -> bool {
+        match self {
+            BiasInstability::RandomWalk { step: v } | BiasInstability::RateRandomWalk { k: v } => v.is_zero(),
+            BiasInstability::GaussMarkov { sigma, .. } => sigma.is_zero(),
+        }
+    }
+}
+
+/// Which errors corrupt the signal, in simulation units. Absent fields are
+/// error-free.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NoiseModel {
+    /// Residual bias, rad/s (fixed vector, or drawn per run).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub residual_bias: Option<ResidualBias>,
+    /// Scale factor s, fraction (0.01 = 1 %); a number or one per axis.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale_factor: Option<PerAxis>,
+    /// White noise, per-sample σ per axis, rad/s; a number or one per axis.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub white_noise: Option<PerAxis>,
+    /// Bias instability.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bias_instability: Option<BiasInstability>,
+}
+
+impl NoiseModel {
+    /// Checks every parameter; the error names the first bad one.
+    pub fn validate(&self) -> Result<()> {
+        match &self.residual_bias {
+            Some(ResidualBias::Fixed(b)) => {
+                for (name, v) in ["residual_bias.x", "residual_bias.y", "residual_bias.z"].iter().zip(b.iter()) {
+                    crate::error::finite(name, *v)?;
+                }
+            }
+            Some(ResidualBias::Drawn { per_run_sigma }) => {
+                per_run_sigma.validate_non_negative("residual_bias.per_run_sigma")?
+            }
+            None => {}
+        }
+        if let Some(s) = &self.scale_factor {
+            for (i, v) in s.0.iter().enumerate() {
+                crate::error::finite(&format!("scale_factor[{i}]"), *v)?;
+                if *v <= -1.0 {
+                    return Err(crate::Error::param(
+                        format!("scale_factor[{i}]"),
+                        v,
+                        "must be > −1 (a fraction: 0.01 means +1 %)",
+                    ));
+                }
+            }
+        }
+        if let Some(s) = &self.white_noise {
+            s.validate_non_negative("white_noise")?;
+        }
+        if let Some(b) = &self.bias_instability {
+            b.validate()?;
+        }
+        Ok(())
+    }
+
+    /// True when some error is random, so that Monte Carlo runs differ.
+    pub fn is_stochastic(&self) -> bool {
+        matches!(&self.residual_bias, Some(ResidualBias::Drawn { per_run_sigma }) if !per_run_sigma.is_zero())
+            || self.white_noise.as_ref().is_some_and(|s| !s.is_zero())
+            || self.bias_instability.as_ref().is_some_and(|b| !b.is_zero())
+    }
+
+    /// True when no error is present.
+    pub fn is_empty(&self) -> bool {
+        self.components().is_empty()
+    }
+
+    /// Each error type present in the model, alone, in [`NoiseKind::ALL`] order.
+    pub fn components(&self) -> Vec<(NoiseKind, NoiseModel)> {
+        let mut out = Vec::new();
+        if let Some(rb) = &self.residual_bias {
+            out.push((NoiseKind::ResidualBias, NoiseModel { residual_bias: Some(rb.clone()), ..Default::default() }));
+        }
+        if let Some(sf) = &self.scale_factor {
+            out.push((NoiseKind::ScaleFactor, NoiseModel { scale_factor: Some(*sf), ..Default::default() }));
+        }
+        if let Some(wn) = &self.white_noise {
+            out.push((NoiseKind::WhiteNoise, NoiseModel { white_noise: Some(*wn), ..Default::default() }));
+        }
+        if let Some(bi) = &self.bias_instability {
+            out.push((NoiseKind::BiasInstability, NoiseModel { bias_instability: Some(bi.clone()), ..Default::default() }));
+        }
+        out
+    }
+}
+
+pub(crate) fn check_non_negative(name: &str, v: f64) -> Result<()> {
+    non_negative(name, v)
+}

@@ -1,0 +1,53 @@
+//! Native multi-threaded Monte Carlo (rayon). Runs are cut into fixed
+//! chunks, simulated on any thread, and merged in run order, so the result
+//! is bit-identical for every thread count.
+//!
+//! ```
+//! use gyrodrift::{noise::NoiseModel, signal::Signal, sim::{Prepared, parallel}};
+//! use std::sync::atomic::AtomicU64;
+//! let signal = Signal::constant([0.3, 0.2, 0.1].into(), 1.0, 128.0).unwrap();
+//! let noise = NoiseModel { white_noise: Some(0.05.into()), ..Default::default() };
+//! let p = Prepared::new(&signal, &noise, 1, 100).unwrap();
+//! let done = AtomicU64::new(0);
+//! let one = parallel::simulate(&p, 0..40, 1, &done).unwrap();
+//! let two = parallel::simulate(&p, 0..40, 2, &done).unwrap();
+//! assert_eq!(one, two);
+//! ```
+
+use super::{Prepared, RunSet};
+use crate::error::{Error, Result};
+use rayon::prelude::*;
+use std::ops::Range;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Runs per unit of parallel work.
+pub const CHUNK: u64 = 16;
+
+/// Simulates `runs` on `threads` threads (0 = all cores); adds finished runs
+/// to `done` as they complete (for a progress bar).
+pub fn simulate(p: &Prepared, runs: Range<u64>, threads: usize, done: &AtomicU64) -> Result<RunSet> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Error::InvalidScenario(format!("cannot start {threads} threads: {e}")))?;
+    let chunks: Vec<Range<u64>> = (runs.start..runs.end)
+        .step_by(CHUNK as usize)
+        .map(|a| a..(a + CHUNK).min(runs.end))
+        .collect();
+    let parts: Vec<RunSet> = pool.install(|| {
+        chunks
+            .into_par_iter()
+            .map(|c| {
+                let mut last = 0;
+                p.simulate(c, &mut |n| {
+                    done.fetch_add(n - last, Ordering::Relaxed);
+                    last = n;
+                })
+            })
+            .collect()
+    });
+    if runs.is_empty() {
+        return Ok(RunSet { first_run: runs.start, metrics: vec![], curve_len: p.curve_steps().len(), curves: vec![] });
+    }
+    RunSet::merge(parts)
+}
