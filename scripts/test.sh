@@ -1,14 +1,12 @@
 #!/usr/bin/env bash
-# Runs every test of the project; installs what they need first.
+# Runs every test of the project (README's test command; .ci/run calls it).
+# Installs what the tests need first (scripts/install.sh), then runs each
+# scripts/test.d/*.sh in order and stops at the first failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install.sh
-
-step() { printf '\n== %s\n' "$*" >&2; }
-
-step "native tests (release: the Monte Carlo tests are sized for optimised code)"
-cargo test --release --all-targets
-cargo test --release --doc
-
-step "the library builds for wasm32-unknown-unknown"
-cargo build --lib --release --target wasm32-unknown-unknown
+for s in scripts/test.d/*.sh; do
+  printf '\n== %s\n' "$s" >&2
+  bash "$s"
+done
+printf '\nall test stages passed\n' >&2

@@ -31,5 +31,5 @@ pub mod signal;
 pub mod sim;
 
 pub use error::{Error, Result};
-pub use scenario::Scenario;
+pub use scenario::{NoiseInput, Scenario};
 pub use sim::Summary;

@@ -53,7 +53,7 @@ pub struct Scenario {
     pub fs: Option<f64>,
     /// The gyro errors (empty: no error).
     #[serde(default)]
-    pub noise: NoiseModel,
+    pub noise: NoiseInput,
     /// Monte Carlo runs (default 500; 1 is used when nothing is random).
     #[serde(default = "default_runs")]
     pub runs: u64,
@@ -72,7 +72,7 @@ impl Scenario {
             signal,
             duration: None,
             fs: None,
-            noise: NoiseModel::default(),
+            noise: NoiseInput::default(),
             runs: DEFAULT_RUNS,
             seed: DEFAULT_SEED,
             curve_points: MAX_CURVE_POINTS,
@@ -108,6 +108,11 @@ impl Scenario {
         self.noise.validate()
     }
 
+    /// The noise model in simulation units at sampling rate `fs` (Hz).
+    pub fn noise_model(&self, fs: f64) -> Result<NoiseModel> {
+        self.noise.resolve(fs)
+    }
+
     /// Builds the reference signal.
     pub fn build_signal(&self) -> Result<Signal> {
         self.validate()?;
@@ -122,39 +127,70 @@ impl Scenario {
 
     /// Prepares the simulation on an already built signal.
     pub fn prepare_with(&self, signal: &Signal) -> Result<Prepared> {
-        Prepared::new(signal, &self.noise, self.seed, self.curve_points)
-    }
-
-    /// Runs actually simulated: `runs`, or 1 when nothing is random.
-    pub fn effective_runs(&self) -> u64 {
-        if self.noise.is_stochastic() {
-            self.runs
-        } else {
-            self.runs.min(1)
-        }
+        Prepared::new(signal, &self.noise_model(signal.fs)?, self.seed, self.curve_points)
     }
 
     /// Simulates on the calling thread and summarises.
     pub fn run(&self) -> Result<Summary> {
         let signal = self.build_signal()?;
         let p = self.prepare_with(&signal)?;
-        let set = p.simulate(0..self.effective_runs(), &mut |_| {});
+        let set = p.simulate(0..p.effective_runs(self.runs), &mut |_| {});
         Ok(Summary::from_runs(&set, p.samples(), signal.fs, p.curve_times()))
     }
 
     /// One scenario per error type present in the noise model (each alone),
-    /// followed by the combined one when more than one type is present.
-    /// Each keeps the seed, so a type's draws are the same alone and combined.
-    pub fn breakdown(&self) -> Vec<(Option<NoiseKind>, Scenario)> {
-        let parts = self.noise.components();
+    /// followed by the combined one when more than one type is present (or
+    /// when none is). Each keeps the seed, so a type's draws are the same
+    /// alone and combined. The noise is resolved at the signal's rate.
+    pub fn breakdown(&self) -> Result<Vec<(Option<NoiseKind>, Scenario)>> {
+        let fs = self.build_signal()?.fs;
+        let model = self.noise_model(fs)?;
+        let parts = model.components();
         let combined = parts.len() > 1;
         let mut out: Vec<(Option<NoiseKind>, Scenario)> = parts
             .into_iter()
-            .map(|(k, noise)| (Some(k), Scenario { noise, ..self.clone() }))
+            .map(|(k, noise)| (Some(k), Scenario { noise: noise.into(), ..self.clone() }))
             .collect();
         if combined || out.is_empty() {
-            out.push((None, self.clone()));
+            out.push((None, Scenario { noise: model.into(), ..self.clone() }));
         }
-        out
+        Ok(out)
+    }
+}
+
+/// The noise part of a scenario: a model in simulation units. (Datasheet
+/// specs, resolved at the signal's sampling rate, join here.)
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum NoiseInput {
+    /// Simulation units (rad/s, per sample, fractions).
+    Model(NoiseModel),
+}
+
+impl Default for NoiseInput {
+    fn default() -> Self {
+        NoiseInput::Model(NoiseModel::default())
+    }
+}
+
+impl From<NoiseModel> for NoiseInput {
+    fn from(m: NoiseModel) -> Self {
+        NoiseInput::Model(m)
+    }
+}
+
+impl NoiseInput {
+    /// The model in simulation units at sampling rate `fs` (Hz).
+    pub fn resolve(&self, _fs: f64) -> Result<NoiseModel> {
+        match self {
+            NoiseInput::Model(m) => Ok(m.clone()),
+        }
+    }
+
+    /// Checks what can be checked without knowing the sampling rate.
+    pub fn validate(&self) -> Result<()> {
+        match self {
+            NoiseInput::Model(m) => m.validate(),
+        }
     }
 }

@@ -140,6 +140,7 @@ mod tests {
         let c = mul(a, b);
         assert!((error_angle(c) - 0.6).abs() < 1e-15);
         let i = mul(conj(a), a);
-        assert!((i[0] - 1.0).abs() < 1e-16 && error_angle(i) < 1e-16);
+        // conj(a)⊗a is the identity up to rounding (a few ulp).
+        assert!((i[0] - 1.0).abs() < 4e-16 && error_angle(i) < 1e-15, "{i:?}");
     }
 }

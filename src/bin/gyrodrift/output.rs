@@ -66,8 +66,10 @@ pub fn header(sc: &Scenario) -> String {
             sig.mean_magnitude()
         );
     }
-    s += &format!("runs:   {} requested ({} simulated), seed {}\n", sc.runs, sc.effective_runs(), sc.seed);
-    for (i, line) in describe_noise(&sc.noise).iter().enumerate() {
+    let model = sc.build_signal().and_then(|sig| sc.noise_model(sig.fs)).unwrap_or_default();
+    let simulated = if model.is_stochastic() { sc.runs } else { 1 };
+    s += &format!("runs:   {} requested ({simulated} simulated), seed {}\n", sc.runs, sc.seed);
+    for (i, line) in describe_noise(&model).iter().enumerate() {
         s += &format!("{}{line}\n", if i == 0 { "noise:  " } else { "        " });
     }
     s
@@ -97,7 +99,9 @@ fn summary_value(sc: &Scenario, s: &Summary, curve: bool) -> Value {
     if !curve {
         v.as_object_mut().expect("object").remove("curve");
     }
-    v.as_object_mut().expect("object").insert("noise".into(), serde_json::to_value(&sc.noise).expect("noise"));
+    if let Ok(model) = sc.build_signal().and_then(|sig| sc.noise_model(sig.fs)) {
+        v.as_object_mut().expect("object").insert("noise".into(), serde_json::to_value(&model).expect("noise"));
+    }
     v
 }
 
@@ -108,19 +112,12 @@ pub fn summary_json(sc: &Scenario, s: &Summary, curve: bool) -> String {
     serde_json::to_string_pretty(&v).expect("json")
 }
 
-/// `{scenario, parts: {rb: summary, …, combined: summary}}`.
-pub fn breakdown_json(sc: &Scenario, parts: &[(Option<NoiseKind>, Summary)], curve: bool) -> String {
+/// `{scenario, parts: {rb: summary, …, combined: summary}}`; each part
+/// carries its own scenario (the noise alone).
+pub fn breakdown_json(sc: &Scenario, parts: &[(Option<NoiseKind>, Scenario, Summary)], curve: bool) -> String {
     let mut map = serde_json::Map::new();
-    for (k, s) in parts {
-        let part = Scenario { noise: s_noise(sc, *k), ..sc.clone() };
-        map.insert(k.map_or("combined", |k| k.code()).into(), summary_value(&part, s, curve));
+    for (k, part, s) in parts {
+        map.insert(k.map_or("combined", |k| k.code()).into(), summary_value(part, s, curve));
     }
     serde_json::to_string_pretty(&json!({ "scenario": sc, "parts": map })).expect("json")
-}
-
-fn s_noise(sc: &Scenario, k: Option<NoiseKind>) -> NoiseModel {
-    match k {
-        None => sc.noise.clone(),
-        Some(kind) => sc.noise.components().into_iter().find(|(c, _)| *c == kind).map(|(_, n)| n).unwrap_or_default(),
-    }
 }

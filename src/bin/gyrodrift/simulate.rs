@@ -95,7 +95,7 @@ fn scenario(a: &SimulateArgs) -> Result<Scenario, String> {
                 (_, _, Some([sigma, tau])) => Some(BiasInstability::GaussMarkov { sigma: sigma.into(), tau }),
                 _ => None,
             };
-            Scenario { noise, ..Scenario::new(SignalSource::Constant { omega: omega.into() }) }
+            Scenario { noise: noise.into(), ..Scenario::new(SignalSource::Constant { omega: omega.into() }) }
         }
     };
     if a.duration.is_some() {
@@ -118,7 +118,7 @@ fn scenario(a: &SimulateArgs) -> Result<Scenario, String> {
 pub fn simulate(sc: &Scenario, threads: usize, label: &str) -> Result<Summary, String> {
     let signal = sc.build_signal().map_err(|e| e.to_string())?;
     let p = sc.prepare_with(&signal).map_err(|e| e.to_string())?;
-    let runs = sc.effective_runs();
+    let runs = p.effective_runs(sc.runs);
     let done = AtomicU64::new(0);
     let show = std::io::stderr().is_terminal();
     let set = std::thread::scope(|scope| {
@@ -151,15 +151,16 @@ pub fn main(a: SimulateArgs) -> Result<(), String> {
     }
     if a.breakdown {
         let mut parts = Vec::new();
-        for (kind, part) in sc.breakdown() {
+        for (kind, part) in sc.breakdown().map_err(|e| e.to_string())? {
             let label = kind.map_or("combined", |k| k.code());
-            parts.push((kind, simulate(&part, a.threads, label)?));
+            let summary = simulate(&part, a.threads, label)?;
+            parts.push((kind, part, summary));
         }
         if a.json {
             println!("{}", output::breakdown_json(&sc, &parts, !a.no_curve));
         } else {
             print!("{}", output::header(&sc));
-            for (kind, s) in &parts {
+            for (kind, _, s) in &parts {
                 let name = kind.map_or("all combined", |k| k.name());
                 print!("\n{name}\n{}", output::table(s));
             }
