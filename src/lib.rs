@@ -29,6 +29,8 @@ pub mod rng;
 pub mod scenario;
 pub mod signal;
 pub mod sim;
+pub mod stats;
+
 
 pub use error::{Error, Result};
 pub use scenario::{NoiseInput, Scenario};
