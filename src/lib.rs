@@ -30,6 +30,7 @@ pub mod scenario;
 pub mod signal;
 pub mod sim;
 pub mod stats;
+pub mod study;
 
 
 pub use error::{Error, Result};

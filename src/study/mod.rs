@@ -1,0 +1,283 @@
+//! Studies: the paper's experiments and the extensions, each many
+//! scenarios reduced to a table.
+//!
+//! Every study is split in two pure steps so any front end can run it:
+//!
+//! ```text
+//! Params ─► plan() ─► Plan { signals, jobs }        (what to simulate)
+//!   each Job ─► run_job(&plan, job) ─► JobOutput      (independent; any thread or web worker)
+//! Params + Plan + [JobOutput] ─► reduce() ─► Table    (pure; serde JSON, CSV rows)
+//! ```
+//!
+//! A job is one scenario: a signal of the plan (by index, so a recording is
+//! held once), a noise model in simulation units, a run count and a seed.
+//! Job seeds are derived from the study seed and the job index
+//! ([`job_seed`]), so jobs draw independent noise (the rank tests across
+//! jobs need independent samples) and a job's numbers depend only on the
+//! study seed and its place in the plan — never on threads or workers.
+//! Natively, [`run_plan`] runs the jobs in order and the runs of each job on
+//! `threads` threads with [`crate::sim::parallel::simulate`].
+//!
+//! Studies: [`levels`] (Fig. 3), [`sphere`] (Fig. 4 and 7), [`magnitude`]
+//! (Fig. 5), [`mounting`], [`rate`], [`budget`]; [`analytical`] holds the
+//! closed forms the residual-bias results are set beside (eq. A9).
+//!
+//! ```
+//! use gyrodrift::study::{magnitude, run_plan};
+//! let params = magnitude::Params { magnitudes: vec![0.0, 1.0], duration: 10.0, runs: 20,
+//!     kinds: vec![gyrodrift::noise::NoiseKind::ScaleFactor], ..Default::default() };
+//! let plan = magnitude::plan(&params).unwrap();
+//! let out = run_plan(&plan, 1, &Default::default()).unwrap();
+//! let table = magnitude::reduce(&params, &plan, &out).unwrap();
+//! // scale factor on ω = 0 gives no error; on |ω| = 1 rad/s it drifts
+//! assert_eq!(table.rows[0].rms_mean_deg, 0.0);
+//! assert!(table.rows[1].rms_mean_deg > 1.0);
+//! ```
+
+pub mod analytical;
+pub mod budget;
+pub mod grid;
+pub mod levels;
+pub mod magnitude;
+pub mod mounting;
+pub mod rate;
+pub mod sphere;
+
+use crate::error::{Error, Result};
+use crate::noise::{BiasInstability, NoiseKind, NoiseModel, ResidualBias};
+use crate::signal::{Signal, SignalSource};
+use crate::sim::{Prepared, RunSet, Stats, Summary};
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+/// A signal used by a study's jobs: a source with the duration (s) and
+/// sampling rate (Hz) of synthetic sources.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SignalSpec {
+    /// A name for tables (e.g. `constant`, `gait:foot`, a file name).
+    pub name: String,
+    /// Where the signal comes from.
+    pub source: SignalSource,
+    /// Duration of synthetic sources, s.
+    pub duration: Option<f64>,
+    /// Sampling rate of synthetic sources, Hz.
+    pub fs: Option<f64>,
+}
+
+impl SignalSpec {
+    /// A constant ω (rad/s) for `duration` (s) at `fs` (Hz).
+    pub fn constant(name: impl Into<String>, omega: Vector3<f64>, duration: f64, fs: f64) -> Self {
+        SignalSpec { name: name.into(), source: SignalSource::Constant { omega }, duration: Some(duration), fs: Some(fs) }
+    }
+
+    /// A recorded or synthesised signal held as samples.
+    pub fn samples(name: impl Into<String>, signal: &Signal) -> Self {
+        SignalSpec {
+            name: name.into(),
+            source: SignalSource::Samples { fs: signal.fs, omega: signal.omega.clone() },
+            duration: None,
+            fs: None,
+        }
+    }
+
+    /// Builds the signal.
+    pub fn build(&self) -> Result<Signal> {
+        self.source.build(self.duration, self.fs)
+    }
+}
+
+/// One scenario of a study.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Job {
+    /// Index into [`Plan::signals`].
+    pub signal: usize,
+    /// Gyro errors, simulation units.
+    pub noise: NoiseModel,
+    /// Monte Carlo runs requested (1 is simulated when nothing is random).
+    pub runs: u64,
+    /// Seed of this job's random streams.
+    pub seed: u64,
+}
+
+/// What a study simulates.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Plan {
+    /// The signals, each built once per job that uses it.
+    pub signals: Vec<SignalSpec>,
+    /// The jobs, independent of one another.
+    pub jobs: Vec<Job>,
+}
+
+impl Plan {
+    /// Adds a job on signal `signal` with seed [`job_seed`]`(seed, index)`; returns its index.
+    pub fn push(&mut self, signal: usize, noise: NoiseModel, runs: u64, seed: u64) -> usize {
+        let i = self.jobs.len();
+        self.jobs.push(Job { signal, noise, runs, seed: job_seed(seed, i as u64) });
+        i
+    }
+
+    /// Run-steps this plan costs (Σ simulated runs × samples), for sizing and progress.
+    pub fn run_steps(&self) -> Result<u64> {
+        let lens: Vec<u64> = self.signals.iter().map(|s| s.build().map(|s| s.len() as u64)).collect::<Result<_>>()?;
+        Ok(self.jobs.iter().map(|j| lens[j.signal] * if j.noise.is_stochastic() { j.runs } else { 1 }).sum())
+    }
+}
+
+/// What one job yields: the statistics of its runs (degrees) and each
+/// run's RMS error (degrees, run order) for the statistical tests.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct JobOutput {
+    /// Runs simulated.
+    pub runs: u64,
+    /// RMS of θ over time, over runs, degrees.
+    pub rms_deg: Stats,
+    /// Final θ, over runs, degrees.
+    pub final_deg: Stats,
+    /// Largest θ, over runs, degrees.
+    pub max_deg: Stats,
+    /// Per-run RMS θ, degrees.
+    pub rms_runs_deg: Vec<f64>,
+}
+
+impl JobOutput {
+    /// Summarises a complete run set of a job on `signal`.
+    pub fn from_runs(set: &RunSet, signal: &Signal) -> JobOutput {
+        let s = Summary::from_runs(set, signal.len(), signal.fs, vec![signal.duration(); set.curve_len]);
+        JobOutput {
+            runs: s.runs,
+            rms_deg: s.rms_deg,
+            final_deg: s.final_deg,
+            max_deg: s.max_deg,
+            rms_runs_deg: set.metrics.iter().map(|m| m.rms.to_degrees()).collect(),
+        }
+    }
+}
+
+/// A job's seed: SplitMix64 of the study seed and the job index, so that
+/// jobs are independent and a study seed names the whole study.
+pub fn job_seed(seed: u64, index: u64) -> u64 {
+    let mut z = seed ^ index.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(0x632B_E59B_D9B4_E019);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+fn prepare(plan: &Plan, job: &Job) -> Result<(Signal, Prepared)> {
+    let spec = plan
+        .signals
+        .get(job.signal)
+        .ok_or_else(|| Error::param("job.signal", job.signal, format!("the plan has {} signals", plan.signals.len())))?;
+    let signal = spec.build()?;
+    let p = Prepared::new(&signal, &job.noise, job.seed, 1)?;
+    Ok((signal, p))
+}
+
+/// Runs one job on the calling thread (what a web worker does).
+pub fn run_job(plan: &Plan, job: &Job) -> Result<JobOutput> {
+    let (signal, p) = prepare(plan, job)?;
+    let set = p.simulate(0..p.effective_runs(job.runs), &mut |_| {});
+    Ok(JobOutput::from_runs(&set, &signal))
+}
+
+/// Runs every job of `plan`, in order, each job's runs on `threads` threads
+/// (0 = all cores); adds finished runs to `done`. Bit-identical for every
+/// thread count.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn run_plan(plan: &Plan, threads: usize, done: &std::sync::atomic::AtomicU64) -> Result<Vec<JobOutput>> {
+    plan.jobs
+        .iter()
+        .map(|job| {
+            let (signal, p) = prepare(plan, job)?;
+            let runs = p.effective_runs(job.runs);
+            let set = if runs <= crate::sim::parallel::CHUNK || threads == 1 {
+                let set = p.simulate(0..runs, &mut |_| {});
+                done.fetch_add(runs, std::sync::atomic::Ordering::Relaxed);
+                set
+            } else {
+                crate::sim::parallel::simulate(&p, 0..runs, threads, done)?
+            };
+            Ok(JobOutput::from_runs(&set, &signal))
+        })
+        .collect()
+}
+
+/// Checks that `outputs` answer `plan` (one per job).
+pub fn check_outputs(plan: &Plan, outputs: &[JobOutput]) -> Result<()> {
+    if outputs.len() != plan.jobs.len() {
+        return Err(Error::param("outputs", outputs.len(), format!("the plan has {} jobs", plan.jobs.len())));
+    }
+    Ok(())
+}
+
+/// How the bias-instability level of a study is read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BiReading {
+    /// Level = rate-random-walk coefficient K, rad/s/√s (σ_step = K·√Δt):
+    /// the same physical noise at every sampling rate. The reproduction's choice.
+    #[default]
+    RateRandomWalk,
+    /// Level = per-sample step σ_step, rad/s.
+    Step,
+}
+
+/// Level of one error type, in its own unit: RB |b| rad/s (signed: along −d
+/// when negative), SF fraction, WN per-sample σ rad/s, BI see [`BiReading`].
+pub fn noise_at(kind: NoiseKind, level: f64, bias_direction: Vector3<f64>, bi: BiReading) -> NoiseModel {
+    let mut m = NoiseModel::default();
+    match kind {
+        NoiseKind::ResidualBias => m.residual_bias = Some(ResidualBias::Fixed(bias_direction.normalize() * level)),
+        NoiseKind::ScaleFactor => m.scale_factor = Some(level.into()),
+        NoiseKind::WhiteNoise => m.white_noise = Some(level.into()),
+        NoiseKind::BiasInstability => {
+            m.bias_instability = Some(match bi {
+                BiReading::RateRandomWalk => BiasInstability::RateRandomWalk { k: level.into() },
+                BiReading::Step => BiasInstability::RandomWalk { step: level.into() },
+            })
+        }
+    }
+    m
+}
+
+/// The unit of a level of `kind`.
+pub fn level_unit(kind: NoiseKind, bi: BiReading) -> &'static str {
+    match (kind, bi) {
+        (NoiseKind::ResidualBias, _) => "rad/s",
+        (NoiseKind::ScaleFactor, _) => "fraction",
+        (NoiseKind::WhiteNoise, _) => "rad/s per sample",
+        (NoiseKind::BiasInstability, BiReading::RateRandomWalk) => "rad/s/sqrt(s)",
+        (NoiseKind::BiasInstability, BiReading::Step) => "rad/s per sample",
+    }
+}
+
+/// The paper's largest level of each type (RB 0.004 rad/s, SF 2.5 %, WN 0.05 rad/s, BI 0.002).
+pub fn max_level(kind: NoiseKind) -> f64 {
+    match kind {
+        NoiseKind::ResidualBias => 0.004,
+        NoiseKind::ScaleFactor => 0.025,
+        NoiseKind::WhiteNoise => 0.05,
+        NoiseKind::BiasInstability => 0.002,
+    }
+}
+
+/// The homogeneous residual-bias direction (equal components), unit vector.
+pub fn homogeneous() -> Vector3<f64> {
+    Vector3::new(1.0, 1.0, 1.0).normalize()
+}
+
+/// Writes `rows` as CSV with a header from the field names.
+pub fn rows_csv<R: Serialize>(rows: &[R]) -> Result<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r).map_err(|e| Error::Input(format!("cannot write CSV: {e}")))?;
+    }
+    let bytes = w.into_inner().map_err(|e| Error::Input(format!("cannot write CSV: {e}")))?;
+    String::from_utf8(bytes).map_err(|e| Error::Input(e.to_string()))
+}
+
+pub(crate) fn parse_kinds(kinds: &[NoiseKind]) -> Result<()> {
+    if kinds.is_empty() {
+        return Err(Error::param("kinds", "[]", "name at least one error type (rb, sf, wn, bi)"));
+    }
+    Ok(())
+}
