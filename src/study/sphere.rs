@@ -15,7 +15,8 @@
 //! let plan = sphere::plan(&p).unwrap();
 //! let t = sphere::reduce(&p, &plan, &run_plan(&plan, 1, &Default::default()).unwrap()).unwrap();
 //! let rb = &t.summary[0];
-//! assert!((rb.max_deg - 7.9399).abs() < 5e-5 && rb.beta_at_max_deg < 1e-9); // ω ∥ b
+//! assert!((rb.max_deg - 7.9399).abs() < 5e-5);
+//! assert!(rb.beta_at_max_deg < 1e-9 || rb.beta_at_max_deg > 180.0 - 1e-9); // ω ∥ b (or antiparallel)
 //! assert!((rb.beta_at_min_deg - 90.0).abs() < 1e-9);                       // ω ⊥ b
 //! ```
 
@@ -209,7 +210,8 @@ pub fn reduce(p: &Params, plan: &Plan, out: &[JobOutput]) -> Result<Table> {
         }
         let r = &rows[start..];
         let imin = (0..r.len()).min_by(|a, c| r[*a].rms_mean_deg.total_cmp(&r[*c].rms_mean_deg)).expect("directions");
-        let imax = (0..r.len()).max_by(|a, c| r[*a].rms_mean_deg.total_cmp(&r[*c].rms_mean_deg)).expect("directions");
+        // the first largest (ω ∥ b before its antipode, which ties)
+        let imax = (0..r.len()).min_by(|a, c| r[*c].rms_mean_deg.total_cmp(&r[*a].rms_mean_deg)).expect("directions");
         let diff = |f: fn(&Row) -> Option<f64>| r.iter().filter_map(|row| f(row).map(|v| (v - row.rms_mean_deg).abs())).reduce(f64::max);
         let groups: Vec<&[f64]> = outs.iter().map(|o| o.rms_runs_deg.as_slice()).collect();
         let stochastic = outs.iter().all(|o| o.runs > 1);

@@ -14,6 +14,9 @@ mod args;
 mod bench;
 mod output;
 mod simulate;
+mod study;
+mod reproduce;
+mod plots;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -35,6 +38,10 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Measure the cost of one run-step (ns) on this machine.
     Bench(bench::BenchArgs),
+    /// Run a study (many scenarios → a table): levels, sphere, magnitude, mounting, rate, budget.
+    Study(study::StudyArgs),
+    /// Regenerate the data, plots and findings of the paper's Fig. 3–7 into a directory.
+    Reproduce(reproduce::ReproduceArgs),
 }
 
 fn main() -> ExitCode {
@@ -42,6 +49,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Simulate(a) => simulate::main(a),
         Command::Bench(a) => bench::main(a),
+        Command::Study(a) => study::main(a),
+        Command::Reproduce(a) => reproduce::main(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
