@@ -26,10 +26,10 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "X,Y,Z", value_parser = vector3, allow_hyphen_values = true)]
     omega: Option<[f64; 3]>,
     /// Signal duration, s [default: 60].
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_hyphen_values = true)]
     duration: Option<f64>,
     /// Sampling rate, Hz [default: 128].
-    #[arg(long, value_name = "HZ")]
+    #[arg(long, value_name = "HZ", allow_hyphen_values = true)]
     fs: Option<f64>,
     /// Residual bias b, rad/s per axis (constant, the same in every run).
     #[arg(long, value_name = "X,Y,Z", value_parser = vector3, allow_hyphen_values = true)]
@@ -38,16 +38,16 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "S", value_parser = per_axis, allow_hyphen_values = true)]
     sf: Option<[f64; 3]>,
     /// White noise: per-sample standard deviation σ, rad/s per axis.
-    #[arg(long, value_name = "SIGMA", value_parser = per_axis)]
+    #[arg(long, value_name = "SIGMA", value_parser = per_axis, allow_hyphen_values = true)]
     wn: Option<[f64; 3]>,
     /// Bias instability as a Gaussian random walk: per-sample step σ, rad/s.
-    #[arg(long, value_name = "SIGMA", value_parser = per_axis, conflicts_with_all = ["bi_rrw", "bi_gm"])]
+    #[arg(long, value_name = "SIGMA", value_parser = per_axis, allow_hyphen_values = true, conflicts_with_all = ["bi_rrw", "bi_gm"])]
     bi_step: Option<[f64; 3]>,
     /// Bias instability as rate random walk K, rad/s/√s (step σ = K·√Δt).
-    #[arg(long, value_name = "K", value_parser = per_axis, conflicts_with = "bi_gm")]
+    #[arg(long, value_name = "K", value_parser = per_axis, allow_hyphen_values = true, conflicts_with = "bi_gm")]
     bi_rrw: Option<[f64; 3]>,
     /// Bias instability as first-order Gauss–Markov: σ_B (rad/s), τ (s).
-    #[arg(long, value_name = "SIGMA,TAU", value_parser = pair)]
+    #[arg(long, value_name = "SIGMA,TAU", value_parser = pair, allow_hyphen_values = true)]
     bi_gm: Option<[f64; 2]>,
     /// Monte Carlo runs [default: 500; 1 when nothing is random].
     #[arg(long, value_name = "N")]
