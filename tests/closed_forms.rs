@@ -49,6 +49,17 @@ fn scale_factor_on_unit_rate_is_the_paper_value() {
 }
 
 #[test]
+fn scale_factor_is_exact_at_high_rates() {
+    // |ω|Δt/2 crosses every series tier of the exp map (1/32, 1/4) at 128 Hz.
+    for &(w, s, dur) in &[(5.0, 0.01, 20.0), (20.0, 0.002, 20.0), (100.0, 0.001, 10.0)] {
+        let signal = Signal::constant(Vector3::new(0.6, -0.8, 0.0) * w, dur, 128.0).unwrap();
+        let r = run(&signal, &sf(s), 1, 1, 1000).unwrap();
+        let exact = deg(linear_rms(s * w, signal.len(), 128.0));
+        assert!((r.rms_deg.mean - exact).abs() < 1e-9 * exact, "|ω|={w}: {} vs {exact}", r.rms_deg.mean);
+    }
+}
+
+#[test]
 fn finite_n_formula_holds_for_any_length_and_rate() {
     for &(dur, fs) in &[(1.0 / 50.0, 50.0), (2.0 / 10.0, 10.0), (7.0 / 3.0, 3.0), (12.5, 200.0), (300.0, 16.0)] {
         let signal = Signal::constant(Vector3::new(0.0, 0.0, 0.7), dur, fs).unwrap();

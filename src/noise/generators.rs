@@ -65,25 +65,48 @@ impl RunNoise {
     /// Writes the time-varying additive noise (bias instability b_bi,k plus
     /// white noise σ⊙n_k, rad/s) of the next `out.len()` samples.
     pub fn fill(&mut self, out: &mut [[f64; 3]]) {
-        match &mut self.white {
+        self.fill_with(out.len(), |k, a| out[k] = a);
+    }
+
+    /// As [`fill`](Self::fill), handing each sample's noise (rad/s) to
+    /// `put(k, a_k)` for k = 0..len, so callers choose their own layout.
+    #[inline(always)]
+    pub fn fill_with(&mut self, len: usize, mut put: impl FnMut(usize, [f64; 3])) {
+        for k in 0..len {
+            put(k, self.next_sample());
+        }
+    }
+
+    /// Fills several runs at once, sample-major (`put(run, k, a_k)`), so the
+    /// runs' independent generators overlap in the CPU.
+    #[inline(always)]
+    pub fn fill_runs<const L: usize>(runs: &mut [RunNoise; L], len: usize, mut put: impl FnMut(usize, usize, [f64; 3])) {
+        for k in 0..len {
+            for (l, r) in runs.iter_mut().enumerate() {
+                put(l, k, r.next_sample());
+            }
+        }
+    }
+
+    /// The time-varying noise of the next sample, rad/s; advances the state.
+    #[inline(always)]
+    pub fn next_sample(&mut self) -> [f64; 3] {
+        let mut a = match &mut self.white {
             Some((rng, s)) => {
-                for o in out.iter_mut() {
-                    let n = normal3(rng);
-                    *o = [s[0] * n[0], s[1] * n[1], s[2] * n[2]];
-                }
-            }
-            None => out.fill([0.0; 3]),
-        }
-        if let Some((rng, a, c, b)) = &mut self.instability {
-            for o in out.iter_mut() {
-                for i in 0..3 {
-                    o[i] += b[i];
-                }
                 let n = normal3(rng);
-                for i in 0..3 {
-                    b[i] = a[i] * b[i] + c[i] * n[i];
-                }
+                [s[0] * n[0], s[1] * n[1], s[2] * n[2]]
+            }
+            None => [0.0; 3],
+        };
+        if let Some((rng, ar, c, b)) = &mut self.instability {
+            for i in 0..3 {
+                a[i] += b[i];
+            }
+            let n = normal3(rng);
+            for i in 0..3 {
+                b[i] = ar[i] * b[i] + c[i] * n[i];
             }
         }
+        a
     }
 }

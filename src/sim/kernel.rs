@@ -10,6 +10,7 @@
 //!     RunNoise::fill → additive noise a_k (rad/s), per run       (no allocation)
 //!     for each sample k, all runs at once:
 //!         h  = (1+s)⊙ω_kΔt/2 + (b_rb + a_k)·Δt/2                 half-angle vector
+//!              (the second term is formed while drawing the block)
 //!         δq ← conj(Δq_ideal,k) ⊗ δq ⊗ exp(h)                     error propagation
 //!         θ  = 2·atan2(|vec δq|, |w δq|)  → Σθ², max θ, curve point
 //!     renormalise δq
@@ -23,15 +24,16 @@
 //! the same IEEE operations in the same order (Rust never fuses a·b + c).
 
 use super::prepared::{Prepared, RunMetrics};
-use super::quat::{atan2_pos, atan_series, cos_sinc, cos_sinc_series, SERIES_HALF_ANGLE, SERIES_TAN};
+use super::quat::{angle_from_parts, cos_sinc, SERIES_HALF_ANGLE, SERIES_TAN};
 use crate::noise::RunNoise;
 
 /// Runs integrated side by side.
-pub const LANES: usize = 4;
+pub const LANES: usize = super::lanes::N;
 /// Samples of noise drawn ahead per run (4 lanes × 128 × 24 B = 12 KiB, in L1).
 pub const BLOCK: usize = 128;
 
 type Lanes = [f64; LANES];
+use super::lanes::V;
 
 /// Integrates runs `runs` (at most [`LANES`]); appends one [`RunMetrics`]
 /// per run and, per run, `prepared.curve_steps().len()` curve values (rad).
@@ -66,8 +68,7 @@ fn run_group_generic(p: &Prepared, runs: &[u64], metrics: &mut Vec<RunMetrics>, 
     let hdt = 0.5 * p.dt();
     let bias: [Lanes; 3] = std::array::from_fn(|c| lanes(|l| noise[l].constant_bias()[c]));
     let varies = noise[0].varies();
-    let gain = p.gain();
-    let h_ideal = p.half_angles();
+    let h_ideal = p.scaled_half_angles();
     let inv_ideal = p.inverse_increments();
     let curve_steps = p.curve_steps();
     let n = h_ideal.len();
@@ -76,18 +77,25 @@ fn run_group_generic(p: &Prepared, runs: &[u64], metrics: &mut Vec<RunMetrics>, 
     curves.resize(curve_base + runs.len() * m, 0.0);
     let mut next_point = 0usize;
 
-    let mut buf = [[[0.0f64; 3]; BLOCK]; LANES];
-    let (mut qw, mut qx, mut qy, mut qz): (Lanes, Lanes, Lanes, Lanes) = ([1.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
-    let mut sum_sq: Lanes = [0.0; LANES];
-    let mut max: Lanes = [0.0; LANES];
-    let mut theta: Lanes = [0.0; LANES];
+    // Per block, per axis, per sample: (b_rb + a_k)·Δt/2 for every lane (rad),
+    // laid out so one sample of all lanes is one SIMD load.
+    let rest: [[Lanes; BLOCK]; 3] = std::array::from_fn(|c| [lanes(|l| bias[c][l] * hdt); BLOCK]);
+    let mut add = rest;
 
     let mut start = 0usize;
+    let (mut qw, mut qx, mut qy, mut qz) = (V::splat(1.0), V::splat(0.0), V::splat(0.0), V::splat(0.0));
+    let mut sum_sq = V::splat(0.0);
+    let mut max = V::splat(0.0);
+    let mut theta = V::splat(0.0);
     while start < n {
         let len = BLOCK.min(n - start);
         if varies {
-            for (l, b) in buf.iter_mut().enumerate() {
-                noise[l].fill(&mut b[..len]);
+            for (l, lane_noise) in noise.iter_mut().enumerate() {
+                lane_noise.fill_with(len, |i, a| {
+                    for c in 0..3 {
+                        add[c][i][l] = (bias[c][l] + a[c]) * hdt;
+                    }
+                });
             }
         }
         for i in 0..len {
@@ -95,54 +103,138 @@ fn run_group_generic(p: &Prepared, runs: &[u64], metrics: &mut Vec<RunMetrics>, 
             let hi = h_ideal[k];
             let [cw, cx, cy, cz] = inv_ideal[k];
             // Noisy half-angle vector and its exponential.
-            let hx = lanes(|l| gain[0] * hi[0] + (bias[0][l] + buf[l][i][0]) * hdt);
-            let hy = lanes(|l| gain[1] * hi[1] + (bias[1][l] + buf[l][i][1]) * hdt);
-            let hz = lanes(|l| gain[2] * hi[2] + (bias[2][l] + buf[l][i][2]) * hdt);
-            let p2 = lanes(|l| hx[l] * hx[l] + hy[l] * hy[l] + hz[l] * hz[l]);
-            let mut c = lanes(|l| cos_sinc_series(p2[l]).0);
-            let mut s = lanes(|l| cos_sinc_series(p2[l]).1);
-            if p2.iter().any(|v| *v >= SERIES_HALF_ANGLE * SERIES_HALF_ANGLE) {
-                for l in 0..LANES {
-                    (c[l], s[l]) = cos_sinc(p2[l]);
-                }
-            }
-            let (nw, nx, ny, nz) = (c, lanes(|l| s[l] * hx[l]), lanes(|l| s[l] * hy[l]), lanes(|l| s[l] * hz[l]));
+            let hx = hi[0] + V(add[0][i]);
+            let hy = hi[1] + V(add[1][i]);
+            let hz = hi[2] + V(add[2][i]);
+            let p2 = hx * hx + hy * hy + hz * hz;
+            let (c, s) = exp_parts(p2);
+            let (nw, nx, ny, nz) = (c, s * hx, s * hy, s * hz);
             // t = δq ⊗ Δq_noisy
-            let tw = lanes(|l| qw[l] * nw[l] - qx[l] * nx[l] - qy[l] * ny[l] - qz[l] * nz[l]);
-            let tx = lanes(|l| qw[l] * nx[l] + qx[l] * nw[l] + qy[l] * nz[l] - qz[l] * ny[l]);
-            let ty = lanes(|l| qw[l] * ny[l] - qx[l] * nz[l] + qy[l] * nw[l] + qz[l] * nx[l]);
-            let tz = lanes(|l| qw[l] * nz[l] + qx[l] * ny[l] - qy[l] * nx[l] + qz[l] * nw[l]);
+            let tw = qw * nw - qx * nx - qy * ny - qz * nz;
+            let tx = qw * nx + qx * nw + qy * nz - qz * ny;
+            let ty = qw * ny - qx * nz + qy * nw + qz * nx;
+            let tz = qw * nz + qx * ny - qy * nx + qz * nw;
             // δq = conj(Δq_ideal) ⊗ t
-            qw = lanes(|l| cw * tw[l] - cx * tx[l] - cy * ty[l] - cz * tz[l]);
-            qx = lanes(|l| cw * tx[l] + cx * tw[l] + cy * tz[l] - cz * ty[l]);
-            qy = lanes(|l| cw * ty[l] - cx * tz[l] + cy * tw[l] + cz * tx[l]);
-            qz = lanes(|l| cw * tz[l] + cx * ty[l] - cy * tx[l] + cz * tw[l]);
-            // θ = 2·atan2(|vec|, |w|)
-            let sv = lanes(|l| (qx[l] * qx[l] + qy[l] * qy[l] + qz[l] * qz[l]).sqrt());
-            let aw = lanes(|l| qw[l].abs());
-            theta = lanes(|l| 2.0 * atan_series(sv[l] / aw[l]));
-            if (0..LANES).any(|l| sv[l] >= SERIES_TAN * aw[l]) {
-                for l in 0..LANES {
-                    theta[l] = 2.0 * atan2_pos(sv[l], aw[l]);
-                }
-            }
-            sum_sq = lanes(|l| sum_sq[l] + theta[l] * theta[l]);
-            max = lanes(|l| if theta[l] > max[l] { theta[l] } else { max[l] });
+            qw = cw * tw - cx * tx - cy * ty - cz * tz;
+            qx = cw * tx + cx * tw + cy * tz - cz * ty;
+            qy = cw * ty - cx * tz + cy * tw + cz * tx;
+            qz = cw * tz + cx * ty - cy * tx + cz * tw;
+            theta = angle(qw, qx, qy, qz);
+            sum_sq = sum_sq + theta * theta;
+            max = max.max(theta);
             if next_point < m && curve_steps[next_point] == k + 1 {
-                for (l, t) in theta.iter().enumerate().take(runs.len()) {
+                for (l, t) in theta.0.iter().enumerate().take(runs.len()) {
                     curves[curve_base + l * m + next_point] = *t;
                 }
                 next_point += 1;
             }
         }
-        let norm = lanes(|l| (qw[l] * qw[l] + qx[l] * qx[l] + qy[l] * qy[l] + qz[l] * qz[l]).sqrt());
-        qw = lanes(|l| qw[l] / norm[l]);
-        qx = lanes(|l| qx[l] / norm[l]);
-        qy = lanes(|l| qy[l] / norm[l]);
-        qz = lanes(|l| qz[l] / norm[l]);
+        let norm = (qw * qw + qx * qx + qy * qy + qz * qz).sqrt();
+        qw = qw / norm;
+        qx = qx / norm;
+        qy = qy / norm;
+        qz = qz / norm;
         start += len;
     }
+    let (sum_sq, max, theta) = (sum_sq.0, max.0, theta.0);
     for l in 0..runs.len() {
         metrics.push(RunMetrics { rms: (sum_sq[l] / n as f64).sqrt(), last: theta[l], max: max[l] });
+    }
+}
+
+/// (cos φ, sin φ / φ) per lane from φ² = |h|²: a short Taylor series while
+/// every lane has φ < 1/32 (|ω| < 8 rad/s at 128 Hz; first omitted terms
+/// < 3e-18), a longer one below φ = 1/4 (see [`super::quat::cos_sinc`]),
+/// `libm` per lane beyond.
+#[inline(always)]
+fn exp_parts(p2: V) -> (V, V) {
+    const SHORT: f64 = 1.0 / 32.0;
+    if !p2.any_ge(SHORT * SHORT) {
+        let c = 1.0 - p2 * (1.0 / 2.0 - p2 * (1.0 / 24.0 - p2 * (1.0 / 720.0 - p2 * (1.0 / 40320.0))));
+        let s = 1.0 - p2 * (1.0 / 6.0 - p2 * (1.0 / 120.0 - p2 * (1.0 / 5040.0)));
+        return (c, s);
+    }
+    let mut c = 1.0
+        - p2 * (1.0 / 2.0
+            - p2 * (1.0 / 24.0
+                - p2 * (1.0 / 720.0 - p2 * (1.0 / 40320.0 - p2 * (1.0 / 3628800.0 - p2 * (1.0 / 479001600.0))))));
+    let mut s = 1.0
+        - p2 * (1.0 / 6.0 - p2 * (1.0 / 120.0 - p2 * (1.0 / 5040.0 - p2 * (1.0 / 362880.0 - p2 * (1.0 / 39916800.0)))));
+    if p2.any_ge(SERIES_HALF_ANGLE * SERIES_HALF_ANGLE) {
+        for l in 0..LANES {
+            if p2.0[l] >= SERIES_HALF_ANGLE * SERIES_HALF_ANGLE {
+                (c.0[l], s.0[l]) = cos_sinc(p2.0[l]);
+            }
+        }
+    }
+    (c, s)
+}
+
+/// θ = 2·atan2(|vec|, |w|) = 4·atan(t), t = |vec| / (|q| + |w|), per lane.
+/// |q| = √(1 + e) is taken as 1 + e/2 (exact to double precision: δq is
+/// renormalised every block, so |e| < 1e-12 and e²/8 vanishes). Series in t:
+/// short while every lane has t < 1/32 (θ < 0.125 rad; first omitted term
+/// < 1e-19 relative), long below t = 1/8, `libm` per lane beyond.
+#[inline(always)]
+fn angle(qw: V, qx: V, qy: V, qz: V) -> V {
+    const SHORT: f64 = 1.0 / 32.0;
+    let s2 = qx * qx + qy * qy + qz * qz;
+    let aw = qw.abs();
+    let norm = 1.0 + 0.5 * ((s2 + aw * aw) - 1.0);
+    let t = s2.sqrt() / (norm + aw);
+    let t2 = t * t;
+    if !t.any_ge(SHORT) {
+        return 4.0
+            * (t * (1.0
+                - t2 * (1.0 / 3.0
+                    - t2 * (1.0 / 5.0 - t2 * (1.0 / 7.0 - t2 * (1.0 / 9.0 - t2 * (1.0 / 11.0 - t2 * (1.0 / 13.0))))))));
+    }
+    let mut theta = 4.0
+        * (t * (1.0
+            - t2 * (1.0 / 3.0
+                - t2 * (1.0 / 5.0
+                    - t2 * (1.0 / 7.0
+                        - t2 * (1.0 / 9.0
+                            - t2 * (1.0 / 11.0 - t2 * (1.0 / 13.0 - t2 * (1.0 / 15.0 - t2 * (1.0 / 17.0))))))))));
+    if t.any_ge(SERIES_TAN) {
+        for l in 0..LANES {
+            if t.0[l] >= SERIES_TAN {
+                theta.0[l] = angle_from_parts(s2.0[l], aw.0[l]);
+            }
+        }
+    }
+    theta
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::noise::{BiasInstability, NoiseModel, ResidualBias};
+    use crate::signal::Signal;
+
+    #[test]
+    fn every_instruction_set_gives_the_same_bits() {
+        // Rates across every series tier (|ω|Δt/2 below 1/32, below 1/4, beyond)
+        // and errors large enough to leave the short atan series.
+        let omega = (0..3000)
+            .map(|k| {
+                let t = k as f64 / 128.0;
+                nalgebra::Vector3::new(40.0 * (0.3 * t).sin(), 3.0 * (1.1 * t).cos(), 0.2)
+            })
+            .collect();
+        let signal = Signal::from_samples(128.0, omega).unwrap();
+        let noise = NoiseModel {
+            residual_bias: Some(ResidualBias::Drawn { per_run_sigma: 0.01.into() }),
+            scale_factor: Some([0.02, -0.01, 0.0].into()),
+            white_noise: Some(0.05.into()),
+            bias_instability: Some(BiasInstability::RandomWalk { step: 1e-3.into() }),
+        };
+        let p = Prepared::new(&signal, &noise, 3, 100).unwrap();
+        let (mut m1, mut c1, mut m2, mut c2) = (vec![], vec![], vec![], vec![]);
+        run_group(&p, &[0, 1, 2, 3], &mut m1, &mut c1);
+        run_group_generic(&p, &[0, 1, 2, 3], &mut m2, &mut c2);
+        assert_eq!(m1, m2);
+        assert_eq!(c1, c2);
+        assert!(m1.iter().any(|m| m.max > 0.5), "the test reaches the libm angle path");
     }
 }

@@ -25,6 +25,7 @@
 //! ```
 
 mod kernel;
+pub mod lanes;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod parallel;
 mod prepared;

@@ -92,6 +92,7 @@ impl RunSet {
 pub struct Prepared {
     dt: f64,                        // s
     half_angles: Vec<[f64; 3]>,     // ω_k·Δt/2, rad
+    scaled_half_angles: Vec<[f64; 3]>, // (1+s)⊙ω_k·Δt/2, rad
     inverse_increments: Vec<[f64; 4]>, // conj(exp(ω_k·Δt/2))
     curve_steps: Vec<usize>,        // k at which θ_k is kept, 1..=N
     noise: NoiseModel,
@@ -124,7 +125,8 @@ impl Prepared {
             Some(s) => s.0.map(|s| 1.0 + s),
             None => [1.0; 3],
         };
-        Ok(Prepared { dt, half_angles, inverse_increments, curve_steps, noise: noise.clone(), gain, seed })
+        let scaled_half_angles = half_angles.iter().map(|h| [gain[0] * h[0], gain[1] * h[1], gain[2] * h[2]]).collect();
+        Ok(Prepared { dt, half_angles, scaled_half_angles, inverse_increments, curve_steps, noise: noise.clone(), gain, seed })
     }
 
     /// Sampling interval Δt, s.
@@ -150,6 +152,10 @@ impl Prepared {
     /// ω_k·Δt/2 per sample, rad.
     pub fn half_angles(&self) -> &[[f64; 3]] {
         &self.half_angles
+    }
+    /// (1+s)⊙ω_k·Δt/2 per sample (the scale factor applied), rad.
+    pub fn scaled_half_angles(&self) -> &[[f64; 3]] {
+        &self.scaled_half_angles
     }
     /// conj(Δq_ideal,k) per sample.
     pub fn inverse_increments(&self) -> &[[f64; 4]] {

@@ -13,8 +13,8 @@
 
 /// Below this half angle φ (rad) the series for cos φ and sin φ / φ are used.
 pub const SERIES_HALF_ANGLE: f64 = 0.25;
-/// Below this ratio |vec|/|w| the series for atan is used.
-pub const SERIES_TAN: f64 = 0.0625;
+/// Below this argument the series for atan is used.
+pub const SERIES_TAN: f64 = 0.125;
 
 /// exp of the pure quaternion (0, h): a unit quaternion rotating by 2|h|
 /// about h/|h|. For a body rate ω held over Δt, h = ω·Δt/2.
@@ -52,17 +52,29 @@ pub fn cos_sinc_series(p2: f64) -> (f64, f64) {
     }
 }
 
-/// Rotation angle of a (unit) quaternion, θ = 2·atan2(|vec|, |w|) ∈ [0, π], rad.
+/// Rotation angle of a quaternion (any norm), θ = 2·atan2(|vec|, |w|) ∈ [0, π], rad.
 /// Accurate for tiny angles, where acos(w) would lose every digit.
 #[inline(always)]
 pub fn error_angle(q: [f64; 4]) -> f64 {
-    let s = libm::sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    let w = q[0].abs();
-    2.0 * atan2_pos(s, w)
+    let s2 = q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+    angle_from_parts(s2, q[0].abs())
 }
 
-/// atan2(s, w) for s, w ≥ 0. Series in t = s/w up to t¹⁵ for t < 1/16:
-/// the first omitted term is below 2e-19 relative.
+/// θ from |vec|² and |w| (w ≥ 0). Uses the half-angle form
+/// tan(θ/4) = |vec| / (|q| + |w|), exact for any norm |q|, and the atan
+/// series below t = 1/8 (θ < 0.5 rad); `libm::atan2` beyond.
+#[inline(always)]
+pub fn angle_from_parts(s2: f64, w: f64) -> f64 {
+    let s = s2.sqrt();
+    let t = s / ((s2 + w * w).sqrt() + w);
+    if t < SERIES_TAN {
+        4.0 * atan_series(t)
+    } else {
+        2.0 * libm::atan2(s, w)
+    }
+}
+
+/// atan2(s, w) for s, w ≥ 0 (series for s/w < 1/8).
 #[inline(always)]
 pub fn atan2_pos(s: f64, w: f64) -> f64 {
     if s < SERIES_TAN * w {
@@ -72,17 +84,17 @@ pub fn atan2_pos(s: f64, w: f64) -> f64 {
     }
 }
 
-/// The series of [`atan2_pos`] alone: atan t, exact to double precision for t < 1/16.
+/// atan t by its Taylor series up to t¹⁷, exact to double precision for
+/// t < 1/8 (the first omitted term is below 2⁻⁵⁴ relative).
 #[inline(always)]
 pub fn atan_series(t: f64) -> f64 {
-    {
-        let t2 = t * t;
-        t * (1.0
-            - t2 * (1.0 / 3.0
-                - t2 * (1.0 / 5.0
-                    - t2 * (1.0 / 7.0
-                        - t2 * (1.0 / 9.0 - t2 * (1.0 / 11.0 - t2 * (1.0 / 13.0 - t2 * (1.0 / 15.0))))))))
-    }
+    let t2 = t * t;
+    t * (1.0
+        - t2 * (1.0 / 3.0
+            - t2 * (1.0 / 5.0
+                - t2 * (1.0 / 7.0
+                    - t2 * (1.0 / 9.0
+                        - t2 * (1.0 / 11.0 - t2 * (1.0 / 13.0 - t2 * (1.0 / 15.0 - t2 * (1.0 / 17.0)))))))))
 }
 
 /// Hamilton product a ⊗ b.
@@ -120,9 +132,17 @@ mod tests {
             assert!((c - libm::cos(p)).abs() <= 2e-16, "cos at {p}");
             assert!((s - libm::sin(p) / p).abs() <= 2e-16, "sinc at {p}");
         }
-        for &t in &[1e-12, 1e-5, 0.01, 0.05, 0.0624, 0.0626, 0.5] {
+        for &t in &[1e-12, 1e-5, 0.01, 0.05, 0.1, 0.1249, 0.1251, 0.5] {
             let a = atan2_pos(t, 1.0);
             assert!(((a - libm::atan(t)) / libm::atan(t)).abs() <= 3e-16, "atan at {t}");
+        }
+        // The half-angle form agrees with atan2 across the threshold and for any norm.
+        for &th in &[1e-9, 0.01, 0.3, 0.4999, 0.5001, 1.0, 3.0, 3.14159] {
+            for &norm in &[1.0, 1.0 + 1e-12, 0.5] {
+                let (s, w) = (norm * libm::sin(th / 2.0), norm * libm::cos(th / 2.0));
+                let a = angle_from_parts(s * s, w);
+                assert!(((a - th) / th).abs() <= 1e-15, "θ={th} |q|={norm}: {a}");
+            }
         }
     }
 
