@@ -33,6 +33,13 @@ fn normal3(rng: &mut Generator) -> [f64; 3] {
 impl RunNoise {
     /// State of run `run` for a model sampled at `dt` (s), seeded with `seed`.
     pub fn new(model: &NoiseModel, dt: f64, seed: u64, run: u64) -> Self {
+        Self::scaled(model, dt, seed, run, 1.0)
+    }
+
+    /// As [`new`](Self::new), with every output (bias, white noise, bias
+    /// instability) multiplied by `scale` — e.g. Δt/2 (s), so the kernel
+    /// receives half-angle increments (rad) without a multiplication per sample.
+    pub fn scaled(model: &NoiseModel, dt: f64, seed: u64, run: u64, scale: f64) -> Self {
         let bias = match &model.residual_bias {
             None => [0.0; 3],
             Some(ResidualBias::Fixed(b)) => [b.x, b.y, b.z],
@@ -40,19 +47,20 @@ impl RunNoise {
                 let n = normal3(&mut stream(seed, run, Source::ResidualBias));
                 [0, 1, 2].map(|i| per_run_sigma.0[i] * n[i])
             }
-        };
+        }
+        .map(|b| b * scale);
         let white = model
             .white_noise
             .filter(|s| !s.is_zero())
-            .map(|s| (stream(seed, run, Source::WhiteNoise), s.0));
+            .map(|s| (stream(seed, run, Source::WhiteNoise), s.0.map(|s| s * scale)));
         let instability = model.bias_instability.as_ref().map(|bi| {
             let (a, c) = bi.recursion(dt);
-            (stream(seed, run, Source::BiasInstability), a, c, [0.0; 3])
+            (stream(seed, run, Source::BiasInstability), a, c.map(|c| c * scale), [0.0; 3])
         });
         RunNoise { bias, white, instability }
     }
 
-    /// The constant part: residual bias of this run, rad/s.
+    /// The constant part: residual bias of this run, rad/s (times the scale).
     pub fn constant_bias(&self) -> [f64; 3] {
         self.bias
     }
@@ -72,8 +80,16 @@ impl RunNoise {
     /// `put(k, a_k)` for k = 0..len, so callers choose their own layout.
     #[inline(always)]
     pub fn fill_with(&mut self, len: usize, mut put: impl FnMut(usize, [f64; 3])) {
-        for k in 0..len {
-            put(k, self.next_sample());
+        if let (Some((rng, s)), None) = (&mut self.white, &self.instability) {
+            // The common case, white noise alone: no per-sample branching.
+            for k in 0..len {
+                let n = normal3(rng);
+                put(k, [s[0] * n[0], s[1] * n[1], s[2] * n[2]]);
+            }
+        } else {
+            for k in 0..len {
+                put(k, self.next_sample());
+            }
         }
     }
 

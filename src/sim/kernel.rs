@@ -64,8 +64,7 @@ fn run_group_generic(p: &Prepared, runs: &[u64], metrics: &mut Vec<RunMetrics>, 
     debug_assert!(!runs.is_empty() && runs.len() <= LANES);
     // Unused lanes repeat the last run; their results are dropped.
     let mut noise: [RunNoise; LANES] =
-        std::array::from_fn(|l| RunNoise::new(p.noise(), p.dt(), p.seed(), runs[l.min(runs.len() - 1)]));
-    let hdt = 0.5 * p.dt();
+        std::array::from_fn(|l| RunNoise::scaled(p.noise(), p.dt(), p.seed(), runs[l.min(runs.len() - 1)], 0.5 * p.dt()));
     let bias: [Lanes; 3] = std::array::from_fn(|c| lanes(|l| noise[l].constant_bias()[c]));
     let varies = noise[0].varies();
     let h_ideal = p.scaled_half_angles();
@@ -79,7 +78,7 @@ fn run_group_generic(p: &Prepared, runs: &[u64], metrics: &mut Vec<RunMetrics>, 
 
     // Per block, per axis, per sample: (b_rb + a_k)·Δt/2 for every lane (rad),
     // laid out so one sample of all lanes is one SIMD load.
-    let rest: [[Lanes; BLOCK]; 3] = std::array::from_fn(|c| [lanes(|l| bias[c][l] * hdt); BLOCK]);
+    let rest: [[Lanes; BLOCK]; 3] = std::array::from_fn(|c| [bias[c]; BLOCK]);
     let mut add = rest;
 
     let mut start = 0usize;
@@ -93,7 +92,7 @@ fn run_group_generic(p: &Prepared, runs: &[u64], metrics: &mut Vec<RunMetrics>, 
             for (l, lane_noise) in noise.iter_mut().enumerate() {
                 lane_noise.fill_with(len, |i, a| {
                     for c in 0..3 {
-                        add[c][i][l] = (bias[c][l] + a[c]) * hdt;
+                        add[c][i][l] = bias[c][l] + a[c];
                     }
                 });
             }
