@@ -23,7 +23,7 @@ fn reproduce_writes_every_figure_and_the_report() {
     let svg = std::fs::read_to_string(dir.join("fig5_magnitude.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("</svg>"));
     let csv = std::fs::read_to_string(dir.join("fig4_sphere.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 2 * 412 + 2 * 46, "header + rb, sf on 412 directions + wn, bi on 46");
+    assert_eq!(csv.lines().count(), 1 + 2 * 881 + 2 * 46, "header + rb, sf on 881 directions + wn, bi on 46");
     let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
     let rows: Vec<&str> = report.lines().filter(|l| l.starts_with("| ") && (l.ends_with("| yes |") || l.ends_with("| **no** |"))).collect();
     assert_eq!(rows.len(), 8, "{report}");

@@ -7,7 +7,7 @@
 //! evenly; the poles are one point each. With 10°/10° this gives 412
 //! directions (the area of the sphere over a 10° × 10° cell is ≈ 413); the
 //! ≈ 900 directions quoted for the paper correspond to ≈ 6.8° cells
-//! (`ring_step = equator_step = 6.8` gives 898). The grid is built around an
+//! (`ring_step = equator_step = 6.8` gives 881, still with a ring at 90°). The grid is built around an
 //! `axis`: with the axis along the bias, rings are rings of constant angle
 //! β between ω and b, and both ω ∥ b (β = 0) and ω ⊥ b (β = 90°) are on it.
 //!

@@ -15,8 +15,9 @@
 //! ([`job_seed`]), so jobs draw independent noise (the rank tests across
 //! jobs need independent samples) and a job's numbers depend only on the
 //! study seed and its place in the plan — never on threads or workers.
-//! Natively, [`run_plan`] runs the jobs in order and the runs of each job on
-//! `threads` threads with [`crate::sim::parallel::simulate`].
+//! Natively, [`run_plan`] spreads the runs of each Monte Carlo job over
+//! `threads` threads with [`crate::sim::parallel::simulate`], and runs
+//! consecutive one-run (deterministic) jobs side by side.
 //!
 //! Studies: [`levels`] (Fig. 3), [`sphere`] (Fig. 4 and 7), [`magnitude`]
 //! (Fig. 5), [`mounting`], [`rate`], [`budget`]; [`analytical`] holds the
@@ -179,26 +180,49 @@ pub fn run_job(plan: &Plan, job: &Job) -> Result<JobOutput> {
     Ok(JobOutput::from_runs(&set, &signal))
 }
 
-/// Runs every job of `plan`, in order, each job's runs on `threads` threads
-/// (0 = all cores); adds finished runs to `done`. Bit-identical for every
-/// thread count.
+/// Runs every job of `plan` on `threads` threads (0 = all cores); adds
+/// finished runs to `done`. Jobs of many runs are simulated one after
+/// another, their runs spread over the threads by
+/// [`crate::sim::parallel::simulate`]; consecutive jobs of few runs (the
+/// deterministic ones) are spread over the threads whole. Outputs are in
+/// plan order and bit-identical for every thread count.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn run_plan(plan: &Plan, threads: usize, done: &std::sync::atomic::AtomicU64) -> Result<Vec<JobOutput>> {
-    plan.jobs
-        .iter()
-        .map(|job| {
+    use rayon::prelude::*;
+    use std::sync::atomic::Ordering;
+    let small = |job: &Job| !job.noise.is_stochastic() || job.runs <= crate::sim::parallel::CHUNK;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Error::InvalidScenario(format!("cannot start {threads} threads: {e}")))?;
+    let mut out = Vec::with_capacity(plan.jobs.len());
+    let mut i = 0;
+    while i < plan.jobs.len() {
+        if small(&plan.jobs[i]) {
+            let end = (i..plan.jobs.len()).find(|j| !small(&plan.jobs[*j])).unwrap_or(plan.jobs.len());
+            let part: Vec<Result<JobOutput>> = pool.install(|| {
+                plan.jobs[i..end]
+                    .par_iter()
+                    .map(|job| {
+                        let o = run_job(plan, job)?;
+                        done.fetch_add(o.runs, Ordering::Relaxed);
+                        Ok(o)
+                    })
+                    .collect()
+            });
+            for o in part {
+                out.push(o?);
+            }
+            i = end;
+        } else {
+            let job = &plan.jobs[i];
             let (signal, p) = prepare(plan, job)?;
-            let runs = p.effective_runs(job.runs);
-            let set = if runs <= crate::sim::parallel::CHUNK || threads == 1 {
-                let set = p.simulate(0..runs, &mut |_| {});
-                done.fetch_add(runs, std::sync::atomic::Ordering::Relaxed);
-                set
-            } else {
-                crate::sim::parallel::simulate(&p, 0..runs, threads, done)?
-            };
-            Ok(JobOutput::from_runs(&set, &signal))
-        })
-        .collect()
+            let set = crate::sim::parallel::simulate(&p, 0..p.effective_runs(job.runs), threads, done)?;
+            out.push(JobOutput::from_runs(&set, &signal));
+            i += 1;
+        }
+    }
+    Ok(out)
 }
 
 /// Checks that `outputs` answer `plan` (one per job).

@@ -5,7 +5,7 @@
 //!
 //! Sizing (the whole run must stay ≤ 60 s on two cores with 500 runs for
 //! the stochastic types): residual bias and scale factor are deterministic
-//! (one run per scenario), so they get the fine grids (412 sphere directions,
+//! (one run per scenario), so they get the fine grids (881 sphere directions,
 //! |ω| every 0.25 rad/s); white noise and bias instability get 500 runs on
 //! coarser grids (a 30° sphere of 46 directions, 12 magnitudes), enough for
 //! the rank tests that decide direction and |ω| independence.
@@ -27,6 +27,10 @@ use nalgebra::Vector3;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+
+/// Ring and equator spacing of the deterministic sphere grids, degrees: 881
+/// directions, the paper's ≈ 900, with rings at β = 0, 90° and 180°.
+const FINE_STEP: f64 = 6.8;
 
 #[derive(clap::Args)]
 pub struct ReproduceArgs {
@@ -152,7 +156,7 @@ pub fn main(a: ReproduceArgs) -> Result<(), String> {
     figure(&dir.join("fig3_levels.svg"), "Fig. 3: error vs noise level", 2, &panels3)?;
 
     // Fig. 4: sphere, residual bias homogeneous; RB, SF deterministic on the fine grid, WN, BI on a 30° grid.
-    let p4d = sphere::Params { kinds: det.clone(), runs, seed, ..Default::default() };
+    let p4d = sphere::Params { kinds: det.clone(), ring_step_deg: FINE_STEP, equator_step_deg: FINE_STEP, runs, seed, ..Default::default() };
     let p4s = sphere::Params { kinds: sto.clone(), ring_step_deg: 30.0, equator_step_deg: 30.0, runs, seed: seed + 1, ..Default::default() };
     let plan4d = sphere::plan(&p4d).map_err(e)?;
     let t4d = sphere::reduce(&p4d, &plan4d, &timer.run("fig4 sphere rb,sf", &plan4d, th)?).map_err(e)?;
@@ -234,7 +238,7 @@ pub fn main(a: ReproduceArgs) -> Result<(), String> {
 
     // Fig. 7: sphere, residual bias along a chosen direction (sensor x).
     let bx = Vector3::x();
-    let p7 = sphere::Params { kinds: vec![NoiseKind::ResidualBias], bias_direction: bx, runs, seed, ..Default::default() };
+    let p7 = sphere::Params { kinds: vec![NoiseKind::ResidualBias], bias_direction: bx, ring_step_deg: FINE_STEP, equator_step_deg: FINE_STEP, runs, seed, ..Default::default() };
     let plan7 = sphere::plan(&p7).map_err(e)?;
     let t7 = sphere::reduce(&p7, &plan7, &timer.run("fig7 sphere rb along x", &plan7, th)?).map_err(e)?;
     write(dir, "fig7_sphere_directional.csv", &csv(&t7.rows)?)?;
@@ -363,7 +367,7 @@ pub fn main(a: ReproduceArgs) -> Result<(), String> {
     let _ = writeln!(r, "| 7 sphere, RB along x | fig7_sphere_directional.csv | fig7_sphere_rb.svg |");
     let _ = writeln!(r, "\n## Choices\n");
     let _ = writeln!(r, "- Bias instability: level = K (rad/s/√s), σ_step = K·√Δt. K is what a datasheet's Allan plot gives, it does not change with the sampling rate, and at the largest level the error stays well below 180° (read per sample, 0.002 rad/s per step would wander ≈ 0.18 rad/s in 60 s and the error angle would wrap). `gyrodrift study levels --bi step` gives the other reading.");
-    let _ = writeln!(r, "- Sphere grid: polar rings every 10° around the bias direction, azimuth spacing 10°/sin(polar) (10° on the equator, widening toward the poles): {} directions, which contain ω ∥ b and ω ⊥ b exactly. The paper's ≈ 900 corresponds to ≈ 6.8° cells (`--ring-step 6.8 --equator-step 6.8`). White noise and bias instability use a 30° grid ({} directions) with {runs} runs each.", t4d.directions, t4s.directions);
+    let _ = writeln!(r, "- Sphere grid: polar rings around the bias direction, azimuth spacing s/sin(polar) (s on the equator, widening toward the poles). Read literally, rings every 10° with 10° on the equator give only 412 directions (the sphere holds ≈ 413 cells of 10° × 10°); to match the paper's ≈ 900 the reproduction uses 6.8° ({} directions), rings at β = 0, 90° and 180° included, so ω ∥ b and ω ⊥ b are on the grid exactly (`gyrodrift study sphere` defaults to 10°). White noise and bias instability use a 30° grid ({} directions) with {runs} runs each.", t4d.directions, t4s.directions);
     let _ = writeln!(r, "- Scenarios of a study draw independent noise (job seeds derived from the study seed and the job index), so the rank tests across directions and magnitudes compare independent samples.");
     let _ = writeln!(r, "\n## Timing\n\n| part | s | run-steps | ns per run-step |\n|---|---|---|---|");
     for (n, s, k) in &timer.parts {
