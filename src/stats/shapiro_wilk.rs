@@ -127,7 +127,8 @@ pub fn shapiro_wilk(x: &[f64]) -> Result<TestResult> {
 /// Upper tail of the standard normal, AS 66 (Hill 1973) with scipy's utzero = 38.
 fn alnorm_upper(x: f64) -> f64 {
     let (mut z, mut upper) = (x, true);
-    if !(z > 0.0) {
+    // `z <= 0` or NaN, as swilk writes it
+    if z.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
         upper = false;
         z = -z;
     }

@@ -48,11 +48,11 @@ pub fn sensor_angles(v: &Vector3<f64>) -> (f64, f64) {
 /// The grid described in the module doc, around `axis` (any non-zero vector).
 pub fn directions(ring_step_deg: f64, equator_step_deg: f64, axis: Vector3<f64>) -> Result<Vec<Direction>> {
     for (name, v) in [("ring_step_deg", ring_step_deg), ("equator_step_deg", equator_step_deg)] {
-        if !(v.is_finite() && v >= 1.0 && v <= 90.0) {
+        if !(1.0..=90.0).contains(&v) {
             return Err(Error::param(name, v, "must be between 1 and 90 degrees"));
         }
     }
-    if !(axis.norm() > 0.0) || !axis.iter().all(|c| c.is_finite()) {
+    if !axis.iter().all(|c| c.is_finite()) || axis.norm() == 0.0 {
         return Err(Error::param("axis", format!("({}, {}, {})", axis.x, axis.y, axis.z), "must be a non-zero vector"));
     }
     let w = axis.normalize();

@@ -314,7 +314,7 @@ pub fn main(a: ReproduceArgs) -> Result<(), String> {
     });
     let rb4 = t4d.summary.iter().find(|s| s.kind == "rb").expect("rb sphere");
     let rb7 = &t7.summary[0];
-    let par = |b: f64| b < 1e-6 || b > 180.0 - 1e-6;
+    let par = |b: f64| !(1e-6..=180.0 - 1e-6).contains(&b);
     f.push(Finding {
         claim: "Residual bias: error largest when ω ∥ b, smallest when ω ⊥ b",
         ours: format!(
