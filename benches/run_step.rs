@@ -21,6 +21,7 @@ fn run_step(c: &mut Criterion) {
                 scale_factor: Some(0.025.into()),
                 white_noise: Some(0.05.into()),
                 bias_instability: Some(BiasInstability::RandomWalk { step: 0.002.into() }),
+                ..Default::default()
             },
         ),
     ];

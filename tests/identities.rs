@@ -64,6 +64,7 @@ fn combined() -> NoiseModel {
         scale_factor: Some([0.01, -0.02, 0.005].into()),
         white_noise: Some(0.05.into()),
         bias_instability: Some(BiasInstability::GaussMarkov { sigma: 1e-3.into(), tau: 50.0 }),
+        ..Default::default()
     }
 }
 

@@ -227,6 +227,7 @@ mod tests {
             scale_factor: Some([0.02, -0.01, 0.0].into()),
             white_noise: Some(0.05.into()),
             bias_instability: Some(BiasInstability::RandomWalk { step: 1e-3.into() }),
+            ..Default::default()
         };
         let p = Prepared::new(&signal, &noise, 3, 100).unwrap();
         let (mut m1, mut c1, mut m2, mut c2) = (vec![], vec![], vec![], vec![]);
