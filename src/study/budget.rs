@@ -43,6 +43,7 @@ impl Default for Params {
                 scale_factor: Some(max_level(K::ScaleFactor).into()),
                 white_noise: Some(max_level(K::WhiteNoise).into()),
                 bias_instability: Some(BiasInstability::RateRandomWalk { k: max_level(K::BiasInstability).into() }),
+                ..Default::default()
             },
             runs: 500,
             seed: 1,
