@@ -20,6 +20,8 @@ pub struct Series {
     pub name: String,
     pub points: Vec<(f64, f64)>,
     pub style: Style,
+    /// Colour index (series of one colour pair up, e.g. simulation and closed form); None: by position.
+    pub color: Option<usize>,
 }
 
 /// One chart of a figure.
@@ -28,6 +30,8 @@ pub struct Panel {
     pub x_label: String,
     pub y_label: String,
     pub series: Vec<Series>,
+    /// Where the legend goes.
+    pub legend: SeriesLabelPosition,
 }
 
 const COLORS: [RGBColor; 8] = [
@@ -65,7 +69,7 @@ fn err<E: std::fmt::Debug>(e: E) -> String {
 /// A figure of `panels` laid out in `cols` columns, written to `path`.
 pub fn figure(path: &Path, title: &str, cols: usize, panels: &[Panel]) -> Result<(), String> {
     let rows = panels.len().div_ceil(cols);
-    let (w, h) = (480 * cols as u32, 360 * rows as u32 + 40);
+    let (w, h) = ((480 * cols as u32).max(760), 360 * rows as u32 + 40);
     let root = SVGBackend::new(path, (w, h)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let root = root.titled(title, ("sans-serif", 22)).map_err(err)?;
@@ -82,7 +86,7 @@ pub fn figure(path: &Path, title: &str, cols: usize, panels: &[Panel]) -> Result
             .map_err(err)?;
         chart.configure_mesh().x_desc(panel.x_label.as_str()).y_desc(panel.y_label.as_str()).light_line_style(WHITE.mix(0.0)).draw().map_err(err)?;
         for (i, s) in panel.series.iter().enumerate() {
-            let c = COLORS[i % COLORS.len()];
+            let c = COLORS[s.color.unwrap_or(i) % COLORS.len()];
             let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
             if s.style != Style::Points {
                 chart.draw_series(LineSeries::new(pts.clone(), c.stroke_width(2))).map_err(err)?.label(s.name.as_str()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
@@ -94,7 +98,7 @@ pub fn figure(path: &Path, title: &str, cols: usize, panels: &[Panel]) -> Result
                 }
             }
         }
-        chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 12)).draw().map_err(err)?;
+        chart.configure_series_labels().position(panel.legend.clone()).background_style(WHITE.mix(0.6)).border_style(BLACK).label_font(("sans-serif", 12)).draw().map_err(err)?;
     }
     root.present().map_err(err)
 }

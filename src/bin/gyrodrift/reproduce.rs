@@ -18,6 +18,7 @@
 //! steps wanders by ≈ 0.18 rad/s and the error wraps past 180°).
 
 use crate::plots::{figure, sphere_map, Panel, Series, Style};
+use plotters::chart::SeriesLabelPosition;
 use crate::study::run_with_progress;
 use gyrodrift::noise::NoiseKind;
 use gyrodrift::stats::polyfit;
@@ -149,8 +150,10 @@ pub fn main(a: ReproduceArgs) -> Result<(), String> {
                     name: s.name.clone(),
                     points: t3.rows.iter().filter(|r| r.signal == s.name && r.kind == k.code()).map(|r| (r.level, r.rms_mean_deg)).collect(),
                     style: Style::LinePoints,
+                    color: None,
                 })
                 .collect(),
+            legend: SeriesLabelPosition::UpperMiddle,
         })
         .collect();
     figure(&dir.join("fig3_levels.svg"), "Fig. 3: error vs noise level", 2, &panels3)?;
@@ -188,15 +191,12 @@ pub fn main(a: ReproduceArgs) -> Result<(), String> {
     write(dir, "fig5_magnitude.csv", &csv(&rows5)?)?;
     let mut panels5 = Vec::new();
     let mut rb_series = Vec::new();
-    for b in &p5d.betas_deg {
+    for (i, b) in p5d.betas_deg.iter().enumerate() {
         let r: Vec<_> = rows5.iter().filter(|r| r.kind == "rb" && r.beta_deg == Some(*b)).collect();
-        rb_series.push(Series { name: format!("β = {b}° simulation"), points: r.iter().map(|r| (r.magnitude, r.rms_mean_deg)).collect(), style: Style::Points });
+        rb_series.push(Series { name: format!("β = {b}° simulation"), points: r.iter().map(|r| (r.magnitude, r.rms_mean_deg)).collect(), style: Style::Points, color: Some(i) });
+        rb_series.push(Series { name: format!("β = {b}° eq. A9"), points: r.iter().map(|r| (r.magnitude, r.a9_deg.unwrap_or(f64::NAN))).collect(), style: Style::Line, color: Some(i) });
     }
-    for b in &p5d.betas_deg {
-        let r: Vec<_> = rows5.iter().filter(|r| r.kind == "rb" && r.beta_deg == Some(*b)).collect();
-        rb_series.push(Series { name: format!("β = {b}° eq. A9"), points: r.iter().map(|r| (r.magnitude, r.a9_deg.unwrap_or(f64::NAN))).collect(), style: Style::Line });
-    }
-    panels5.push(Panel { title: "residual bias |b| = 0.004 rad/s".into(), x_label: "|ω| (rad/s)".into(), y_label: "RMS error (deg)".into(), series: rb_series });
+    panels5.push(Panel { title: "residual bias |b| = 0.004 rad/s".into(), x_label: "|ω| (rad/s)".into(), y_label: "RMS error (deg)".into(), series: rb_series, legend: SeriesLabelPosition::MiddleRight });
     for k in [NoiseKind::ScaleFactor, NoiseKind::WhiteNoise, NoiseKind::BiasInstability] {
         let r: Vec<_> = rows5.iter().filter(|r| r.kind == k.code()).collect();
         panels5.push(Panel {
@@ -204,10 +204,11 @@ pub fn main(a: ReproduceArgs) -> Result<(), String> {
             x_label: "|ω| (rad/s)".into(),
             y_label: "RMS error (deg)".into(),
             series: vec![
-                Series { name: "mean".into(), points: r.iter().map(|r| (r.magnitude, r.rms_mean_deg)).collect(), style: Style::LinePoints },
-                Series { name: "p5".into(), points: r.iter().map(|r| (r.magnitude, r.rms_p5_deg)).collect(), style: Style::Line },
-                Series { name: "p95".into(), points: r.iter().map(|r| (r.magnitude, r.rms_p95_deg)).collect(), style: Style::Line },
+                Series { name: "mean".into(), points: r.iter().map(|r| (r.magnitude, r.rms_mean_deg)).collect(), style: Style::LinePoints, color: None },
+                Series { name: "p5".into(), points: r.iter().map(|r| (r.magnitude, r.rms_p5_deg)).collect(), style: Style::Line, color: None },
+                Series { name: "p95".into(), points: r.iter().map(|r| (r.magnitude, r.rms_p95_deg)).collect(), style: Style::Line, color: None },
             ],
+            legend: SeriesLabelPosition::LowerRight,
         });
     }
     figure(&dir.join("fig5_magnitude.svg"), "Fig. 5: error vs |ω|", 2, &panels5)?;
@@ -224,16 +225,16 @@ pub fn main(a: ReproduceArgs) -> Result<(), String> {
     let t6 = magnitude::reduce(&p6, &plan6, &timer.run("fig6 eq. A9", &plan6, th)?).map_err(e)?;
     write(dir, "fig6_a9.csv", &csv(&t6.rows)?)?;
     let mut s6 = Vec::new();
-    for m in &p6.magnitudes {
+    for (i, m) in p6.magnitudes.iter().enumerate() {
         let r: Vec<_> = t6.rows.iter().filter(|r| r.magnitude == *m).collect();
-        s6.push(Series { name: format!("|ω| = {m} simulation"), points: r.iter().map(|r| (r.beta_deg.unwrap_or(f64::NAN), r.rms_mean_deg)).collect(), style: Style::Points });
-        s6.push(Series { name: format!("|ω| = {m} eq. A9"), points: r.iter().map(|r| (r.beta_deg.unwrap_or(f64::NAN), r.a9_deg.unwrap_or(f64::NAN))).collect(), style: Style::Line });
+        s6.push(Series { name: format!("|ω| = {m} rad/s simulation"), points: r.iter().map(|r| (r.beta_deg.unwrap_or(f64::NAN), r.rms_mean_deg)).collect(), style: Style::Points, color: Some(i) });
+        s6.push(Series { name: format!("|ω| = {m} rad/s eq. A9"), points: r.iter().map(|r| (r.beta_deg.unwrap_or(f64::NAN), r.a9_deg.unwrap_or(f64::NAN))).collect(), style: Style::Line, color: Some(i) });
     }
     figure(
         &dir.join("fig6_a9.svg"),
-        "Fig. 6: residual bias error vs β (angle ω–b), simulation and eq. A9",
+        "Fig. 6: residual bias vs β (angle ω–b), simulation and eq. A9",
         1,
-        &[Panel { title: "|b| = 0.004 rad/s, 60 s at 128 Hz".into(), x_label: "β (deg)".into(), y_label: "RMS error (deg)".into(), series: s6 }],
+        &[Panel { title: "|b| = 0.004 rad/s, 60 s at 128 Hz".into(), x_label: "β (deg)".into(), y_label: "RMS error (deg)".into(), series: s6, legend: SeriesLabelPosition::UpperMiddle }],
     )?;
 
     // Fig. 7: sphere, residual bias along a chosen direction (sensor x).
