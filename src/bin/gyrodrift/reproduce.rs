@@ -354,11 +354,12 @@ pub fn main(a: ReproduceArgs) -> Result<(), String> {
     }
     let _ = writeln!(r, "| # | the paper's finding | ours | reproduced |\n|---|---|---|---|");
     for (i, x) in f.iter().enumerate() {
-        let _ = writeln!(r, "| {} | {} | {} | {} |", i + 1, x.claim, x.ours, if x.reproduced { "yes" } else { "**no**" });
+        let cell = |t: &str| t.replace('|', "\\|"); // |ω| inside a table cell
+        let _ = writeln!(r, "| {} | {} | {} | {} |", i + 1, cell(x.claim), cell(&x.ours), if x.reproduced { "yes" } else { "**no**" });
     }
     let _ = writeln!(r, "\n## Sensitivity coefficients (Fig. 3 fits, mean RMS against |level|)\n\n| signal | type | slope (deg per unit) | unit | R² (line) | R² (parabola) |\n|---|---|---|---|---|---|");
     for x in &t3.fits {
-        let _ = writeln!(r, "| {} | {} | {:.4} | {} | {:.6} | {:.6} |", x.signal, x.kind, x.slope_deg_per_unit, x.unit, x.linear.r2, x.quadratic.r2);
+        let _ = writeln!(r, "| {} | {} | {:.4} | {} | {:.6} | {:.6} |", x.signal.replace('|', "\\|"), x.kind, x.slope_deg_per_unit, x.unit, x.linear.r2, x.quadratic.r2);
     }
     let _ = writeln!(r, "\n## Files\n\n| figure | data | plot |\n|---|---|---|");
     let _ = writeln!(r, "| 3 error vs level | fig3_levels.csv, fig3_fits.csv | fig3_levels.svg |");
