@@ -12,7 +12,7 @@
 
 use super::{NoiseModel, ResidualBias};
 use crate::rng::{stream, Generator, Source};
-use rand_distr::{Distribution, StandardNormal};
+use super::normal::standard_normal;
 
 /// Noise state of one run.
 #[derive(Debug, Clone)]
@@ -27,7 +27,7 @@ pub struct RunNoise {
 
 #[inline(always)]
 fn normal3(rng: &mut Generator) -> [f64; 3] {
-    [StandardNormal.sample(rng), StandardNormal.sample(rng), StandardNormal.sample(rng)]
+    [standard_normal(rng), standard_normal(rng), standard_normal(rng)]
 }
 
 impl RunNoise {

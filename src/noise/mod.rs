@@ -32,6 +32,7 @@
 //! ```
 
 mod generators;
+pub mod normal;
 mod per_axis;
 
 pub use generators::RunNoise;

@@ -141,18 +141,12 @@ fn run_group_generic(p: &Prepared, runs: &[u64], metrics: &mut Vec<RunMetrics>, 
     }
 }
 
-/// (cos φ, sin φ / φ) per lane from φ² = |h|²: a short Taylor series while
-/// every lane has φ < 1/32 (|ω| < 8 rad/s at 128 Hz; first omitted terms
-/// < 3e-18), a longer one below φ = 1/4 (see [`super::quat::cos_sinc`]),
-/// `libm` per lane beyond.
+/// (cos φ, sin φ / φ) per lane from φ² = |h|²: the Taylor series of
+/// [`super::quat::cos_sinc`] below φ = 1/4, `libm` beyond. Which formula a
+/// lane gets depends on that lane's value alone, never on its neighbours,
+/// so a run's bits do not depend on the runs it is grouped with.
 #[inline(always)]
 fn exp_parts(p2: V) -> (V, V) {
-    const SHORT: f64 = 1.0 / 32.0;
-    if !p2.any_ge(SHORT * SHORT) {
-        let c = 1.0 - p2 * (1.0 / 2.0 - p2 * (1.0 / 24.0 - p2 * (1.0 / 720.0 - p2 * (1.0 / 40320.0))));
-        let s = 1.0 - p2 * (1.0 / 6.0 - p2 * (1.0 / 120.0 - p2 * (1.0 / 5040.0)));
-        return (c, s);
-    }
     let mut c = 1.0
         - p2 * (1.0 / 2.0
             - p2 * (1.0 / 24.0
@@ -171,23 +165,16 @@ fn exp_parts(p2: V) -> (V, V) {
 
 /// θ = 2·atan2(|vec|, |w|) = 4·atan(t), t = |vec| / (|q| + |w|), per lane.
 /// |q| = √(1 + e) is taken as 1 + e/2 (exact to double precision: δq is
-/// renormalised every block, so |e| < 1e-12 and e²/8 vanishes). Series in t:
-/// short while every lane has t < 1/32 (θ < 0.125 rad; first omitted term
-/// < 1e-19 relative), long below t = 1/8, `libm` per lane beyond.
+/// renormalised every block, so |e| < 1e-12 and e²/8 vanishes). The atan
+/// series below t = 1/8 (θ < 0.5 rad), `libm` beyond — chosen per lane, as
+/// in [`exp_parts`].
 #[inline(always)]
 fn angle(qw: V, qx: V, qy: V, qz: V) -> V {
-    const SHORT: f64 = 1.0 / 32.0;
     let s2 = qx * qx + qy * qy + qz * qz;
     let aw = qw.abs();
     let norm = 1.0 + 0.5 * ((s2 + aw * aw) - 1.0);
     let t = s2.sqrt() / (norm + aw);
     let t2 = t * t;
-    if !t.any_ge(SHORT) {
-        return 4.0
-            * (t * (1.0
-                - t2 * (1.0 / 3.0
-                    - t2 * (1.0 / 5.0 - t2 * (1.0 / 7.0 - t2 * (1.0 / 9.0 - t2 * (1.0 / 11.0 - t2 * (1.0 / 13.0))))))));
-    }
     let mut theta = 4.0
         * (t * (1.0
             - t2 * (1.0 / 3.0
@@ -210,6 +197,29 @@ mod tests {
     use super::*;
     use crate::noise::{BiasInstability, NoiseModel, ResidualBias};
     use crate::signal::Signal;
+
+    #[test]
+    fn a_run_does_not_depend_on_the_runs_beside_it() {
+        // A calm run (θ < 0.5 rad: atan series throughout) computed alone and
+        // beside runs whose error passes 0.5 rad (libm atan2 in their lanes).
+        let signal = Signal::constant(nalgebra::Vector3::new(0.0, 0.0, 0.3), 20.0, 128.0).unwrap();
+        let noise = NoiseModel { residual_bias: Some(ResidualBias::Drawn { per_run_sigma: 0.015.into() }), ..Default::default() };
+        let p = Prepared::new(&signal, &noise, 3, 100).unwrap();
+        let all = p.simulate(0..64, &mut |_| {});
+        let calm: Vec<u64> = (0..64).filter(|&r| all.metrics[r as usize].max < 0.4).collect();
+        let wild: Vec<u64> = (0..64).filter(|&r| all.metrics[r as usize].max > 0.6).collect();
+        assert!(calm.len() >= 2 && wild.len() >= 3, "calm {calm:?}, wild {wild:?}");
+        for &r in &calm {
+            let (mut m, mut c) = (vec![], vec![]);
+            run_group(&p, &[r, wild[0], wild[1], wild[2]], &mut m, &mut c);
+            assert_eq!(m[0], all.metrics[r as usize], "run {r} beside wild runs");
+            assert_eq!(&c[..100], all.curve(r as usize));
+            let (mut m, mut c) = (vec![], vec![]);
+            run_group(&p, &[r], &mut m, &mut c);
+            assert_eq!(m[0], all.metrics[r as usize], "run {r} alone");
+            assert_eq!(&c[..100], all.curve(r as usize));
+        }
+    }
 
     #[test]
     fn every_instruction_set_gives_the_same_bits() {
