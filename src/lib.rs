@@ -29,6 +29,8 @@ pub mod rng;
 pub mod scenario;
 pub mod signal;
 pub mod sim;
+#[cfg(target_arch = "wasm32")]
+pub mod wasm;
 
 pub use error::{Error, Result};
 pub use scenario::{NoiseInput, Scenario};

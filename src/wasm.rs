@@ -1,0 +1,368 @@
+//! The WebAssembly surface used by the browser calculator (wasm32 only).
+//!
+//! A page's worker pool drives the same core as the CLI, so the numbers are
+//! bit-identical to `gyrodrift simulate --breakdown --json`:
+//!
+//! ```text
+//! main thread: plan(scenario) ─► parts (each error type alone + combined, as Scenario::breakdown)
+//!                                 and their effective runs; splits runs into ranges
+//! worker:      new Simulation(scenario, part) (once per part) ─► simulate(a, b, progress)
+//!              ─► PartialRuns {first_run, metrics: Float64Array, curves: Float64Array}
+//! one worker:  summarize(scenario, part, [PartialRuns…]) ─► RunSet::merge ─► Summary (degrees)
+//! ```
+//!
+//! Every entry point returns `Result<_, JsError>`: bad input becomes a JS
+//! `Error` whose message names the parameter. A Rust panic traps the
+//! instance; its message is kept ([`take_panic_message`]) and logged by
+//! `console_error_panic_hook`, so the worker can report it and be replaced.
+//!
+//! ```ignore
+//! // JavaScript (in a worker), after `await init()`:
+//! const plan = gd.plan(scenario);                     // {parts: [{kind, runs, samples, fs}], …}
+//! const sim = new gd.Simulation(scenario, 0);
+//! const part = sim.simulate(0, 100, done => postMessage({done}));
+//! const summary = gd.summarize(scenario, 0, [part]);  // degrees, as the CLI's JSON
+//! ```
+
+use crate::noise::NoiseKind;
+use crate::scenario::Scenario;
+use crate::signal::Signal;
+use crate::sim::{Prepared, RunMetrics, RunSet, Summary};
+use js_sys::{Array, Float64Array, Function};
+use serde::Serialize;
+use std::sync::Mutex;
+use wasm_bindgen::prelude::*;
+
+static PANIC_MESSAGE: Mutex<Option<String>> = Mutex::new(None);
+
+/// Installs the panic hook (called once when the module is instantiated).
+#[wasm_bindgen(start)]
+pub fn start() {
+    std::panic::set_hook(Box::new(|info| {
+        if let Ok(mut m) = PANIC_MESSAGE.lock() {
+            *m = Some(info.to_string());
+        }
+        console_error_panic_hook::hook(info);
+    }));
+}
+
+/// The message of the last Rust panic, if any (cleared by reading it). A
+/// panic leaves the instance unusable: the caller reports this message and
+/// starts a fresh worker.
+#[wasm_bindgen(js_name = takePanicMessage)]
+pub fn take_panic_message() -> Option<String> {
+    PANIC_MESSAGE.lock().ok().and_then(|mut m| m.take())
+}
+
+/// Panics on purpose with `message`: lets tests check that a panic reaches
+/// JavaScript as an error with its message and the pool survives it.
+#[wasm_bindgen(js_name = debugPanic)]
+pub fn debug_panic(message: &str) {
+    panic!("{message}");
+}
+
+/// The crate version (shown in the page footer).
+#[wasm_bindgen]
+pub fn version() -> String {
+    env!("CARGO_PKG_VERSION").to_string()
+}
+
+fn err(e: impl std::fmt::Display) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+fn scenario_from(value: JsValue) -> Result<Scenario, JsError> {
+    let sc: Scenario = serde_wasm_bindgen::from_value(value).map_err(|e| err(format!("invalid scenario: {e}")))?;
+    sc.validate().map_err(err)?;
+    Ok(sc)
+}
+
+fn to_js<T: Serialize>(v: &T) -> Result<JsValue, JsError> {
+    v.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(err)
+}
+
+/// Code of a breakdown part: `rb`, `sf`, `wn`, `bi` or `combined`.
+fn part_code(kind: Option<NoiseKind>) -> &'static str {
+    kind.map_or("combined", |k| k.code())
+}
+
+#[derive(Serialize)]
+struct PartPlan {
+    kind: &'static str,       // rb | sf | wn | bi | combined
+    name: &'static str,       // the paper's name
+    runs: u64,                // effective Monte Carlo runs (1 when deterministic)
+    scenario: Scenario,       // this part alone (as the CLI's breakdown)
+}
+
+#[derive(Serialize)]
+struct Plan {
+    samples: usize, // N
+    fs: f64,        // Hz
+    duration: f64,  // s
+    parts: Vec<PartPlan>,
+}
+
+fn part(sc: &Scenario, index: usize) -> Result<(Option<NoiseKind>, Scenario), JsError> {
+    let mut parts = sc.breakdown().map_err(err)?;
+    if index >= parts.len() {
+        return Err(err(format!("part {index} does not exist: the scenario has {} parts", parts.len())));
+    }
+    Ok(parts.swap_remove(index))
+}
+
+/// Validates `scenario` and lists its parts in the order of
+/// `Scenario::breakdown` (each error type alone, then combined), each with
+/// its effective number of runs.
+#[wasm_bindgen]
+pub fn plan(scenario: JsValue) -> Result<JsValue, JsError> {
+    let sc = scenario_from(scenario)?;
+    let signal = sc.build_signal().map_err(err)?;
+    let mut parts = Vec::new();
+    for (kind, s) in sc.breakdown().map_err(err)? {
+        let p = s.prepare_with(&signal).map_err(err)?;
+        parts.push(PartPlan {
+            kind: part_code(kind),
+            name: kind.map_or("all combined", |k| k.name()),
+            runs: p.effective_runs(s.runs),
+            scenario: s,
+        });
+    }
+    to_js(&Plan { samples: signal.len(), fs: signal.fs, duration: signal.duration(), parts })
+}
+
+/// The reference signal for the chart, thinned to at most `max_points`
+/// points: `{t (s), x, y, z, norm (rad/s)}` as Float64Arrays.
+#[wasm_bindgen(js_name = signalPreview)]
+pub fn signal_preview(scenario: JsValue, max_points: usize) -> Result<JsValue, JsError> {
+    let sc = scenario_from(scenario)?;
+    let signal = sc.build_signal().map_err(err)?;
+    let n = signal.len();
+    let m = max_points.clamp(2, 100_000).min(n);
+    let idx: Vec<usize> = (0..m).map(|j| if m == 1 { 0 } else { j * (n - 1) / (m - 1) }).collect();
+    let pick = |f: &dyn Fn(usize) -> f64| Float64Array::from(&idx.iter().map(|&k| f(k)).collect::<Vec<f64>>()[..]);
+    let out = js_sys::Object::new();
+    let set = |k: &str, v: &JsValue| js_sys::Reflect::set(&out, &k.into(), v).map(|_| ()).map_err(|_| err("cannot build preview"));
+    set("t", &pick(&|k| k as f64 / signal.fs).into())?;
+    set("x", &pick(&|k| signal.omega[k].x).into())?;
+    set("y", &pick(&|k| signal.omega[k].y).into())?;
+    set("z", &pick(&|k| signal.omega[k].z).into())?;
+    set("norm", &pick(&|k| signal.omega[k].norm()).into())?;
+    set("samples", &JsValue::from_f64(n as f64))?;
+    set("fs", &JsValue::from_f64(signal.fs))?;
+    set("meanMagnitude", &JsValue::from_f64(signal.mean_magnitude()))?;
+    Ok(out.into())
+}
+
+/// One part of a scenario made ready in a worker: the signal and the
+/// ideal increments are computed once, then any range of runs can be
+/// simulated.
+#[wasm_bindgen]
+pub struct Simulation {
+    prepared: Prepared,
+    runs: u64,
+}
+
+#[wasm_bindgen]
+impl Simulation {
+    /// Prepares part `index` of `scenario`'s breakdown.
+    #[wasm_bindgen(constructor)]
+    pub fn new(scenario: JsValue, index: usize) -> Result<Simulation, JsError> {
+        let sc = scenario_from(scenario)?;
+        let (_, s) = part(&sc, index)?;
+        let signal: Signal = s.build_signal().map_err(err)?;
+        let prepared = s.prepare_with(&signal).map_err(err)?;
+        let runs = prepared.effective_runs(s.runs);
+        Ok(Simulation { prepared, runs })
+    }
+
+    /// Effective number of runs of this part.
+    #[wasm_bindgen(getter)]
+    pub fn runs(&self) -> f64 {
+        self.runs as f64
+    }
+
+    /// Simulates runs `start..end` (within the part's runs); calls
+    /// `progress(done)` after each group of runs when given. Returns
+    /// `{first_run, count, curve_len, metrics, curves}` where `metrics`
+    /// holds (rms, final, max) per run in rad and `curves` θ (rad) at the
+    /// curve points, run-major.
+    pub fn simulate(&self, start: f64, end: f64, progress: Option<Function>) -> Result<JsValue, JsError> {
+        let (a, b) = (start as u64, end as u64);
+        if !(start >= 0.0 && end >= start && start.fract() == 0.0 && end.fract() == 0.0 && b <= self.runs) {
+            return Err(err(format!("run range {start}..{end} is not within 0..{}", self.runs)));
+        }
+        let mut report = |done: u64| {
+            if let Some(f) = &progress {
+                let _ = f.call1(&JsValue::NULL, &JsValue::from_f64(done as f64));
+            }
+        };
+        let set = self.prepared.simulate(a..b, &mut report);
+        partial_to_js(&set)
+    }
+}
+
+/// For benchmarks only: simulates runs `0..runs` of the whole noise model
+/// of `scenario` on the calling thread, even when the model is
+/// deterministic (as `gyrodrift bench` does), and returns the run-steps
+/// done. Time it from JavaScript.
+#[wasm_bindgen(js_name = benchRunSteps)]
+pub fn bench_run_steps(scenario: JsValue, runs: f64) -> Result<f64, JsError> {
+    let sc = scenario_from(scenario)?;
+    let p = sc.prepare().map_err(err)?;
+    let set = p.simulate(0..runs as u64, &mut |_| {});
+    Ok((set.len() * p.samples()) as f64)
+}
+
+fn partial_to_js(set: &RunSet) -> Result<JsValue, JsError> {
+    let metrics: Vec<f64> = set.metrics.iter().flat_map(|m| [m.rms, m.last, m.max]).collect();
+    let out = js_sys::Object::new();
+    let set_field = |k: &str, v: &JsValue| js_sys::Reflect::set(&out, &k.into(), v).map(|_| ()).map_err(|_| err("cannot build result"));
+    set_field("first_run", &JsValue::from_f64(set.first_run as f64))?;
+    set_field("count", &JsValue::from_f64(set.len() as f64))?;
+    set_field("curve_len", &JsValue::from_f64(set.curve_len as f64))?;
+    set_field("metrics", &Float64Array::from(&metrics[..]).into())?;
+    set_field("curves", &Float64Array::from(&set.curves[..]).into())?;
+    Ok(out.into())
+}
+
+fn get(obj: &JsValue, key: &str) -> Result<JsValue, JsError> {
+    js_sys::Reflect::get(obj, &key.into()).map_err(|_| err(format!("partial result lacks `{key}`")))
+}
+
+fn partial_from_js(v: &JsValue) -> Result<RunSet, JsError> {
+    let num = |k: &str| -> Result<f64, JsError> {
+        get(v, k)?.as_f64().ok_or_else(|| err(format!("partial result field `{k}` must be a number")))
+    };
+    let arr = |k: &str| -> Result<Vec<f64>, JsError> {
+        let a = get(v, k)?;
+        if !a.is_instance_of::<Float64Array>() {
+            return Err(err(format!("partial result field `{k}` must be a Float64Array")));
+        }
+        Ok(Float64Array::from(a).to_vec())
+    };
+    let (first_run, count, curve_len) = (num("first_run")? as u64, num("count")? as usize, num("curve_len")? as usize);
+    let m = arr("metrics")?;
+    let curves = arr("curves")?;
+    if m.len() != 3 * count || curves.len() != count * curve_len {
+        return Err(err(format!(
+            "partial result from run {first_run}: {count} runs need {} metrics and {} curve values, got {} and {}",
+            3 * count,
+            count * curve_len,
+            m.len(),
+            curves.len()
+        )));
+    }
+    let metrics = m.chunks_exact(3).map(|c| RunMetrics { rms: c[0], last: c[1], max: c[2] }).collect();
+    Ok(RunSet { first_run, metrics, curve_len, curves })
+}
+
+/// Merges the partial results of part `index` (any order; they must tile
+/// the part's runs 0..runs) and summarises them in degrees, exactly as the
+/// CLI does.
+#[wasm_bindgen]
+pub fn summarize(scenario: JsValue, index: usize, partials: Array) -> Result<JsValue, JsError> {
+    let sc = scenario_from(scenario)?;
+    let (_, s) = part(&sc, index)?;
+    let signal = s.build_signal().map_err(err)?;
+    let p = s.prepare_with(&signal).map_err(err)?;
+    let runs = p.effective_runs(s.runs);
+    let parts = partials.iter().map(|v| partial_from_js(&v)).collect::<Result<Vec<_>, _>>()?;
+    let set = RunSet::merge(parts).map_err(err)?;
+    if set.first_run != 0 || set.len() as u64 != runs {
+        return Err(err(format!("partial results cover runs {}..{}, expected 0..{runs}", set.first_run, set.first_run + set.len() as u64)));
+    }
+    to_js(&Summary::from_runs(&set, p.samples(), signal.fs, p.curve_times()))
+}
+
+#[cfg(test)]
+mod tests {
+    //! Run with `wasm-pack test --node --release` or
+    //! `CHROMEDRIVER=/usr/bin/chromedriver wasm-pack test --headless --chrome --release`.
+    use super::*;
+    use wasm_bindgen_test::*;
+
+    fn scenario() -> Scenario {
+        Scenario::from_json(
+            r#"{"signal": {"constant": {"omega": [0.3, 0.2, 0.1]}}, "duration": 5, "fs": 128,
+                "noise": {"residual_bias": [0.0023, 0.0023, 0.0023], "scale_factor": 0.025,
+                          "white_noise": 0.05, "bias_instability": {"random_walk": {"step": 0.002}}},
+                "runs": 37, "seed": 7, "curve_points": 50}"#,
+        )
+        .unwrap()
+    }
+
+    fn js(sc: &Scenario) -> JsValue {
+        to_js(sc).unwrap()
+    }
+
+    /// Splitting a part's runs into ranges simulated by separate
+    /// `Simulation`s (as separate workers do) and merging gives the same
+    /// summary as simulating all runs in one piece (Scenario::breakdown +
+    /// Prepared natively, in this same wasm instance).
+    #[wasm_bindgen_test]
+    fn split_runs_merge_to_the_unsplit_summary() {
+        let sc = scenario();
+        let expected: Vec<Summary> = sc.breakdown().unwrap().into_iter().map(|(_, s)| s.run().unwrap()).collect();
+        assert_eq!(expected.len(), 5);
+        for (i, want) in expected.iter().enumerate() {
+            let a = Simulation::new(js(&sc), i).unwrap();
+            let b = Simulation::new(js(&sc), i).unwrap();
+            let n = a.runs();
+            let cut = (n / 3.0).floor();
+            let parts = Array::new();
+            parts.push(&b.simulate(cut, n, None).unwrap());
+            parts.push(&a.simulate(0.0, cut, None).unwrap());
+            let got: Summary = serde_wasm_bindgen::from_value(summarize(js(&sc), i, parts).unwrap()).unwrap();
+            assert_eq!(&got, want, "part {i}");
+        }
+    }
+
+    /// The plan lists the parts in breakdown order with effective runs:
+    /// deterministic types (rb, sf) need one run.
+    #[wasm_bindgen_test]
+    fn plan_follows_breakdown() {
+        #[derive(serde::Deserialize)]
+        struct P {
+            kind: String,
+            runs: u64,
+        }
+        #[derive(serde::Deserialize)]
+        struct Pl {
+            samples: usize,
+            parts: Vec<P>,
+        }
+        let pl: Pl = serde_wasm_bindgen::from_value(plan(js(&scenario())).unwrap()).unwrap();
+        assert_eq!(pl.samples, 640);
+        let got: Vec<(String, u64)> = pl.parts.into_iter().map(|p| (p.kind, p.runs)).collect();
+        let want = [("rb", 1), ("sf", 1), ("wn", 37), ("bi", 37), ("combined", 37)];
+        assert_eq!(got, want.map(|(k, r)| (k.to_string(), r)));
+    }
+
+    /// Bad input is an error naming the parameter, not a panic.
+    #[wasm_bindgen_test]
+    fn bad_input_is_an_error_naming_the_parameter() {
+        let mut sc = scenario();
+        sc.runs = 0;
+        let e = plan(js(&sc)).err().map(JsValue::from).unwrap();
+        let msg = js_sys::Error::from(e).message().as_string().unwrap();
+        assert!(msg.contains("runs"), "{msg}");
+        let e = plan(JsValue::from_str("not a scenario")).err().map(JsValue::from).unwrap();
+        assert!(js_sys::Error::from(e).message().as_string().unwrap().contains("invalid scenario"));
+        let sim = Simulation::new(js(&scenario()), 4).unwrap();
+        let e = sim.simulate(0.0, 38.0, None).err().map(JsValue::from).unwrap();
+        assert!(js_sys::Error::from(e).message().as_string().unwrap().contains("0..37"));
+        assert!(Simulation::new(js(&scenario()), 5).is_err());
+    }
+
+    /// Partial results that do not tile the runs are refused.
+    #[wasm_bindgen_test]
+    fn gaps_are_refused() {
+        let sc = scenario();
+        let sim = Simulation::new(js(&sc), 2).unwrap();
+        let parts = Array::new();
+        parts.push(&sim.simulate(0.0, 10.0, None).unwrap());
+        parts.push(&sim.simulate(11.0, 37.0, None).unwrap());
+        let e = summarize(js(&sc), 2, parts).err().map(JsValue::from).unwrap();
+        assert!(js_sys::Error::from(e).message().as_string().unwrap().contains("do not tile"));
+    }
+}
