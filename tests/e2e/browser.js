@@ -1,0 +1,108 @@
+// Shared helpers of the end-to-end tests: a static server for www/ on a free
+// loopback port, Debian's Chromium through playwright-core, and the CLI.
+import { chromium } from 'playwright-core';
+import { spawn, execFileSync } from 'node:child_process';
+import { mkdtempSync, writeFileSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import net from 'node:net';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+export const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
+export const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
+
+async function freePort() {
+  return new Promise((resolve, reject) => {
+    const s = net.createServer();
+    s.listen(0, '127.0.0.1', () => { const { port } = s.address(); s.close(() => resolve(port)); });
+    s.on('error', reject);
+  });
+}
+
+async function waitFor(url, ms = 10000) {
+  const t0 = Date.now();
+  for (;;) {
+    try { const r = await fetch(url); if (r.ok) return; } catch (_) { /* not up yet */ }
+    if (Date.now() - t0 > ms) throw new Error(`server at ${url} did not start`);
+    await new Promise((r) => setTimeout(r, 100));
+  }
+}
+
+/** Starts `python3 -m http.server` on www/; returns {url, stop}. */
+export async function serve() {
+  const port = await freePort();
+  const p = spawn('python3', ['-m', 'http.server', '--bind', '127.0.0.1', String(port), '--directory', path.join(root, 'www')], { stdio: 'ignore' });
+  const url = `http://127.0.0.1:${port}/`;
+  await waitFor(url);
+  return { url, stop: () => p.kill() };
+}
+
+/** Launches headless Chromium with a fresh profile; returns {browser, stop}. */
+export async function launch() {
+  const dir = mkdtempSync(path.join(tmpdir(), 'gyrodrift-chromium-'));
+  const browser = await chromium.launchPersistentContext(dir, {
+    executablePath: CHROMIUM,
+    headless: true,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
+      '--disable-sync', '--no-first-run', '--disable-quic'],
+    viewport: { width: 1366, height: 768 },
+  });
+  return { context: browser, stop: async () => { await browser.close(); rmSync(dir, { recursive: true, force: true }); } };
+}
+
+/**
+ * Opens the app in `context`; records console errors, page errors and any
+ * request that leaves the origin.
+ */
+export async function open(context, url) {
+  const page = await context.newPage();
+  const problems = [];
+  const origin = new URL(url).origin;
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console error: ${m.text()}`); });
+  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
+  context.on('request', (r) => {
+    const u = new URL(r.url());
+    if (!['blob:', 'data:'].includes(u.protocol) && u.origin !== origin) problems.push(`request outside the origin: ${r.url()}`);
+  });
+  await page.goto(url);
+  await page.waitForSelector('html[data-ready="1"]');
+  return { page, problems };
+}
+
+/** Clicks Run and waits for the results (or an error). */
+export async function runAndWait(page, timeout = 60000) {
+  await page.getByTestId('run').click();
+  await page.waitForFunction(() => {
+    const r = document.querySelector('[data-testid=results]');
+    const e = document.querySelector('[data-testid=error]');
+    const run = document.querySelector('[data-testid=run]');
+    return !run.disabled && (!r.hidden || !e.hidden);
+  }, null, { timeout });
+  const err = await page.getByTestId('error').textContent();
+  if (err) throw new Error(`the page shows an error: ${err}`);
+}
+
+export const KINDS = ['rb', 'sf', 'wn', 'bi', 'combined'];
+
+/** The RMS-mean cells (degrees) the page shows, by kind (absent kinds: undefined). */
+export async function rmsMeans(page) {
+  const out = {};
+  for (const k of KINDS) {
+    const cell = page.getByTestId(`rms-mean-${k}`);
+    if (await cell.count()) out[k] = Number(await cell.textContent());
+  }
+  return out;
+}
+
+/** The CLI's breakdown (`gyrodrift simulate --scenario F --breakdown --json --no-curve`). */
+export function cli(scenario) {
+  const dir = mkdtempSync(path.join(tmpdir(), 'gyrodrift-sc-'));
+  const f = path.join(dir, 'scenario.json');
+  writeFileSync(f, JSON.stringify(scenario));
+  try {
+    const out = execFileSync(path.join(root, 'target/release/gyrodrift'), ['simulate', '--scenario', f, '--breakdown', '--json', '--no-curve'], { encoding: 'utf8' });
+    return JSON.parse(out);
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+}

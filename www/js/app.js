@@ -1,0 +1,383 @@
+// The page: form state ⇄ scenario ⇄ share link, the worker pool, results.
+//
+//   form (datasheet units) ─ scenario() ─► Scenario JSON (simulation units, the CLI's input)
+//        ─► pool: plan → simulate ranges in workers → summarize each part ─► table, charts, downloads
+//
+// The form state (every named input) is what the share link carries in the
+// URL's fragment (#…), so a link restores exactly what was typed.
+
+import { Pool, defaultWorkers, wasmModule } from './pool.js';
+import * as U from './units.js';
+import { thetaChart, signalChart } from './charts.js';
+import * as csv from './csv.js';
+
+const form = document.getElementById('form');
+const $ = (id) => document.getElementById(id);
+const els = () => Array.from(form.elements).filter((e) => e.name && e.type !== 'file');
+
+// ---------------------------------------------------------------- form state
+
+function state() {
+  const s = {};
+  for (const e of els()) {
+    if (e.type === 'radio') { if (e.checked) s[e.name] = e.value; }
+    else if (e.type === 'checkbox') s[e.name] = e.checked ? '1' : '0';
+    else s[e.name] = e.value;
+  }
+  return s;
+}
+
+function applyState(s) {
+  for (const e of els()) {
+    if (!(e.name in s)) continue;
+    if (e.type === 'radio') e.checked = e.value === s[e.name];
+    else if (e.type === 'checkbox') e.checked = s[e.name] === '1';
+    else e.value = s[e.name];
+  }
+}
+
+const defaults = state();
+
+function shareUrl() {
+  const s = state();
+  const diff = new URLSearchParams();
+  for (const [k, v] of Object.entries(s)) if (defaults[k] !== v) diff.set(k, v);
+  const u = new URL(location.href);
+  u.hash = diff.toString();
+  return u.toString();
+}
+
+function showHide() {
+  const s = state();
+  for (const el of document.querySelectorAll('[data-show]')) {
+    const [k, v] = el.dataset.show.split('=');
+    el.hidden = s[k] !== v;
+  }
+  for (const id of ['rb', 'sf', 'wn', 'bi']) {
+    const on = s[`${id}_on`] === '1';
+    for (const e of $(`noise-${id}`).querySelectorAll('input:not([type=checkbox]), select')) e.disabled = !on;
+  }
+}
+
+// ---------------------------------------------------------------- scenario
+
+class InputError extends Error {}
+
+function num(name, what, { min = -Infinity, positive = false, integer = false } = {}) {
+  const e = form.elements[name];
+  const v = e.valueAsNumber;
+  const fail = (why) => {
+    e.setAttribute('aria-invalid', 'true');
+    throw new InputError(`${what}: ${why} (got "${e.value}")`);
+  };
+  e.removeAttribute('aria-invalid');
+  if (!Number.isFinite(v)) fail('enter a number');
+  if (positive && !(v > 0)) fail('must be > 0');
+  if (v < min) fail(`must be ≥ ${min}`);
+  if (integer && !Number.isSafeInteger(v)) fail('must be a whole number');
+  return v;
+}
+
+/** The signal's sampling rate, Hz, as the simulation will see it. */
+function signalFs(s) {
+  if (s.sig_kind === 'csv' && csv.current()) return csv.current().fs;
+  if (s.sig_kind === 'gait' && gaitInfo(s.gait)) return gaitInfo(s.gait).fs;
+  return form.elements.fs.valueAsNumber;
+}
+
+function omega(s) {
+  const u = s.w_unit;
+  if (s.sig_mode === 'polar') {
+    const m = U.rate(num('w_mag', `|ω| (${u})`, { min: 0 }), u);
+    const th = num('w_polar', 'polar angle θ (°)') * U.DEG;
+    const ph = num('w_azimuth', 'azimuth φ (°)') * U.DEG;
+    return [m * Math.sin(th) * Math.cos(ph), m * Math.sin(th) * Math.sin(ph), m * Math.cos(th)];
+  }
+  return ['wx', 'wy', 'wz'].map((n) => U.rate(num(n, `ω${n[1]} (${u})`), u));
+}
+
+function signal(s) {
+  if (s.sig_kind === 'csv') {
+    const c = csv.current();
+    if (!c) throw new InputError('Recording: choose or drop a CSV file first');
+    return csv.source(c, s);
+  }
+  if (s.sig_kind === 'gait') {
+    if (!gaitInfo(s.gait)) throw new InputError('Built-in gait: not available in this build');
+    return { builtin: s.gait };
+  }
+  return { constant: { omega: omega(s) } };
+}
+
+function noise(s, fs) {
+  const n = {};
+  if (s.rb_on === '1') {
+    const u = s.rb_unit;
+    n.residual_bias = s.rb_mode === 'drawn'
+      ? { per_run_sigma: U.rate(num('rb_sigma', `residual bias σ (${u})`, { min: 0 }), u) }
+      : ['rbx', 'rby', 'rbz'].map((k) => U.rate(num(k, `residual bias b${k[2]} (${u})`), u));
+  }
+  if (s.sf_on === '1') n.scale_factor = U.fraction(num('sf', `scale factor (${s.sf_unit})`), s.sf_unit);
+  if (s.wn_on === '1') n.white_noise = U.whiteSigma(num('wn', 'white noise', { min: 0 }), s.wn_unit, fs);
+  if (s.bi_on === '1') {
+    if (s.bi_model === 'rw') {
+      n.bias_instability = { random_walk: { step: U.rate(num('bi_step', `bias instability step σ (${s.bi_step_unit})`, { min: 0 }), s.bi_step_unit) } };
+    } else if (s.bi_model === 'rrw') {
+      n.bias_instability = { rate_random_walk: { k: U.rrw(num('bi_k', `rate random walk K (${s.bi_k_unit})`, { min: 0 }), s.bi_k_unit) } };
+    } else {
+      n.bias_instability = { gauss_markov: {
+        sigma: U.rate(num('bi_sigma', `Gauss–Markov σ_B (${s.bi_sigma_unit})`, { min: 0 }), s.bi_sigma_unit),
+        tau: num('bi_tau', 'Gauss–Markov τ (s)', { positive: true }),
+      } };
+    }
+  }
+  return n;
+}
+
+/** The scenario (simulation units) for the current form. */
+export function scenario() {
+  const s = state();
+  const sc = { signal: signal(s) };
+  if (s.sig_kind !== 'csv') {
+    sc.duration = num('duration', 'duration (s)', { positive: true });
+    sc.fs = num('fs', 'sampling rate fs (Hz)', { positive: true });
+  }
+  sc.noise = noise(s, signalFs(s));
+  sc.runs = num('runs', 'Monte Carlo runs', { min: 1, integer: true });
+  sc.seed = num('seed', 'seed', { min: 0, integer: true });
+  return sc;
+}
+
+function workers() {
+  const v = form.elements.workers.valueAsNumber;
+  return Number.isFinite(v) && v >= 1 ? Math.min(16, Math.floor(v)) : defaultWorkers();
+}
+
+// ---------------------------------------------------------------- live conversions
+
+function conversions() {
+  const s = state();
+  const fs = signalFs(s);
+  const at = Number.isFinite(fs) && fs > 0 ? ` at fs = ${U.fmt(fs)} Hz` : '';
+  const safe = (f) => { try { return f(); } catch (e) { return e instanceof InputError ? e.message : String(e); } };
+  $('omega-out').textContent = safe(() => {
+    const w = omega(s);
+    return `ω = (${w.map(U.fmt).join(', ')}) rad/s, |ω| = ${U.fmt(Math.hypot(...w))} rad/s = ${U.fmt(Math.hypot(...w) / U.DEG)} °/s`;
+  });
+  const n = safe(() => noise({ ...s, rb_on: '1', sf_on: '1', wn_on: '1', bi_on: '1' }, fs));
+  if (typeof n === 'string') { for (const id of ['rb', 'sf', 'wn', 'bi']) $(`${id}-conv`).textContent = n; return; }
+  const rb = n.residual_bias;
+  $('rb-conv').textContent = Array.isArray(rb)
+    ? `b = (${rb.map(U.fmt).join(', ')}) rad/s = (${rb.map((b) => U.fmt(b / U.DEG * 3600)).join(', ')}) °/h; |b| = ${U.fmt(Math.hypot(...rb))} rad/s`
+    : `σ = ${U.fmt(rb.per_run_sigma)} rad/s = ${U.fmt(rb.per_run_sigma / U.DEG * 3600)} °/h per axis, drawn anew each run`;
+  $('sf-conv').textContent = `s = ${U.fmt(n.scale_factor)} (fraction) = ${U.fmt(n.scale_factor * 100)} % = ${U.fmt(n.scale_factor * 1e6)} ppm`;
+  const w = U.whiteFigures(n.white_noise, fs);
+  $('wn-conv').textContent = `per-sample σ = ${U.fmt(w.sigma_rad)} rad/s = ${U.fmt(w.sigma_deg)} °/s${at}; noise density = ${U.fmt(w.nd_deg)} °/s/√Hz = ${U.fmt(w.nd_mdps)} mdps/√Hz = ${U.fmt(w.nd_rad)} rad/s/√Hz; ARW = ${U.fmt(w.arw)} °/√h. (MATLAB's double-sided σ = ND·√(fs/2) would be ${U.fmt(w.sigma_double_sided)} rad/s; not used.)`;
+  const bi = n.bias_instability;
+  const dt = 1 / fs;
+  if (bi.random_walk) {
+    const k = bi.random_walk.step / Math.sqrt(dt);
+    $('bi-conv').textContent = `step σ = ${U.fmt(bi.random_walk.step)} rad/s per sample${at}, i.e. rate random walk K = ${U.fmt(k)} rad/s/√s = ${U.fmt(k / U.DEG * 3600 * 60)} °/h/√h; after 60 s the bias has SD ${U.fmt(k * Math.sqrt(60) / U.DEG)} °/s`;
+  } else if (bi.rate_random_walk) {
+    const k = bi.rate_random_walk.k;
+    $('bi-conv').textContent = `K = ${U.fmt(k)} rad/s/√s = ${U.fmt(k / U.DEG * 3600 * 60)} °/h/√h → step σ = K·√Δt = ${U.fmt(k * Math.sqrt(dt))} rad/s per sample${at}`;
+  } else {
+    const { sigma, tau } = bi.gauss_markov;
+    $('bi-conv').textContent = `σ_B = ${U.fmt(sigma)} rad/s = ${U.fmt(sigma / U.DEG * 3600)} °/h, τ = ${U.fmt(tau)} s → b_{k+1} = ${U.fmt(Math.exp(-dt / tau))}·b_k + ${U.fmt(sigma * Math.sqrt(1 - Math.exp(-2 * dt / tau)))} rad/s·n_k${at}`;
+  }
+}
+
+// ---------------------------------------------------------------- built-in signals
+
+let gaits = [];
+function gaitInfo(id) { return gaits.find((g) => g.id === id); }
+
+// ---------------------------------------------------------------- running
+
+let pool = null;
+let busy = false;
+let lastResult = null;
+
+function setError(msg) {
+  const e = $('error');
+  e.textContent = msg || '';
+  e.hidden = !msg;
+}
+
+function setBusy(b) {
+  busy = b;
+  $('run').disabled = b;
+  $('cancel').disabled = !b;
+}
+
+function eta(seconds) {
+  if (!Number.isFinite(seconds)) return '';
+  return seconds < 1 ? '< 1 s' : `${seconds.toFixed(seconds < 10 ? 1 : 0)} s`;
+}
+
+async function run() {
+  if (busy) return;
+  setError('');
+  let sc;
+  try { sc = scenario(); } catch (e) { setError(e.message); return; }
+  const n = workers();
+  if (!pool || pool.size !== n) { if (pool) pool.cancel('replaced'); pool = new Pool(n); }
+  setBusy(true);
+  const bar = $('progress');
+  bar.value = 0;
+  $('status').textContent = 'starting…';
+  const t0 = performance.now();
+  try {
+    const plan = await pool.one({ op: 'plan', scenario: sc });
+    const previewP = pool.one({ op: 'preview', scenario: sc, points: 2000 });
+    const summaries = await pool.run(sc, plan, (done, total) => {
+      bar.value = done / total;
+      const el = (performance.now() - t0) / 1000;
+      $('status').textContent = `${Math.round((100 * done) / total)} % · ${el.toFixed(1)} s · ETA ${eta(done > 0 ? (el * (total - done)) / done : NaN)}`;
+    });
+    const preview = await previewP;
+    const seconds = (performance.now() - t0) / 1000;
+    bar.value = 1;
+    $('status').textContent = `done in ${seconds.toFixed(2)} s on ${pool.size} worker${pool.size > 1 ? 's' : ''}`;
+    lastResult = { scenario: sc, plan, summaries, preview, seconds, workers: pool.size };
+    render(lastResult);
+  } catch (e) {
+    if (e.message === 'cancelled') {
+      $('status').textContent = 'cancelled';
+    } else {
+      $('status').textContent = 'failed';
+      setError(e.message);
+    }
+  } finally {
+    setBusy(false);
+  }
+}
+
+function cancel() {
+  if (!busy || !pool) return;
+  pool.cancel('cancelled');
+  $('progress').value = 0;
+}
+
+// ---------------------------------------------------------------- results
+
+const testid = { rb: 'rms-mean-rb', sf: 'rms-mean-sf', wn: 'rms-mean-wn', bi: 'rms-mean-bi', combined: 'rms-mean-combined' };
+/** The number as printed in the table's mean cell: 12 significant digits. */
+const full = (x) => String(Number(x.toPrecision(12)));
+const short = (x) => U.fmt(x);
+
+let charts = [];
+function render(r) {
+  const tbody = $('table').querySelector('tbody');
+  tbody.replaceChildren();
+  r.plan.parts.forEach((p, i) => {
+    const s = r.summaries[i];
+    const tr = document.createElement('tr');
+    const cell = (text, attrs = {}) => {
+      const td = document.createElement(attrs.th ? 'th' : 'td');
+      td.textContent = text;
+      if (attrs.th) td.scope = 'row';
+      if (attrs.testid) td.dataset.testid = attrs.testid;
+      tr.append(td);
+    };
+    cell(p.name, { th: true });
+    cell(String(s.runs));
+    cell(full(s.rms_deg.mean), { testid: testid[p.kind] });
+    cell(short(s.rms_deg.sd));
+    cell(`${short(s.rms_deg.p5)} – ${short(s.rms_deg.p95)}`);
+    cell(`${short(s.final_deg.mean)} ± ${short(s.final_deg.sd)}`);
+    cell(`${short(s.max_deg.mean)} ± ${short(s.max_deg.sd)}`);
+    tbody.append(tr);
+  });
+  const sig = r.scenario.signal.constant
+    ? `constant ω = (${r.scenario.signal.constant.omega.map(U.fmt).join(', ')}) rad/s`
+    : r.scenario.signal.samples ? `recording, ${r.preview.samples} samples` : `built-in ${r.scenario.signal.builtin}`;
+  $('results-caption').textContent = `${sig}; ${U.fmt(r.plan.duration)} s at ${U.fmt(r.plan.fs)} Hz (${r.plan.samples} samples); seed ${r.scenario.seed}; ${r.seconds.toFixed(2)} s on ${r.workers} worker(s). RMS, final and max of θ: mean ± SD over the runs; p5–p95 of the RMS over the runs.`;
+  $('scenario-json').textContent = JSON.stringify(r.scenario, null, 2);
+  const sel = $('curve-part');
+  const keep = sel.value;
+  sel.replaceChildren(...r.plan.parts.map((p, i) => new Option(p.name, String(i))));
+  sel.value = keep && Number(keep) < r.plan.parts.length ? keep : String(r.plan.parts.length - 1);
+  $('results').hidden = false;
+  drawCharts();
+}
+
+function drawCharts() {
+  if (!lastResult) return;
+  for (const c of charts) c.destroy();
+  const r = lastResult;
+  const i = Number($('curve-part').value);
+  charts = [
+    thetaChart($('chart-theta'), r.summaries[i].curve, r.plan.parts[i].name),
+    signalChart($('chart-signal'), r.preview),
+  ];
+}
+
+function breakdownJson(r) {
+  const parts = {};
+  r.plan.parts.forEach((p, i) => { parts[p.kind] = { ...r.summaries[i], noise: p.scenario.noise }; });
+  return { scenario: r.scenario, parts };
+}
+
+function download(name, type, text) {
+  const a = document.createElement('a');
+  a.href = URL.createObjectURL(new Blob([text], { type }));
+  a.download = name;
+  a.click();
+  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+}
+
+function resultsCsv(r) {
+  const rows = [['part', 'runs', 'metric', 'mean_deg', 'sd_deg', 'min_deg', 'p5_deg', 'p50_deg', 'p95_deg', 'max_deg']];
+  r.plan.parts.forEach((p, i) => {
+    const s = r.summaries[i];
+    for (const [m, st] of [['rms', s.rms_deg], ['final', s.final_deg], ['max', s.max_deg]]) {
+      rows.push([p.kind, s.runs, m, st.mean, st.sd, st.min, st.p5, st.p50, st.p95, st.max]);
+    }
+  });
+  rows.push([]);
+  rows.push(['t_s', ...r.plan.parts.flatMap((p) => [`${p.kind}_mean_deg`, `${p.kind}_p5_deg`, `${p.kind}_p95_deg`])]);
+  const len = Math.max(...r.summaries.map((s) => s.curve.t.length));
+  for (let j = 0; j < len; j++) {
+    const t = r.summaries.find((s) => s.curve.t.length > j).curve.t[j];
+    rows.push([t, ...r.summaries.flatMap((s) => (j < s.curve.t.length ? [s.curve.mean_deg[j], s.curve.p5_deg[j], s.curve.p95_deg[j]] : ['', '', '']))]);
+  }
+  return rows.map((r) => r.join(',')).join('\n') + '\n';
+}
+
+// ---------------------------------------------------------------- wiring
+
+function onChange() {
+  showHide();
+  conversions();
+  history.replaceState(null, '', shareUrl());
+}
+
+async function init() {
+  if (location.hash.length > 1) applyState(Object.fromEntries(new URLSearchParams(location.hash.slice(1))));
+  form.elements.workers.placeholder = String(defaultWorkers());
+  form.addEventListener('input', onChange);
+  form.addEventListener('change', onChange);
+  form.addEventListener('submit', (e) => { e.preventDefault(); run(); });
+  $('cancel').addEventListener('click', cancel);
+  document.addEventListener('keydown', (e) => { if (e.key === 'Escape') cancel(); });
+  $('curve-part').addEventListener('change', drawCharts);
+  $('dl-json').addEventListener('click', () => lastResult && download('gyrodrift-results.json', 'application/json', JSON.stringify(breakdownJson(lastResult), null, 2)));
+  $('dl-csv').addEventListener('click', () => lastResult && download('gyrodrift-results.csv', 'text/csv', resultsCsv(lastResult)));
+  $('share').addEventListener('click', async () => {
+    const url = shareUrl();
+    try { await navigator.clipboard.writeText(url); $('share-out').textContent = 'link copied'; }
+    catch (_) { $('share-out').textContent = url; }
+  });
+  let resize;
+  addEventListener('resize', () => { clearTimeout(resize); resize = setTimeout(drawCharts, 150); });
+  csv.wire({ onLoaded: () => { form.elements.sig_kind.value = 'csv'; onChange(); }, onError: setError, pool: () => (pool ||= new Pool(workers())) });
+  showHide();
+  conversions();
+  wasmModule().catch((e) => setError(`cannot load the WebAssembly module: ${e.message}`));
+  if ('serviceWorker' in navigator) navigator.serviceWorker.register('sw.js').catch(() => {});
+  window.gyrodrift = { scenario, run, cancel, panic: (m) => (pool ||= new Pool(workers())).panic(m), result: () => lastResult };
+  document.documentElement.dataset.ready = '1';
+}
+
+init();

@@ -1,0 +1,169 @@
+// The worker pool: `size` module workers, each instantiating the wasm module
+// once from one compiled WebAssembly.Module. A scenario's parts (each error
+// type alone, then combined — Scenario::breakdown) are cut into ranges of
+// runs; idle workers take the next range; each part's partial results are
+// merged and summarised by the core (RunSet::merge + Summary::from_runs),
+// so the numbers equal the CLI's for any number of workers.
+//
+// Cancel = terminate every worker (immediate), then the pool restarts
+// lazily. A worker whose instance trapped (Rust panic) is replaced.
+
+// Runs the kernel integrates side by side (gyrodrift::sim::LANES): ranges are
+// cut at multiples of it so no lane idles. Correctness does not depend on it.
+const LANES = 4;
+
+let compiled = null;
+/** The compiled wasm module (fetched and compiled once per page). */
+export function wasmModule() {
+  if (!compiled) {
+    compiled = WebAssembly.compileStreaming(fetch(new URL('../pkg/gyrodrift_bg.wasm', import.meta.url)));
+  }
+  return compiled;
+}
+
+class Member {
+  constructor(module) {
+    this.worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+    this.pending = new Map();
+    this.next = 1;
+    this.dead = false;
+    this.worker.onmessage = (e) => this.receive(e.data);
+    this.worker.onerror = (e) => {
+      e.preventDefault();
+      this.fail(`worker failed: ${e.message || 'script error'}`);
+    };
+    this.ready = this.request({ op: 'init', module });
+  }
+
+  receive(m) {
+    const p = this.pending.get(m.id);
+    if (!p) return;
+    if ('progress' in m) {
+      if (p.onProgress) p.onProgress(m.progress);
+      return;
+    }
+    this.pending.delete(m.id);
+    if ('error' in m) {
+      if (m.fatal) this.dead = true;
+      p.reject(new Error(m.error));
+    } else p.resolve(m.result);
+  }
+
+  fail(message) {
+    this.dead = true;
+    for (const p of this.pending.values()) p.reject(new Error(message));
+    this.pending.clear();
+  }
+
+  request(msg, transfer = [], onProgress = null) {
+    const id = this.next++;
+    return new Promise((resolve, reject) => {
+      this.pending.set(id, { resolve, reject, onProgress });
+      this.worker.postMessage({ ...msg, id }, transfer);
+    });
+  }
+
+  terminate(reason) {
+    this.worker.terminate();
+    this.fail(reason);
+  }
+}
+
+export class Pool {
+  /** @param {number} size number of workers (≥ 1) */
+  constructor(size) {
+    this.size = Math.max(1, Math.floor(size));
+    this.members = [];
+    this.generation = 0;
+  }
+
+  async members_() {
+    const module = await wasmModule();
+    this.members = this.members.filter((m) => !m.dead);
+    while (this.members.length < this.size) this.members.push(new Member(module));
+    await Promise.all(this.members.map((m) => m.ready));
+    return this.members;
+  }
+
+  /** One request on the first worker (plan, preview). */
+  async one(msg) {
+    const [m] = await this.members_();
+    return m.request(msg);
+  }
+
+  /** Stops all work now; pending requests reject with `reason`. */
+  cancel(reason = 'cancelled') {
+    this.generation++;
+    for (const m of this.members) m.terminate(reason);
+    this.members = [];
+  }
+
+  /** Deliberately panics in a worker (tests of the error path). */
+  async panic(message) {
+    return this.one({ op: 'panic', message });
+  }
+
+  /**
+   * Simulates every part of `plan` (from the 'plan' request).
+   * @param scenario the scenario object
+   * @param plan {samples, parts: [{kind, runs}]}
+   * @param onProgress (runStepsDone, runStepsTotal) → void
+   * @returns summaries, one per part, in plan order
+   */
+  async run(scenario, plan, onProgress) {
+    const members = await this.members_();
+    const generation = this.generation;
+    const key = `${generation}:${Math.random()}`;
+    const n = members.length;
+    // Ranges: about 3 per worker per part (load balance), multiples of LANES runs.
+    const tasks = [];
+    plan.parts.forEach((part, index) => {
+      const chunk = Math.max(LANES, Math.ceil(part.runs / (3 * n) / LANES) * LANES);
+      for (let a = 0; a < part.runs; a += chunk) tasks.push({ part: index, start: a, end: Math.min(part.runs, a + chunk) });
+    });
+    const total = plan.parts.reduce((s, p) => s + p.runs, 0) * plan.samples;
+    const running = new Map(); // task → runs done so far
+    let finished = 0;
+    const report = () => {
+      let d = finished;
+      for (const v of running.values()) d += v;
+      onProgress(d * plan.samples, total);
+    };
+    const partials = plan.parts.map(() => []);
+    let nextTask = 0;
+    const loop = async (member) => {
+      while (nextTask < tasks.length) {
+        const t = tasks[nextTask++];
+        running.set(t, 0);
+        const r = await member.request({ op: 'simulate', scenario, key, part: t.part, start: t.start, end: t.end }, [], (done) => {
+          running.set(t, done);
+          report();
+        });
+        if (generation !== this.generation) throw new Error('cancelled');
+        running.delete(t);
+        finished += t.end - t.start;
+        partials[t.part].push(r);
+        report();
+      }
+    };
+    await Promise.all(members.map(loop));
+    // Summaries, one part per worker at a time.
+    const summaries = new Array(plan.parts.length);
+    let nextPart = 0;
+    const summarize = async (member) => {
+      while (nextPart < plan.parts.length) {
+        const i = nextPart++;
+        const transfer = partials[i].flatMap((p) => [p.metrics.buffer, p.curves.buffer]);
+        summaries[i] = await member.request({ op: 'summarize', scenario, part: i, partials: partials[i] }, transfer);
+      }
+    };
+    await Promise.all(members.map(summarize));
+    if (generation !== this.generation) throw new Error('cancelled');
+    return summaries;
+  }
+}
+
+/** Default pool size: one worker per logical core, capped. */
+export function defaultWorkers() {
+  return Math.max(1, Math.min(navigator.hardwareConcurrency || 2, 16));
+}

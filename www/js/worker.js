@@ -1,0 +1,81 @@
+// One worker of the pool: instantiates the wasm module once (from the
+// compiled WebAssembly.Module the page sends), then answers requests:
+//
+//   {id, op: 'plan',      scenario}                     → plan (parts, runs, samples)
+//   {id, op: 'preview',   scenario, points}             → signal for the chart
+//   {id, op: 'simulate',  scenario, key, part, start, end} → partial runs (Float64Arrays, transferred)
+//   {id, op: 'summarize', scenario, part, partials}     → summary of one part (degrees)
+//   {id, op: 'panic',     message}                      → (tests) a deliberate Rust panic
+//
+// While simulating it posts {id, progress: runsDone} at most every 50 ms.
+// Every failure is answered {id, error: message}; a Rust panic also sets
+// `fatal` (the instance trapped, the pool replaces this worker).
+import init, * as gd from '../pkg/gyrodrift.js';
+
+let ready = null;
+let cached = { key: null, part: -1, sim: null };
+
+function simulation(scenario, key, part) {
+  if (cached.key !== key || cached.part !== part) {
+    if (cached.sim) cached.sim.free();
+    cached = { key, part, sim: new gd.Simulation(scenario, part) };
+  }
+  return cached.sim;
+}
+
+function handle(m) {
+  switch (m.op) {
+    case 'plan':
+      return [gd.plan(m.scenario), []];
+    case 'preview': {
+      const p = gd.signalPreview(m.scenario, m.points);
+      return [p, [p.t.buffer, p.x.buffer, p.y.buffer, p.z.buffer, p.norm.buffer]];
+    }
+    case 'simulate': {
+      const sim = simulation(m.scenario, m.key, m.part);
+      let last = 0;
+      const r = sim.simulate(m.start, m.end, (done) => {
+        const now = performance.now();
+        if (now - last > 50) {
+          last = now;
+          postMessage({ id: m.id, progress: done });
+        }
+      });
+      return [r, [r.metrics.buffer, r.curves.buffer]];
+    }
+    case 'summarize':
+      return [gd.summarize(m.scenario, m.part, m.partials), []];
+    case 'panic':
+      gd.debugPanic(m.message);
+      return [null, []];
+    default:
+      throw new Error(`unknown request ${m.op}`);
+  }
+}
+
+onmessage = async (e) => {
+  const m = e.data;
+  if (m.op === 'init') {
+    ready = init({ module_or_path: m.module }).then(
+      () => postMessage({ id: m.id, result: gd.version() }),
+      (err) => postMessage({ id: m.id, error: `cannot start the WebAssembly module: ${err.message || err}`, fatal: true }),
+    );
+    return;
+  }
+  await ready;
+  try {
+    const [result, transfer] = handle(m);
+    postMessage({ id: m.id, result }, transfer);
+  } catch (err) {
+    const trapped = err instanceof WebAssembly.RuntimeError;
+    let message = err && err.message ? err.message : String(err);
+    if (trapped) {
+      let panic = null;
+      try {
+        panic = gd.takePanicMessage();
+      } catch (_) { /* the instance is gone; keep the trap's message */ }
+      message = `internal error (Rust panic): ${panic || message}`;
+    }
+    postMessage({ id: m.id, error: message, fatal: trapped });
+  }
+};
