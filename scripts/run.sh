@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
-# The main job on a built-in default: every error type alone and combined
-# on a constant signal (examples/scenarios/combined.json).
+# The README's run command: installs what it needs, builds the wasm package
+# (release) and serves the browser calculator at http://127.0.0.1:8080 with
+# its default scenario (see README "Two commands"). Ctrl-C stops it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo run --release --quiet -- simulate --scenario examples/scenarios/combined.json --breakdown
+bash scripts/install.sh
+bash scripts/build-web.sh
+echo "gyrodrift: open http://127.0.0.1:8080/ (Ctrl-C to stop)" >&2
+exec python3 -m http.server --bind 127.0.0.1 8080 --directory www

@@ -75,10 +75,12 @@ export class Pool {
     this.size = Math.max(1, Math.floor(size));
     this.members = [];
     this.generation = 0;
+    this.runs = 0;
   }
 
   async members_() {
     const module = await wasmModule();
+    for (const m of this.members) if (m.dead) m.worker.terminate();
     this.members = this.members.filter((m) => !m.dead);
     while (this.members.length < this.size) this.members.push(new Member(module));
     await Promise.all(this.members.map((m) => m.ready));
@@ -113,8 +115,10 @@ export class Pool {
   async run(scenario, plan, onProgress) {
     const members = await this.members_();
     const generation = this.generation;
-    const key = `${generation}:${Math.random()}`;
+    const key = `${generation}:${++this.runs}`;
     const n = members.length;
+    // The scenario goes to each worker once (a recording can be large).
+    await Promise.all(members.map((m) => m.request({ op: 'load', key, scenario })));
     // Ranges: about 3 per worker per part (load balance), multiples of LANES runs.
     const tasks = [];
     plan.parts.forEach((part, index) => {
@@ -135,7 +139,7 @@ export class Pool {
       while (nextTask < tasks.length) {
         const t = tasks[nextTask++];
         running.set(t, 0);
-        const r = await member.request({ op: 'simulate', scenario, key, part: t.part, start: t.start, end: t.end }, [], (done) => {
+        const r = await member.request({ op: 'simulate', key, part: t.part, start: t.start, end: t.end }, [], (done) => {
           running.set(t, done);
           report();
         });
@@ -154,7 +158,7 @@ export class Pool {
       while (nextPart < plan.parts.length) {
         const i = nextPart++;
         const transfer = partials[i].flatMap((p) => [p.metrics.buffer, p.curves.buffer]);
-        summaries[i] = await member.request({ op: 'summarize', scenario, part: i, partials: partials[i] }, transfer);
+        summaries[i] = await member.request({ op: 'summarize', key, part: i, partials: partials[i] }, transfer);
       }
     };
     await Promise.all(members.map(summarize));

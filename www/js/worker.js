@@ -3,8 +3,9 @@
 //
 //   {id, op: 'plan',      scenario}                     → plan (parts, runs, samples)
 //   {id, op: 'preview',   scenario, points}             → signal for the chart
-//   {id, op: 'simulate',  scenario, key, part, start, end} → partial runs (Float64Arrays, transferred)
-//   {id, op: 'summarize', scenario, part, partials}     → summary of one part (degrees)
+//   {id, op: 'load',      key, scenario}                → keeps the scenario under `key`
+//   {id, op: 'simulate',  key, part, start, end}        → partial runs (Float64Arrays, transferred)
+//   {id, op: 'summarize', key, part, partials}          → summary of one part (degrees)
 //   {id, op: 'panic',     message}                      → (tests) a deliberate Rust panic
 //
 // While simulating it posts {id, progress: runsDone} at most every 50 ms.
@@ -13,12 +14,16 @@
 import init, * as gd from '../pkg/gyrodrift.js';
 
 let ready = null;
+let loaded = { key: null, scenario: null };
 let cached = { key: null, part: -1, sim: null };
 
-function simulation(scenario, key, part) {
+// One Simulation (prepared signal) per part, kept while the worker runs that part's ranges.
+function simulation(key, part) {
+  if (loaded.key !== key) throw new Error(`scenario ${key} was not loaded`);
   if (cached.key !== key || cached.part !== part) {
     if (cached.sim) cached.sim.free();
-    cached = { key, part, sim: new gd.Simulation(scenario, part) };
+    cached = { key, part, sim: null };
+    cached.sim = new gd.Simulation(loaded.scenario, part);
   }
   return cached.sim;
 }
@@ -31,8 +36,11 @@ function handle(m) {
       const p = gd.signalPreview(m.scenario, m.points);
       return [p, [p.t.buffer, p.x.buffer, p.y.buffer, p.z.buffer, p.norm.buffer]];
     }
+    case 'load':
+      loaded = { key: m.key, scenario: m.scenario };
+      return [null, []];
     case 'simulate': {
-      const sim = simulation(m.scenario, m.key, m.part);
+      const sim = simulation(m.key, m.part);
       let last = 0;
       const r = sim.simulate(m.start, m.end, (done) => {
         const now = performance.now();
@@ -44,7 +52,8 @@ function handle(m) {
       return [r, [r.metrics.buffer, r.curves.buffer]];
     }
     case 'summarize':
-      return [gd.summarize(m.scenario, m.part, m.partials), []];
+      if (loaded.key !== m.key) throw new Error(`scenario ${m.key} was not loaded`);
+      return [gd.summarize(loaded.scenario, m.part, m.partials), []];
     case 'panic':
       gd.debugPanic(m.message);
       return [null, []];
