@@ -189,8 +189,15 @@ function conversions() {
 
 // ---------------------------------------------------------------- built-in signals
 
-let gaits = [];
+let gaits = []; // [{id, name, fs, help}] from the wasm module when it has built-in recordings
 function gaitInfo(id) { return gaits.find((g) => g.id === id); }
+
+function showGaits() {
+  const radio = $('sig-gait-radio');
+  radio.disabled = gaits.length === 0;
+  radio.parentElement.title = gaits.length ? '' : 'no built-in recordings in this build';
+  $('gait-select').replaceChildren(...gaits.map((g) => new Option(g.name, g.id)));
+}
 
 // ---------------------------------------------------------------- running
 
@@ -372,6 +379,7 @@ async function init() {
   let resize;
   addEventListener('resize', () => { clearTimeout(resize); resize = setTimeout(drawCharts, 150); });
   csv.wire({ onLoaded: () => { form.elements.sig_kind.value = 'csv'; onChange(); }, onError: setError, pool: () => (pool ||= new Pool(workers())) });
+  showGaits();
   showHide();
   conversions();
   wasmModule().catch((e) => setError(`cannot load the WebAssembly module: ${e.message}`));

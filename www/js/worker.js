@@ -6,6 +6,7 @@
 //   {id, op: 'load',      key, scenario}                → keeps the scenario under `key`
 //   {id, op: 'simulate',  key, part, start, end}        → partial runs (Float64Arrays, transferred)
 //   {id, op: 'summarize', key, part, partials}          → summary of one part (degrees)
+//   {id, op: 'import',    bytes, options}               → a CSV recording: {report, fs, omega (Float64Array)}
 //   {id, op: 'panic',     message}                      → (tests) a deliberate Rust panic
 //
 // While simulating it posts {id, progress: runsDone} at most every 50 ms.
@@ -54,6 +55,11 @@ function handle(m) {
     case 'summarize':
       if (loaded.key !== m.key) throw new Error(`scenario ${m.key} was not loaded`);
       return [gd.summarize(loaded.scenario, m.part, m.partials), []];
+    case 'import': {
+      if (!gd.importCsv) throw new Error('CSV recordings are not supported by this build yet');
+      const r = gd.importCsv(m.bytes, m.options);
+      return [r, [r.omega.buffer]];
+    }
     case 'panic':
       gd.debugPanic(m.message);
       return [null, []];
