@@ -96,6 +96,7 @@ struct PartPlan {
 
 #[derive(Serialize)]
 struct Plan {
+    scenario: Scenario, // as read, defaults filled in (what the CLI echoes)
     samples: usize, // N
     fs: f64,        // Hz
     duration: f64,  // s
@@ -127,7 +128,7 @@ pub fn plan(scenario: JsValue) -> Result<JsValue, JsError> {
             scenario: s,
         });
     }
-    to_js(&Plan { samples: signal.len(), fs: signal.fs, duration: signal.duration(), parts })
+    to_js(&Plan { scenario: sc.clone(), samples: signal.len(), fs: signal.fs, duration: signal.duration(), parts })
 }
 
 /// The reference signal for the chart, thinned to at most `max_points`

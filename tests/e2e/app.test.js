@@ -7,6 +7,7 @@
 // page error and make no request outside its own origin.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
+import { readFile } from 'node:fs/promises';
 import { serve, launch, open, runAndWait, rmsMeans, cli, KINDS } from './browser.js';
 
 let server, browser;
@@ -29,6 +30,20 @@ function assertClose(got, want, what) {
 
 /** Opens the page at `#hash`, runs `fn(page)`, then checks the page's problems
  * (except those matching `allow`). */
+/** Same shape, same strings, numbers equal to REL relative (exact zeros stay exact). */
+function assertDeepClose(got, want, where) {
+  if (typeof want === 'number') {
+    if (want === 0 || !Number.isFinite(want)) assert.equal(got, want, where);
+    else assertClose(got, want, where);
+  } else if (Array.isArray(want)) {
+    assert.ok(Array.isArray(got) && got.length === want.length, `${where}: length ${got?.length} ≠ ${want.length}`);
+    want.forEach((w, i) => assertDeepClose(got[i], w, `${where}[${i}]`));
+  } else if (want && typeof want === 'object') {
+    assert.deepEqual(Object.keys(got).sort(), Object.keys(want).sort(), `${where}: keys`);
+    for (const k of Object.keys(want)) assertDeepClose(got[k], want[k], `${where}.${k}`);
+  } else assert.equal(got, want, where);
+}
+
 async function withPage(hash, fn, allow = null) {
   const { page, problems } = await open(browser.context, `${server.url}${hash ? `#${hash}` : ''}`);
   try {
@@ -54,6 +69,21 @@ test('default scenario: every RMS mean equals the CLI breakdown', async () => {
     // The page's own JSON is the scenario it ran.
     const pre = JSON.parse(await page.getByTestId('scenario-json').textContent());
     assert.deepEqual(pre, sc);
+    // The JSON download holds every statistic and the θ(t) curves: all equal the CLI's to 1e-9.
+    // (Not bit for bit: rand_distr's StandardNormal calls std's exp/ln, which are the platform
+    // libm natively and Rust's libm port in wasm; they differ by an ulp on rare draws, which shows
+    // as ~1e-15 relative differences at a few curve points. Reported to the core's owner.)
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.locator('#dl-json').click()]);
+    const file = JSON.parse(await readFile(await dl.path(), 'utf8'));
+    const full = cli(sc, { curve: true });
+    assertDeepClose(file, full, 'download');
+    // The CSV download has a row per part and metric, then the curves.
+    const [dc] = await Promise.all([page.waitForEvent('download'), page.locator('#dl-csv').click()]);
+    const lines = (await readFile(await dc.path(), 'utf8')).trim().split('\n');
+    assert.equal(lines[0], 'part,runs,metric,mean_deg,sd_deg,min_deg,p5_deg,p50_deg,p95_deg,max_deg');
+    const wnRms = lines.find((l) => l.startsWith('wn,500,rms,')).split(',');
+    assert.equal(Number(wnRms[3]), full.parts.wn.rms_deg.mean);
+    assert.equal(lines.length, 1 + 15 + 2 + full.parts.combined.curve.t.length);
   });
 });
 

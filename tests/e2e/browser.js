@@ -94,13 +94,13 @@ export async function rmsMeans(page) {
   return out;
 }
 
-/** The CLI's breakdown (`gyrodrift simulate --scenario F --breakdown --json --no-curve`). */
-export function cli(scenario) {
+/** The CLI's breakdown (`gyrodrift simulate --scenario F --breakdown --json [--no-curve]`). */
+export function cli(scenario, { curve = false } = {}) {
   const dir = mkdtempSync(path.join(tmpdir(), 'gyrodrift-sc-'));
   const f = path.join(dir, 'scenario.json');
   writeFileSync(f, JSON.stringify(scenario));
   try {
-    const out = execFileSync(path.join(root, 'target/release/gyrodrift'), ['simulate', '--scenario', f, '--breakdown', '--json', '--no-curve'], { encoding: 'utf8' });
+    const out = execFileSync(path.join(root, 'target/release/gyrodrift'), ['simulate', '--scenario', f, '--breakdown', '--json', ...(curve ? [] : ['--no-curve'])], { encoding: 'utf8' });
     return JSON.parse(out);
   } finally {
     rmSync(dir, { recursive: true, force: true });

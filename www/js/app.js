@@ -323,7 +323,7 @@ function drawCharts() {
 function breakdownJson(r) {
   const parts = {};
   r.plan.parts.forEach((p, i) => { parts[p.kind] = { ...r.summaries[i], noise: p.scenario.noise }; });
-  return { scenario: r.scenario, parts };
+  return { scenario: r.plan.scenario, parts };
 }
 
 function download(name, type, text) {
