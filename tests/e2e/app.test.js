@@ -165,6 +165,18 @@ test('a share link restores the scenario (datasheet units converted as documente
     // The link the page builds from this state carries the same state.
     const again = await page.evaluate(() => location.hash);
     assert.equal(new URLSearchParams(again.slice(1)).get('wn_unit'), 'arw');
+    // Keyboard: Enter in a field runs the scenario; the progress bar ends full.
+    await page.locator('input[name=runs]').fill('8');
+    await page.locator('input[name=duration]').fill('5');
+    await page.locator('input[name=runs]').press('Enter');
+    await page.getByTestId('results').waitFor({ state: 'visible' });
+    await page.waitForFunction(() => !document.querySelector('[data-testid=run]').disabled);
+    assert.equal(await page.getByTestId('progress').evaluate((e) => e.value), 1);
+    const ran = await page.evaluate(() => window.gyrodrift.result().scenario);
+    const ref = cli(ran);
+    const shown = await rmsMeans(page);
+    assert.deepEqual(Object.keys(shown).sort(), ['combined', 'rb', 'sf', 'wn']);
+    for (const k of Object.keys(shown)) assertClose(shown[k], ref.parts[k].rms_deg.mean, `rms-mean-${k}`);
   });
 });
 
