@@ -382,7 +382,12 @@ async function init() {
   showGaits();
   showHide();
   conversions();
-  wasmModule().catch((e) => setError(`cannot load the WebAssembly module: ${e.message}`));
+  wasmModule()
+    .then(() => { // start the workers while the user reads the form
+      if (!pool) pool = new Pool(workers());
+      return pool.members_().then((ms) => ms[0].ready).then((v) => { $('version').textContent = v; }, () => {});
+    })
+    .catch((e) => setError(`cannot load the WebAssembly module: ${e.message}`));
   if ('serviceWorker' in navigator) navigator.serviceWorker.register('sw.js').catch(() => {});
   window.gyrodrift = { scenario, run, cancel, panic: (m) => (pool ||= new Pool(workers())).panic(m), result: () => lastResult };
   document.documentElement.dataset.ready = '1';
