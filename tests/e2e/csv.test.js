@@ -1,0 +1,80 @@
+// End-to-end tests of CSV recordings in the page: upload, preview of what
+// the importer detected, overrides, a run equal to the CLI on the same
+// samples, and a malformed file whose error names the line and column.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import path from 'node:path';
+import { serve, launch, open, runAndWait, rmsMeans, cli, root } from './browser.js';
+
+const fixture = (name) => path.join(root, 'tests/e2e/fixtures', name);
+// The importer (issue 3) reaches the page through the wasm export `importCsv`;
+// until it is in this build these tests are skipped, saying so.
+const pkg = readFileSync(path.join(root, 'www/pkg/gyrodrift.js'), 'utf8');
+const skip = /export function importCsv\b/.test(pkg) ? false : 'the CSV importer is not in this build (no importCsv in www/pkg)';
+if (skip) console.log(`csv.test.js skipped: ${skip}`);
+
+let server, browser;
+before(async () => {
+  if (skip) return;
+  server = await serve();
+  browser = await launch();
+});
+after(async () => {
+  await browser?.stop();
+  server?.stop();
+});
+
+test('a CSV recording: detected columns, units and rate; the run equals the CLI on the same samples', { skip }, async () => {
+  const { page, problems } = await open(browser.context, `${server.url}#runs=40&bi_on=0`);
+  await page.getByTestId('csv-input').setInputFiles(fixture('walk_dps.csv'));
+  const preview = page.locator('#csv-preview');
+  await preview.getByText('gyro_x_dps').waitFor();
+  const text = await preview.textContent();
+  assert.match(text, /deg\/s \(from the header\)/);
+  assert.match(text, /100 Hz \(from the time column\)/);
+  assert.match(text, /1000 samples/);
+  await runAndWait(page);
+  const sc = await page.evaluate(() => window.gyrodrift.scenario());
+  // The samples are the file's values in rad/s (independent reading of the fixture).
+  const rows = readFileSync(fixture('walk_dps.csv'), 'utf8').trim().split('\n').slice(1).map((l) => l.split(',').map(Number));
+  assert.equal(sc.signal.samples.fs, 100);
+  assert.equal(sc.signal.samples.omega.length, rows.length);
+  for (const k of [0, 1, 517, 999]) {
+    for (let a = 0; a < 3; a++) {
+      assert.ok(Math.abs(sc.signal.samples.omega[k][a] - (rows[k][a + 1] * Math.PI) / 180) <= 1e-15 * 2, `sample ${k} axis ${a}`);
+    }
+  }
+  const ref = cli(sc);
+  const shown = await rmsMeans(page);
+  assert.deepEqual(Object.keys(shown).sort(), ['combined', 'rb', 'sf', 'wn']);
+  for (const k of Object.keys(shown)) {
+    const want = ref.parts[k].rms_deg.mean;
+    assert.ok(Math.abs(shown[k] - want) <= 1e-9 * Math.abs(want), `rms-mean-${k}: page ${shown[k]}, CLI ${want}`);
+  }
+  // Override the rate: the file is imported again at 50 Hz (twice as long).
+  await page.locator('input[name=csv_fs]').fill('50');
+  await page.locator('input[name=csv_fs]').dispatchEvent('change');
+  await preview.getByText('50 Hz (as you set it)').waitFor();
+  const sc50 = await page.evaluate(() => window.gyrodrift.scenario());
+  assert.equal(sc50.signal.samples.fs, 50);
+  await page.close();
+  assert.deepEqual(problems, []);
+});
+
+test('a malformed CSV shows an error naming the line and the column', { skip }, async () => {
+  const { page, problems } = await open(browser.context, server.url);
+  await page.getByTestId('csv-input').setInputFiles(fixture('bad_cell.csv'));
+  await page.getByTestId('error').waitFor({ state: 'visible' });
+  const msg = await page.getByTestId('error').textContent();
+  assert.match(msg, /bad_cell\.csv/);
+  assert.match(msg, /line 7/);
+  assert.match(msg, /column 3/);
+  assert.match(msg, /oops/);
+  // Nothing was loaded: Run says so instead of running an old signal.
+  await page.evaluate(() => { document.querySelector('input[name=sig_kind][value=csv]').click(); });
+  await page.getByTestId('run').click();
+  await page.waitForFunction(() => /choose or drop a CSV/.test(document.querySelector('[data-testid=error]').textContent));
+  await page.close();
+  assert.deepEqual(problems, []);
+});
