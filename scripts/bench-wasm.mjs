@@ -1,7 +1,8 @@
 // Benchmarks the wasm core against the native one on this machine, in the
 // same run: ns per run-step for each error type on the `gyrodrift bench`
 // signal (constant ω = (0.3, 0.2, 0.1) rad/s, 60 s at 128 Hz), one thread,
-// best of --repeat. Native figures come from `gyrodrift bench --json`.
+// best of --repeat, native and wasm alternating. Native figures come from
+// `gyrodrift bench --json --repeat 1` (its one-thread column).
 //
 //   node scripts/bench-wasm.mjs [--runs 500] [--repeat 5] [--no-native]
 //
@@ -37,27 +38,29 @@ const models = {
   },
 };
 
-let native = {};
-if (!args.includes('--no-native')) {
-  const out = execFileSync(path.join(root, 'target/release/gyrodrift'),
-    ['bench', '--json', '--runs', String(runs), '--repeat', String(repeat)], { encoding: 'utf8' });
-  for (const row of JSON.parse(out)) native[row.noise] = row.ns_per_run_step_1_thread;
-}
-
-const rows = [];
-for (const [name, noise] of Object.entries(models)) {
-  const sc = { signal: { constant: { omega: [0.3, 0.2, 0.1] } }, duration: 60, fs: 128, noise, runs, seed: 1 };
-  // The whole model on runs 0..runs, deterministic or not, as `gyrodrift bench`.
-  let best = Infinity, steps = 0;
-  for (let r = 0; r < repeat; r++) {
-    const t0 = performance.now();
-    steps = gd.benchRunSteps(sc, runs);
-    best = Math.min(best, performance.now() - t0);
+// Native and wasm measurements alternate (one repetition of each at a time)
+// so both see the same machine load; the best of --repeat is kept for each.
+const native = {};
+const wasm = {};
+for (let r = 0; r < repeat; r++) {
+  if (!args.includes('--no-native')) {
+    const out = execFileSync(path.join(root, 'target/release/gyrodrift'),
+      ['bench', '--json', '--runs', String(runs), '--repeat', '1'], { encoding: 'utf8' });
+    for (const row of JSON.parse(out)) native[row.noise] = Math.min(native[row.noise] ?? Infinity, row.ns_per_run_step_1_thread);
   }
-  const wasm = (best * 1e6) / steps;
-  rows.push({ noise: name, wasm_ns_per_run_step: wasm, native_ns_per_run_step: native[name] ?? null,
-    ratio: native[name] ? wasm / native[name] : null });
+  for (const [name, noise] of Object.entries(models)) {
+    const sc = { signal: { constant: { omega: [0.3, 0.2, 0.1] } }, duration: 60, fs: 128, noise, runs, seed: 1 };
+    // The whole model on runs 0..runs, deterministic or not, as `gyrodrift bench`.
+    const t0 = performance.now();
+    const steps = gd.benchRunSteps(sc, runs);
+    const ns = ((performance.now() - t0) * 1e6) / steps;
+    wasm[name] = Math.min(wasm[name] ?? Infinity, ns);
+  }
 }
+const rows = Object.keys(models).map((name) => ({
+  noise: name, wasm_ns_per_run_step: wasm[name], native_ns_per_run_step: native[name] ?? null,
+  ratio: native[name] ? wasm[name] / native[name] : null,
+}));
 if (args.includes('--json')) console.log(JSON.stringify(rows, null, 2));
 else {
   console.log(`run-step cost, 60 s at 128 Hz, ${runs} runs, best of ${repeat}, one thread (Node ${process.version})`);
