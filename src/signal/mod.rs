@@ -14,6 +14,7 @@
 //! assert_eq!(s.duration(), 60.0); // s
 //! ```
 
+pub mod import;
 mod source;
 
 pub use source::SignalSource;
