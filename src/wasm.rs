@@ -25,6 +25,7 @@
 //! ```
 
 use crate::noise::NoiseKind;
+use crate::signal::import::{import_bytes, ImportOptions};
 use crate::scenario::Scenario;
 use crate::signal::Signal;
 use crate::sim::{Prepared, RunMetrics, RunSet, Summary};
@@ -214,6 +215,28 @@ pub fn bench_run_steps(scenario: JsValue, runs: f64) -> Result<f64, JsError> {
     Ok((set.len() * p.samples()) as f64)
 }
 
+/// Imports a CSV/TSV recording from the file's bytes with the core's
+/// importer (`signal::import::import_bytes`, as `gyrodrift` does natively);
+/// `options` are `ImportOptions` (`units`, `fs`, `gyro_cols`, `time_col`,
+/// `sensor`) or null. Returns `{report, fs (Hz), omega}` with ω as a
+/// Float64Array of x, y, z per sample, rad/s. Errors name the line and column.
+#[wasm_bindgen(js_name = importCsv)]
+pub fn import_csv(bytes: &[u8], options: JsValue) -> Result<JsValue, JsError> {
+    let opts: ImportOptions = if options.is_undefined() || options.is_null() {
+        ImportOptions::default()
+    } else {
+        serde_wasm_bindgen::from_value(options).map_err(|e| err(format!("invalid import options: {e}")))?
+    };
+    let im = import_bytes(bytes, &opts).map_err(err)?;
+    let omega: Vec<f64> = im.signal.omega.iter().flat_map(|w| [w.x, w.y, w.z]).collect();
+    let out = js_sys::Object::new();
+    let set = |k: &str, v: &JsValue| js_sys::Reflect::set(&out, &k.into(), v).map(|_| ()).map_err(|_| err("cannot build the import result"));
+    set("report", &to_js(&im.report)?)?;
+    set("fs", &JsValue::from_f64(im.signal.fs))?;
+    set("omega", &Float64Array::from(&omega[..]).into())?;
+    Ok(out.into())
+}
+
 fn partial_to_js(set: &RunSet) -> Result<JsValue, JsError> {
     let metrics: Vec<f64> = set.metrics.iter().flat_map(|m| [m.rms, m.last, m.max]).collect();
     let out = js_sys::Object::new();
@@ -353,6 +376,27 @@ mod tests {
         let e = sim.simulate(0.0, 38.0, None).err().map(JsValue::from).unwrap();
         assert!(js_sys::Error::from(e).message().as_string().unwrap().contains("0..37"));
         assert!(Simulation::new(js(&scenario()), 5).is_err());
+    }
+
+    /// A CSV read through the wasm surface: rate from the time column, °/s
+    /// from the header converted to rad/s; a bad cell is an error naming
+    /// its line and column.
+    #[wasm_bindgen_test]
+    fn csv_import_through_wasm() {
+        let mut text = String::from("time_s,gyro_x_dps,gyro_y_dps,gyro_z_dps\n");
+        for k in 0..20 {
+            text += &format!("{:.2},{},0,-90\n", k as f64 / 50.0, k);
+        }
+        let r = import_csv(text.as_bytes(), JsValue::NULL).unwrap();
+        let fs = js_sys::Reflect::get(&r, &"fs".into()).unwrap().as_f64().unwrap();
+        assert_eq!(fs, 50.0);
+        let w = Float64Array::from(js_sys::Reflect::get(&r, &"omega".into()).unwrap()).to_vec();
+        assert_eq!(w.len(), 60);
+        assert!((w[3 * 7] - 7f64.to_radians()).abs() < 1e-15 && (w[3 * 7 + 2] + std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        let bad = text.replacen("3,0,-90", "3,x,-90", 1);
+        let e = import_csv(bad.as_bytes(), JsValue::NULL).err().map(JsValue::from).unwrap();
+        let msg = js_sys::Error::from(e).message().as_string().unwrap();
+        assert!(msg.contains("line 5") && msg.contains("column 3"), "{msg}");
     }
 
     /// Partial results that do not tile the runs are refused.

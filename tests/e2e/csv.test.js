@@ -8,15 +8,8 @@ import path from 'node:path';
 import { serve, launch, open, runAndWait, rmsMeans, cli, root } from './browser.js';
 
 const fixture = (name) => path.join(root, 'tests/e2e/fixtures', name);
-// The importer (issue 3) reaches the page through the wasm export `importCsv`;
-// until it is in this build these tests are skipped, saying so.
-const pkg = readFileSync(path.join(root, 'www/pkg/gyrodrift.js'), 'utf8');
-const skip = /export function importCsv\b/.test(pkg) ? false : 'the CSV importer is not in this build (no importCsv in www/pkg)';
-if (skip) console.log(`csv.test.js skipped: ${skip}`);
-
 let server, browser;
 before(async () => {
-  if (skip) return;
   server = await serve();
   browser = await launch();
 });
@@ -25,7 +18,7 @@ after(async () => {
   server?.stop();
 });
 
-test('a CSV recording: detected columns, units and rate; the run equals the CLI on the same samples', { skip }, async () => {
+test('a CSV recording: detected columns, units and rate; the run equals the CLI on the same samples', async () => {
   const { page, problems } = await open(browser.context, `${server.url}#runs=40&bi_on=0`);
   await page.getByTestId('csv-input').setInputFiles(fixture('walk_dps.csv'));
   const preview = page.locator('#csv-preview');
@@ -62,7 +55,7 @@ test('a CSV recording: detected columns, units and rate; the run equals the CLI 
   assert.deepEqual(problems, []);
 });
 
-test('a malformed CSV shows an error naming the line and the column', { skip }, async () => {
+test('a malformed CSV shows an error naming the line and the column', async () => {
   const { page, problems } = await open(browser.context, server.url);
   await page.getByTestId('csv-input').setInputFiles(fixture('bad_cell.csv'));
   await page.getByTestId('error').waitFor({ state: 'visible' });
