@@ -29,6 +29,8 @@ pub mod rng;
 pub mod scenario;
 pub mod signal;
 pub mod sim;
+pub mod stats;
+pub mod study;
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;
 
