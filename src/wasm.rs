@@ -280,6 +280,7 @@ mod tests {
     //! Run with `wasm-pack test --node --release` or
     //! `CHROMEDRIVER=/usr/bin/chromedriver wasm-pack test --headless --chrome --release`.
     use super::*;
+    use crate::sim::LANES;
     use wasm_bindgen_test::*;
 
     fn scenario() -> Scenario {
@@ -309,7 +310,7 @@ mod tests {
             let a = Simulation::new(js(&sc), i).unwrap();
             let b = Simulation::new(js(&sc), i).unwrap();
             let n = a.runs();
-            let cut = (n / 3.0).floor();
+            let cut = (n / 3.0 / LANES as f64).floor() * LANES as f64; // a group boundary, as the page's pool cuts
             let parts = Array::new();
             parts.push(&b.simulate(cut, n, None).unwrap());
             parts.push(&a.simulate(0.0, cut, None).unwrap());

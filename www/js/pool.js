@@ -8,8 +8,11 @@
 // Cancel = terminate every worker (immediate), then the pool restarts
 // lazily. A worker whose instance trapped (Rust panic) is replaced.
 
-// Runs the kernel integrates side by side (gyrodrift::sim::LANES): ranges are
-// cut at multiples of it so no lane idles. Correctness does not depend on it.
+// Runs the kernel integrates side by side (gyrodrift::sim::LANES). Ranges
+// start at multiples of it, as the CLI's chunks (sim::parallel::CHUNK = 16)
+// do, so every run shares its SIMD group with the same runs as in the CLI:
+// the kernel picks its series tier per group, and the tiers may round one
+// ulp apart.
 const LANES = 4;
 
 let compiled = null;
