@@ -31,7 +31,8 @@ pub mod signal;
 pub mod sim;
 pub mod stats;
 pub mod study;
-
+#[cfg(target_arch = "wasm32")]
+pub mod wasm;
 
 pub use error::{Error, Result};
 pub use scenario::{NoiseInput, Scenario};

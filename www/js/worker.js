@@ -1,0 +1,96 @@
+// One worker of the pool: instantiates the wasm module once (from the
+// compiled WebAssembly.Module the page sends), then answers requests:
+//
+//   {id, op: 'plan',      scenario}                     → plan (parts, runs, samples)
+//   {id, op: 'preview',   scenario, points}             → signal for the chart
+//   {id, op: 'load',      key, scenario}                → keeps the scenario under `key`
+//   {id, op: 'simulate',  key, part, start, end}        → partial runs (Float64Arrays, transferred)
+//   {id, op: 'summarize', key, part, partials}          → summary of one part (degrees)
+//   {id, op: 'import',    bytes, options}               → a CSV recording: {report, fs, omega (Float64Array)}
+//   {id, op: 'panic',     message}                      → (tests) a deliberate Rust panic
+//
+// While simulating it posts {id, progress: runsDone} at most every 50 ms.
+// Every failure is answered {id, error: message}; a Rust panic also sets
+// `fatal` (the instance trapped, the pool replaces this worker).
+import init, * as gd from '../pkg/gyrodrift.js';
+
+let ready = null;
+let loaded = { key: null, scenario: null };
+let cached = { key: null, part: -1, sim: null };
+
+// One Simulation (prepared signal) per part, kept while the worker runs that part's ranges.
+function simulation(key, part) {
+  if (loaded.key !== key) throw new Error(`scenario ${key} was not loaded`);
+  if (cached.key !== key || cached.part !== part) {
+    if (cached.sim) cached.sim.free();
+    cached = { key, part, sim: null };
+    cached.sim = new gd.Simulation(loaded.scenario, part);
+  }
+  return cached.sim;
+}
+
+function handle(m) {
+  switch (m.op) {
+    case 'plan':
+      return [gd.plan(m.scenario), []];
+    case 'preview': {
+      const p = gd.signalPreview(m.scenario, m.points);
+      return [p, [p.t.buffer, p.x.buffer, p.y.buffer, p.z.buffer, p.norm.buffer]];
+    }
+    case 'load':
+      loaded = { key: m.key, scenario: m.scenario };
+      return [null, []];
+    case 'simulate': {
+      const sim = simulation(m.key, m.part);
+      let last = 0;
+      const r = sim.simulate(m.start, m.end, (done) => {
+        const now = performance.now();
+        if (now - last > 50) {
+          last = now;
+          postMessage({ id: m.id, progress: done });
+        }
+      });
+      return [r, [r.metrics.buffer, r.curves.buffer]];
+    }
+    case 'summarize':
+      if (loaded.key !== m.key) throw new Error(`scenario ${m.key} was not loaded`);
+      return [gd.summarize(loaded.scenario, m.part, m.partials), []];
+    case 'import': {
+      if (!gd.importCsv) throw new Error('CSV recordings are not supported by this build yet');
+      const r = gd.importCsv(m.bytes, m.options);
+      return [r, [r.omega.buffer]];
+    }
+    case 'panic':
+      gd.debugPanic(m.message);
+      return [null, []];
+    default:
+      throw new Error(`unknown request ${m.op}`);
+  }
+}
+
+onmessage = async (e) => {
+  const m = e.data;
+  if (m.op === 'init') {
+    ready = init({ module_or_path: m.module }).then(
+      () => postMessage({ id: m.id, result: gd.version() }),
+      (err) => postMessage({ id: m.id, error: `cannot start the WebAssembly module: ${err.message || err}`, fatal: true }),
+    );
+    return;
+  }
+  await ready;
+  try {
+    const [result, transfer] = handle(m);
+    postMessage({ id: m.id, result }, transfer);
+  } catch (err) {
+    const trapped = err instanceof WebAssembly.RuntimeError;
+    let message = err && err.message ? err.message : String(err);
+    if (trapped) {
+      let panic = null;
+      try {
+        panic = gd.takePanicMessage();
+      } catch (_) { /* the instance is gone; keep the trap's message */ }
+      message = `internal error (Rust panic): ${panic || message}`;
+    }
+    postMessage({ id: m.id, error: message, fatal: trapped });
+  }
+};
