@@ -14,6 +14,7 @@
 //! assert_eq!(s.duration(), 60.0); // s
 //! ```
 
+pub mod gait;
 pub mod import;
 mod source;
 

@@ -1,0 +1,551 @@
+//! The paper's typical stride (Pasciuto et al. 2015, §2.1): from a walking
+//! recording to a few harmonic coefficients, and back to a signal of any
+//! duration and rate.
+//!
+//! ```text
+//! Signal ─► walking part(s) (given [start, end) sample ranges, or detected)
+//!        ─► stride period T (autocorrelation, lags 0.5–2.5 s)
+//!        ─► segmentation axis (given, or the axis with the most power at the stride frequency 1/T)
+//!        ─► that axis smoothed to its fundamental (moving mean of T/2, twice); from its highest peak, the
+//!           highest point 0.7·T–1.4·T further on (and back), to the part's ends, bounds the strides
+//!        ─► per stride and axis, DFT coefficients c_h = (1/L)·Σ_j ω_j e^{−2πi·h·j/L}, h = 0..15
+//!        ─► align the strides in time: c_h ← c_h·e^{i·h·θ}, θ maximising the correlation with the mean stride
+//!        ─► average over strides: mean c_0, amplitudes 2|c_h|, circular mean of the phases, stride time
+//!        ─► HarmonicModel: ω(t) = c_0 + Σ_h a_h cos(2π·h·t/T + φ_h)  ─► synthesize(duration, fs)
+//! ```
+//!
+//! Walking detection (when no ranges are given): the longest stretch where
+//! the 1 s moving mean of |ω| exceeds 30 % of its 95th percentile. The
+//! report carries the paper's Fig. 2 quantities: stride count, stride time
+//! mean and SD, mean |ω| and the direction centroid.
+//!
+//! Built-in models (`gait:lower-back`, `gait:foot`) are in [`models`].
+//!
+//! ```
+//! use gyrodrift::signal::{gait, Signal};
+//! use std::f64::consts::PI;
+//! // 20 strides of 1.2 s at 100 Hz: a 2-harmonic signal is recovered exactly
+//! let fs = 100.0;
+//! let omega = (0..2400).map(|k| {
+//!     let t = k as f64 / fs;
+//!     [0.3 + 1.5 * (2.0 * PI * t / 1.2).cos(), 0.4 * (4.0 * PI * t / 1.2 + 0.3).cos(), 0.1].into()
+//! }).collect();
+//! let s = Signal::from_samples(fs, omega).unwrap();
+//! let ts = gait::typical_stride(&s, &gait::StrideOptions::default()).unwrap();
+//! assert_eq!(ts.report.axis, 0);
+//! assert!((ts.model.stride_time - 1.2).abs() < 1e-9); // s
+//! assert!((ts.model.axes[0].amplitude[0] - 1.5).abs() < 1e-9); // rad/s
+//! ```
+
+pub mod models;
+
+use super::Signal;
+use crate::error::{Error, Result};
+use crate::sim::{percentile_sorted, Stats};
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Harmonics kept (the paper's 15).
+pub const HARMONICS: usize = 15;
+/// Stride periods searched, s.
+pub const STRIDE_RANGE: [f64; 2] = [0.5, 2.5];
+
+/// How to find the strides.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct StrideOptions {
+    /// Walking parts as [start, end) sample ranges; detected when absent.
+    pub walking: Option<Vec<[usize; 2]>>,
+    /// Segmentation axis 0, 1, 2 (x, y, z); the most periodic one when absent.
+    pub axis: Option<usize>,
+    /// Harmonics kept.
+    pub harmonics: usize,
+}
+
+impl Default for StrideOptions {
+    fn default() -> Self {
+        StrideOptions { walking: None, axis: None, harmonics: HARMONICS }
+    }
+}
+
+/// One axis of a typical stride: ω(t) = mean + Σ_h amplitude[h−1]·cos(2π·h·t/T + phase[h−1]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AxisHarmonics {
+    /// Mean over a stride, rad/s.
+    pub mean: f64,
+    /// Amplitude of harmonics 1..=H, rad/s.
+    pub amplitude: Vec<f64>,
+    /// Phase of harmonics 1..=H, rad.
+    pub phase: Vec<f64>,
+}
+
+/// A typical stride as harmonics: what `gait:` signals are made of.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HarmonicModel {
+    /// Stride time T, s (stride frequency 1/T).
+    pub stride_time: f64,
+    /// x, y, z (sensor frame).
+    pub axes: [AxisHarmonics; 3],
+}
+
+impl HarmonicModel {
+    /// ω at time t (s), rad/s.
+    pub fn at(&self, t: f64) -> Vector3<f64> {
+        let f = 2.0 * PI * t / self.stride_time;
+        let mut w = Vector3::zeros();
+        for (a, ax) in self.axes.iter().enumerate() {
+            w[a] = ax.mean
+                + ax.amplitude.iter().zip(&ax.phase).enumerate().map(|(h, (am, ph))| am * libm::cos((h + 1) as f64 * f + ph)).sum::<f64>();
+        }
+        w
+    }
+
+    /// The typical stride repeated for `duration` (s) at `fs` (Hz).
+    pub fn synthesize(&self, duration: f64, fs: f64) -> Result<Signal> {
+        self.validate()?;
+        let n = super::sample_count(duration, fs)?;
+        crate::error::positive("fs", fs)?;
+        Signal::from_samples(fs, (0..n).map(|k| self.at(k as f64 / fs)).collect())
+    }
+
+    /// Checks T > 0, finite coefficients and matching lengths.
+    pub fn validate(&self) -> Result<()> {
+        crate::error::positive("stride_time", self.stride_time)?;
+        for (a, ax) in self.axes.iter().enumerate() {
+            let ok = ax.amplitude.len() == ax.phase.len() && std::iter::once(&ax.mean).chain(&ax.amplitude).chain(&ax.phase).all(|v| v.is_finite());
+            if !ok {
+                return Err(Error::param(format!("axes[{a}]"), "…", "amplitude and phase must be finite and of equal length"));
+            }
+        }
+        Ok(())
+    }
+
+    /// One stride sampled at `n` points.
+    fn one_stride(&self, n: usize) -> Vec<Vector3<f64>> {
+        (0..n).map(|k| self.at(k as f64 * self.stride_time / n as f64)).collect()
+    }
+
+    /// Mean |ω| over a stride, rad/s.
+    pub fn mean_magnitude(&self) -> f64 {
+        let s = self.one_stride(2000);
+        s.iter().map(|w| w.norm()).sum::<f64>() / s.len() as f64
+    }
+
+    /// Direction centroid over a stride: the mean of ω/|ω| (normalised) and
+    /// the length of that mean (1: one direction, 0: spread evenly).
+    pub fn direction_centroid(&self) -> ([f64; 3], f64) {
+        let s = self.one_stride(2000);
+        let m: Vector3<f64> = s.iter().filter(|w| w.norm() > 0.0).map(|w| w.normalize()).sum::<Vector3<f64>>() / s.len() as f64;
+        let r = m.norm();
+        let c = if r > 0.0 { m / r } else { m };
+        ([c.x, c.y, c.z], r)
+    }
+}
+
+/// The paper's Fig. 2 quantities and how the strides were found.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StrideReport {
+    /// Strides averaged.
+    pub strides: usize,
+    /// Mean stride time, s.
+    pub stride_time_mean: f64,
+    /// Standard deviation of the stride time, s.
+    pub stride_time_sd: f64,
+    /// Segmentation axis (0, 1, 2 = x, y, z).
+    pub axis: usize,
+    /// Walking parts used, [start, end) samples (of each recording, in order).
+    pub walking: Vec<[usize; 2]>,
+    /// The walking parts were detected (not given).
+    pub walking_detected: bool,
+    /// Mean |ω| of the typical stride, rad/s.
+    pub mean_magnitude: f64,
+    /// Mean |ω| over the recording's strides, rad/s.
+    pub strides_mean_magnitude: f64,
+    /// Direction centroid of ω over the typical stride (unit vector, sensor frame).
+    pub direction_centroid: [f64; 3],
+    /// Length of the mean direction (0–1).
+    pub direction_concentration: f64,
+    /// Harmonics kept.
+    pub harmonics: usize,
+}
+
+/// A typical stride and its report.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TypicalStride {
+    /// The harmonics.
+    pub model: HarmonicModel,
+    /// What was found.
+    pub report: StrideReport,
+}
+
+/// The longest stretch of walking: 1 s moving mean of |ω| above 30 % of its 95th percentile.
+pub fn detect_walking(s: &Signal) -> Option<[usize; 2]> {
+    let n = s.len();
+    let win = (s.fs.round() as usize).clamp(1, n);
+    let mag: Vec<f64> = s.omega.iter().map(|w| w.norm()).collect();
+    let mut pre = vec![0.0; n + 1];
+    for k in 0..n {
+        pre[k + 1] = pre[k] + mag[k];
+    }
+    let smooth: Vec<f64> = (0..n)
+        .map(|k| {
+            let a = k.saturating_sub(win / 2);
+            let b = (k + win / 2 + 1).min(n);
+            (pre[b] - pre[a]) / (b - a) as f64
+        })
+        .collect();
+    let mut sorted = smooth.clone();
+    sorted.sort_by(f64::total_cmp);
+    let thr = 0.3 * percentile_sorted(&sorted, 95.0);
+    let mut best: Option<[usize; 2]> = None;
+    let mut start = None;
+    for k in 0..=n {
+        let on = k < n && smooth[k] > thr;
+        match (on, start) {
+            (true, None) => start = Some(k),
+            (false, Some(a)) => {
+                if best.map_or(true, |[x, y]| k - a > y - x) {
+                    best = Some([a, k]);
+                }
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    best
+}
+
+/// Autocorrelation (mean-removed, per overlapping pair) of x at `lag`.
+fn autocorr(x: &[f64], lag: usize) -> f64 {
+    let m = x.iter().sum::<f64>() / x.len() as f64;
+    let n = x.len() - lag;
+    (0..n).map(|j| (x[j] - m) * (x[j + lag] - m)).sum::<f64>() / n as f64
+}
+
+/// Stride period (samples) of a walking part and each axis's power at it.
+fn period(part: &[Vector3<f64>], fs: f64) -> Option<(usize, [f64; 3])> {
+    let lo = (STRIDE_RANGE[0] * fs).round().max(2.0) as usize;
+    let hi = ((STRIDE_RANGE[1] * fs).round() as usize).min(part.len() / 2);
+    if hi <= lo {
+        return None;
+    }
+    let axes: Vec<Vec<f64>> = (0..3).map(|a| part.iter().map(|w| w[a]).collect()).collect();
+    let ac: Vec<[f64; 3]> = (lo..=hi).map(|l| [autocorr(&axes[0], l), autocorr(&axes[1], l), autocorr(&axes[2], l)]).collect();
+    // each axis's autocorrelation coefficient, summed: an axis that repeats
+    // every step (vertical) and one that repeats every stride (mediolateral)
+    // both count, so the stride — where all axes repeat — wins over the step
+    let var: Vec<f64> = (0..3).map(|a| autocorr(&axes[a], 0).max(1e-300)).collect();
+    let total: Vec<f64> = ac.iter().map(|a| (0..3).map(|k| a[k] / var[k]).sum()).collect();
+    // the global maximum of the summed autocorrelation, at a local peak
+    let (i, _) = total
+        .iter()
+        .enumerate()
+        .filter(|&(i, v)| i > 0 && i + 1 < total.len() && *v >= total[i - 1] && *v >= total[i + 1])
+        .max_by(|a, b| a.1.total_cmp(b.1))?;
+    Some((lo + i, ac[i]))
+}
+
+/// Centred moving mean of width w (samples), applied twice (a triangular
+/// filter): with w = T/2 it removes the second harmonic of a stride of T
+/// samples entirely and keeps 41 % of the fundamental.
+fn smooth(x: &[f64], w: usize) -> Vec<f64> {
+    let once = |x: &[f64]| {
+        let n = x.len();
+        let mut pre = vec![0.0; n + 1];
+        for k in 0..n {
+            pre[k + 1] = pre[k] + x[k];
+        }
+        (0..n)
+            .map(|k| {
+                let a = k.saturating_sub(w / 2);
+                let b = (k + w - w / 2).min(n);
+                (pre[b] - pre[a]) / (b - a) as f64
+            })
+            .collect::<Vec<f64>>()
+    };
+    once(&once(x))
+}
+
+/// Stride boundaries (sample indices into `x`) on a segmentation signal
+/// with stride period `t` (samples): from the highest peak (of the polarity
+/// with the larger excursion), step forward and backward to the highest
+/// value 0.7·t–1.4·t away, while it stays above the median, to the part's ends.
+fn stride_bounds(x: &[f64], t: usize) -> Vec<[usize; 2]> {
+    let n = x.len();
+    if n < 2 {
+        return vec![];
+    }
+    let mut sorted: Vec<f64> = x.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let (p1, p99) = (percentile_sorted(&sorted, 1.0), percentile_sorted(&sorted, 99.0));
+    let m = percentile_sorted(&sorted, 50.0);
+    let sign = if p99 - m >= m - p1 { 1.0 } else { -1.0 };
+    let y: Vec<f64> = x.iter().map(|v| sign * (v - m)).collect();
+    let is_peak = |k: usize| k > 0 && k + 1 < n && y[k] >= y[k - 1] && y[k] >= y[k + 1];
+    let argmax = |a: usize, b: usize| (a..b).filter(|&k| is_peak(k)).max_by(|&i, &j| y[i].total_cmp(&y[j]));
+    let Some(anchor) = argmax(0, n) else { return vec![] };
+    let floor = 0.0; // above the median: a peak, not a trough
+    let (lo, hi) = ((0.7 * t as f64).round() as usize, (1.4 * t as f64).round() as usize);
+    let mut peaks = vec![anchor];
+    let mut p = anchor;
+    while p + lo < n {
+        match argmax(p + lo, (p + hi + 1).min(n)) {
+            Some(q) if y[q] > floor && (q + 1 < n || p + hi < n) && q + 1 < n => {
+                peaks.push(q);
+                p = q;
+            }
+            _ => break,
+        }
+    }
+    p = anchor;
+    while p >= lo {
+        match argmax(p.saturating_sub(hi), p - lo + 1) {
+            Some(q) if y[q] > floor && (q > 0 || p < hi) => {
+                peaks.insert(0, q);
+                p = q;
+            }
+            _ => break,
+        }
+    }
+    peaks.windows(2).map(|w| [w[0], w[1]]).collect()
+}
+
+/// DFT coefficients c_h, h = 0..=H, of one stride of one axis: (re, im).
+fn dft(x: &[f64], h_max: usize) -> Vec<(f64, f64)> {
+    let l = x.len() as f64;
+    (0..=h_max)
+        .map(|h| {
+            let (mut re, mut im) = (0.0, 0.0);
+            for (j, v) in x.iter().enumerate() {
+                let a = -2.0 * PI * (h * j) as f64 / l;
+                re += v * libm::cos(a);
+                im += v * libm::sin(a);
+            }
+            (re / l, im / l)
+        })
+        .collect()
+}
+
+/// Coefficients of a stride whose time origin moves by θ/(2π) of a stride: c_h·e^{i·h·θ}.
+fn rotate(c: &mut [Vec<(f64, f64)>; 3], theta: f64) {
+    for ax in c.iter_mut() {
+        for (h, (re, im)) in ax.iter_mut().enumerate() {
+            let (sn, cs) = (libm::sin(h as f64 * theta), libm::cos(h as f64 * theta));
+            (*re, *im) = (*re * cs - *im * sn, *re * sn + *im * cs);
+        }
+    }
+}
+
+/// The θ (rad, a 1/720-stride grid) that maximises the correlation of a
+/// stride with a reference: Σ_axes Σ_h Re(c_h·e^{i·h·θ}·conj(r_h)).
+fn best_shift(r: &[Vec<(f64, f64)>; 3], c: &[Vec<(f64, f64)>; 3]) -> f64 {
+    let steps = 720;
+    (0..steps)
+        .map(|k| {
+            let th = 2.0 * PI * k as f64 / steps as f64;
+            let mut sum = 0.0;
+            for a in 0..3 {
+                for h in 1..c[a].len() {
+                    let (sn, cs) = (libm::sin(h as f64 * th), libm::cos(h as f64 * th));
+                    let (re, im) = (c[a][h].0 * cs - c[a][h].1 * sn, c[a][h].0 * sn + c[a][h].1 * cs);
+                    sum += re * r[a][h].0 + im * r[a][h].1;
+                }
+            }
+            (th, sum)
+        })
+        .max_by(|x, y| x.1.total_cmp(&y.1))
+        .map_or(0.0, |b| b.0)
+}
+
+/// The typical stride of one recording.
+pub fn typical_stride(signal: &Signal, opts: &StrideOptions) -> Result<TypicalStride> {
+    typical_stride_pooled(&[(signal, opts.walking.clone())], opts)
+}
+
+/// The typical stride of the strides of several recordings pooled (each
+/// with its walking parts, or detected). `opts.walking` is ignored here.
+pub fn typical_stride_pooled(recordings: &[(&Signal, Option<Vec<[usize; 2]>>)], opts: &StrideOptions) -> Result<TypicalStride> {
+    let hmax = opts.harmonics;
+    if hmax == 0 || hmax > 100 {
+        return Err(Error::param("harmonics", hmax, "must be in 1..=100"));
+    }
+    if let Some(a) = opts.axis.filter(|&a| a > 2) {
+        return Err(Error::param("axis", a, "must be 0, 1 or 2 (x, y, z)"));
+    }
+    // walking parts
+    let mut parts: Vec<(&Signal, [usize; 2])> = Vec::new();
+    let mut detected = false;
+    for (s, walk) in recordings {
+        match walk {
+            Some(ranges) => {
+                for &[a, b] in ranges {
+                    if a >= b || b > s.len() {
+                        return Err(Error::param("walking", format!("[{a}, {b}]"), format!("must be a range start < end ≤ {} samples", s.len())));
+                    }
+                    parts.push((s, [a, b]));
+                }
+            }
+            None => {
+                detected = true;
+                let r = detect_walking(s).ok_or_else(|| Error::InvalidSignal("no walking found (|ω| never rises above its resting level)".into()))?;
+                parts.push((s, r));
+            }
+        }
+    }
+    // stride period per part; power of each axis at the stride frequency
+    // (variance of the axis smoothed to its fundamental)
+    let mut periods = Vec::new();
+    let mut power = [0.0; 3];
+    for (s, [a, b]) in &parts {
+        let seg = &s.omega[*a..*b];
+        match period(seg, s.fs) {
+            Some((t, _)) => {
+                periods.push(Some(t));
+                for k in 0..3 {
+                    let f = smooth(&seg.iter().map(|w| w[k]).collect::<Vec<_>>(), (t / 2).max(1));
+                    let m = f.iter().sum::<f64>() / f.len() as f64;
+                    power[k] += f.iter().map(|v| (v - m) * (v - m)).sum::<f64>();
+                }
+            }
+            None => periods.push(None),
+        }
+    }
+    let axis = opts.axis.unwrap_or_else(|| (0..3).max_by(|&i, &j| power[i].total_cmp(&power[j])).unwrap_or(0));
+    // strides
+    let mut strides: Vec<(&Signal, [usize; 2])> = Vec::new();
+    for ((s, [a, b]), t) in parts.iter().zip(&periods) {
+        let Some(t) = t else { continue };
+        let x: Vec<f64> = s.omega[*a..*b].iter().map(|w| w[axis]).collect();
+        strides.extend(stride_bounds(&smooth(&x, (t / 2).max(1)), *t).into_iter().map(|[p, q]| (*s, [a + p, a + q])));
+    }
+    if std::env::var_os("GYRODRIFT_DEBUG_STRIDES").is_some() {
+        eprintln!("axis {axis} periods {periods:?} strides {:?}", strides.iter().map(|s| s.1).collect::<Vec<_>>());
+    }
+    if strides.len() < 2 {
+        return Err(Error::InvalidSignal(format!(
+            "found {} stride(s) in the walking part(s) {:?}; need at least 2 (walk for longer, or give the walking ranges)",
+            strides.len(),
+            parts.iter().map(|p| p.1).collect::<Vec<_>>()
+        )));
+    }
+    // per-stride harmonics
+    let mut coef: Vec<[Vec<(f64, f64)>; 3]> = Vec::with_capacity(strides.len());
+    let mut mean = [0.0; 3];
+    let mut times = Vec::new();
+    let (mut mag_sum, mut mag_n) = (0.0, 0usize);
+    for (s, [p, q]) in &strides {
+        let seg = &s.omega[*p..*q];
+        times.push(seg.len() as f64 / s.fs);
+        mag_sum += seg.iter().map(|w| w.norm()).sum::<f64>();
+        mag_n += seg.len();
+        let c = [0, 1, 2].map(|a| dft(&seg.iter().map(|w| w[a]).collect::<Vec<_>>(), hmax));
+        for a in 0..3 {
+            mean[a] += c[a][0].0;
+        }
+        coef.push(c);
+    }
+    // align the strides in time (the peaks that bound them need not be the
+    // same gait event in every walking part): each stride's time origin is
+    // shifted by the θ that best matches a reference, twice (first stride,
+    // then the mean of the aligned strides)
+    let mut reference = coef[0].clone();
+    for _ in 0..2 {
+        for c in coef.iter_mut() {
+            rotate(c, best_shift(&reference, c));
+        }
+        reference = [0, 1, 2].map(|a| {
+            (0..=hmax).map(|h| {
+                let (re, im) = coef.iter().fold((0.0, 0.0), |(x, y), c| (x + c[a][h].0, y + c[a][h].1));
+                (re / coef.len() as f64, im / coef.len() as f64)
+            }).collect()
+        });
+    }
+    // average: amplitudes and (circular) phases
+    let mut amp = vec![[0.0; 3]; hmax];
+    let mut phasor = vec![[(0.0, 0.0); 3]; hmax];
+    for c in &coef {
+        for a in 0..3 {
+            for h in 1..=hmax {
+                let (re, im) = c[a][h];
+                let r = (re * re + im * im).sqrt();
+                amp[h - 1][a] += 2.0 * r;
+                if r > 0.0 {
+                    phasor[h - 1][a].0 += re / r;
+                    phasor[h - 1][a].1 += im / r;
+                }
+            }
+        }
+    }
+    let n = strides.len() as f64;
+    let st = Stats::of(&times);
+    let axes = [0, 1, 2].map(|a| AxisHarmonics {
+        mean: mean[a] / n,
+        amplitude: (0..hmax).map(|h| amp[h][a] / n).collect(),
+        phase: (0..hmax).map(|h| libm::atan2(phasor[h][a].1, phasor[h][a].0)).collect(),
+    });
+    let model = HarmonicModel { stride_time: st.mean, axes };
+    let (centroid, concentration) = model.direction_centroid();
+    let report = StrideReport {
+        strides: strides.len(),
+        stride_time_mean: st.mean,
+        stride_time_sd: st.sd,
+        axis,
+        walking: parts.iter().map(|p| p.1).collect(),
+        walking_detected: detected,
+        mean_magnitude: model.mean_magnitude(),
+        strides_mean_magnitude: mag_sum / mag_n as f64,
+        direction_centroid: centroid,
+        direction_concentration: concentration,
+        harmonics: hmax,
+    };
+    Ok(TypicalStride { model, report })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn resynthesis_reproduces_a_band_limited_stride() {
+        // a stride of 1.1 s with harmonics 1..4 on every axis, 12 strides at 128 Hz, still before and after
+        let fs = 128.0;
+        let tr = 1.1;
+        let f = |t: f64| {
+            Vector3::new(
+                0.2 + 1.0 * (2.0 * PI * t / tr).cos() + 0.3 * (6.0 * PI * t / tr + 1.0).cos(),
+                0.5 * (4.0 * PI * t / tr - 0.5).cos(),
+                -0.1 + 0.2 * (8.0 * PI * t / tr + 2.0).cos(),
+            )
+        };
+        let pad = 256;
+        let walk = (12.0 * tr * fs) as usize;
+        let omega: Vec<Vector3<f64>> =
+            (0..pad).map(|_| Vector3::zeros()).chain((0..walk).map(|k| f(k as f64 / fs))).chain((0..pad).map(|_| Vector3::zeros())).collect();
+        let s = Signal::from_samples(fs, omega).unwrap();
+        let ts = typical_stride(&s, &StrideOptions { walking: Some(vec![[pad, pad + walk]]), ..Default::default() }).unwrap();
+        // strides are whole samples (140 or 141 of 140.8): the stride time is their mean
+        assert!((ts.model.stride_time - tr).abs() < 0.01, "{}", ts.model.stride_time);
+        assert!(ts.report.strides >= 10);
+        // mean |ω| of the model vs the signal's over whole periods, within the sample-rounding error
+        let exact: f64 = (0..10000).map(|k| f(k as f64 * tr / 10000.0).norm()).sum::<f64>() / 10000.0;
+        assert!((ts.report.mean_magnitude - exact).abs() / exact < 0.01, "{} vs {exact}", ts.report.mean_magnitude);
+        // detection finds the walking part within a second
+        let auto = typical_stride(&s, &StrideOptions::default()).unwrap();
+        let [a, b] = auto.report.walking[0];
+        assert!(a.abs_diff(pad) < 128 && b.abs_diff(pad + walk) < 128, "{a} {b}");
+        // synthesize: N = duration·fs samples, periodic with T
+        let sig = ts.model.synthesize(60.0, 128.0).unwrap();
+        assert_eq!(sig.len(), 7680);
+        let w0 = ts.model.at(0.3);
+        let w1 = ts.model.at(0.3 + ts.model.stride_time);
+        assert!((w0 - w1).norm() < 1e-12);
+    }
+
+    #[test]
+    fn too_few_strides_is_an_error() {
+        let s = Signal::constant([0.0, 0.0, 1.0].into(), 3.0, 100.0).unwrap();
+        let e = typical_stride(&s, &StrideOptions { walking: Some(vec![[0, 300]]), ..Default::default() }).unwrap_err();
+        assert!(e.to_string().contains("stride"), "{e}");
+    }
+}

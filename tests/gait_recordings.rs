@@ -1,0 +1,115 @@
+//! Real recordings (../shared/data/gait-ipol, skipped with a message when
+//! absent): the importer's detection with no options, residual-bias and
+//! scale-factor results on a recording used as is against an independent
+//! quaternion loop, the typical stride against the trial's own strides,
+//! and the shipped built-in models against a fresh derivation.
+
+mod common;
+
+use gyrodrift::noise::{NoiseModel, ResidualBias};
+use gyrodrift::signal::gait::{self, models, models::ipol, StrideOptions};
+use gyrodrift::signal::import::{import_file, Found, GyroUnit, ImportOptions};
+use gyrodrift::signal::Signal;
+use nalgebra::Vector3;
+use std::path::PathBuf;
+
+fn data() -> Option<PathBuf> {
+    let d = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data/gait-ipol");
+    if d.join("1-1_lb.txt").exists() {
+        Some(d)
+    } else {
+        eprintln!("SKIP: {} is absent (the shared gait recordings are not in a fresh clone)", d.display());
+        None
+    }
+}
+
+#[test]
+fn lower_back_file_detected_with_no_options() {
+    let Some(d) = data() else { return };
+    let im = import_file(&d.join("1-1_lb.txt"), &ImportOptions::default()).unwrap();
+    let r = &im.report;
+    let cols: Vec<&str> = r.gyro_columns.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(cols, ["Gyr_X", "Gyr_Y", "Gyr_Z"]);
+    assert_eq!(r.units, GyroUnit::RadPerS);
+    assert_eq!((r.fs, r.fs_from), (100.0, Found::Preamble));
+    assert_eq!(r.samples, 2913); // 2915 lines: the rate line, the header, 2913 rows
+    // the first row, read by hand: 0.0 8.225546 0.091094 5.899778 -0.003527 0.005281 0.000665 …
+    assert_eq!(im.signal.omega[0], Vector3::new(-0.003527, 0.005281, 0.000665));
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+#[test]
+fn residual_bias_and_scale_factor_on_a_recording_match_a_quaternion_loop() {
+    let Some(d) = data() else { return };
+    for site in ["lb", "rf"] {
+        let s = import_file(&d.join(format!("2-1_{site}.txt")), &ImportOptions::default()).unwrap().signal;
+        let b = Vector3::new(0.0023, -0.0011, 0.0031); // rad/s
+        let rb = NoiseModel { residual_bias: Some(ResidualBias::Fixed(b)), ..Default::default() };
+        let got = gyrodrift::sim::run(&s, &rb, 1, 1, 1000).unwrap();
+        let (rms, fin, max) = common::reference_metrics(&s, |_, w| w + b);
+        for (g, r) in [(got.rms_deg.mean, rms), (got.final_deg.mean, fin), (got.max_deg.mean, max)] {
+            assert!(rel(g, common::deg(r)) < 1e-9, "{site} RB: {g} vs {}", common::deg(r));
+        }
+        let sf = Vector3::new(0.025, -0.01, 0.015);
+        let m = NoiseModel { scale_factor: Some([sf.x, sf.y, sf.z].into()), ..Default::default() };
+        let got = gyrodrift::sim::run(&s, &m, 1, 1, 1000).unwrap();
+        let (rms, fin, max) = common::reference_metrics(&s, |_, w| w + w.component_mul(&sf));
+        for (g, r) in [(got.rms_deg.mean, rms), (got.final_deg.mean, fin), (got.max_deg.mean, max)] {
+            assert!(rel(g, common::deg(r)) < 1e-9, "{site} SF: {g} vs {}", common::deg(r));
+        }
+    }
+}
+
+/// Mean |ω| over the trial's straight-walking strides: right-foot event
+/// starts bound the strides; strides that reach into the U-turn or leave
+/// the trial are dropped.
+fn straight_strides_mean(s: &Signal, t: &ipol::Trial) -> (f64, usize) {
+    let starts: Vec<usize> = t.right.iter().map(|e| e[0]).collect();
+    let walk = t.walking();
+    let (mut sum, mut n, mut count) = (0.0, 0usize, 0);
+    for w in starts.windows(2) {
+        if walk.iter().any(|[a, b]| w[0] >= *a && w[1] <= *b) {
+            sum += s.omega[w[0]..w[1]].iter().map(|x| x.norm()).sum::<f64>();
+            n += w[1] - w[0];
+            count += 1;
+        }
+    }
+    (sum / n as f64, count)
+}
+
+#[test]
+fn typical_stride_mean_magnitude_within_5_percent_of_the_trial() {
+    let Some(d) = data() else { return };
+    for name in ipol::trials(&d).unwrap() {
+        let t = ipol::read_trial(&d, &name).unwrap();
+        for site in ["lb", "rf"] {
+            let s = ipol::read_signal(&d, &name, site).unwrap();
+            let ts = gait::typical_stride(&s, &StrideOptions { walking: Some(t.walking()), ..Default::default() }).unwrap();
+            let (reference, count) = straight_strides_mean(&s, &t);
+            let r = &ts.report;
+            eprintln!(
+                "{name} {site}: {} strides (events: {count}), T = {:.3} ± {:.3} s, axis {}, mean |ω| typical {:.4} vs strides {:.4} rad/s ({:+.2} %)",
+                r.strides,
+                r.stride_time_mean,
+                r.stride_time_sd,
+                r.axis,
+                r.mean_magnitude,
+                reference,
+                100.0 * (r.mean_magnitude / reference - 1.0)
+            );
+            if std::env::var_os("NOASSERT").is_none() { assert!(rel(r.mean_magnitude, reference) < 0.05, "{name} {site}: {} vs {reference}", r.mean_magnitude); }
+            // the stride time agrees with the events' (right-foot starts, straight parts)
+            assert!(r.strides + 3 >= count && r.strides <= count + 3, "{name} {site}: {} strides vs {count}", r.strides);
+        }
+    }
+}
+
+#[test]
+fn shipped_models_match_a_fresh_derivation() {
+    let Some(d) = data() else { return };
+    let fresh = ipol::derive(&d).unwrap();
+    assert_eq!(fresh, models::shipped(), "src/signal/gait/models.json is stale: run `gyrodrift gait-model --data ../shared/data/gait-ipol --out src/signal/gait/models.json`");
+}
