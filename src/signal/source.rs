@@ -4,13 +4,21 @@
 //! worker message); [`SignalSource::build`] turns it into a [`Signal`]
 //! given the scenario's duration and sampling rate.
 //!
+//! Sources: `constant`, `samples`, `gait` (a built-in typical stride),
+//! `harmonics` (a typical stride's coefficients) and `csv` (a recording;
+//! reading files is native only).
+//!
 //! ```
 //! use gyrodrift::signal::SignalSource;
+//! let g: SignalSource = serde_json::from_str(r#"{"gait": {"model": "foot"}}"#).unwrap();
+//! assert_eq!(g.build(Some(60.0), Some(128.0)).unwrap().len(), 7680);
 //! let src: SignalSource = serde_json::from_str(r#"{"constant": {"omega": [0, 0, 1]}}"#).unwrap();
 //! let s = src.build(Some(10.0), Some(100.0)).unwrap();
 //! assert_eq!(s.len(), 1000);
 //! ```
 
+use super::gait::{models, typical_stride, HarmonicModel, StrideOptions};
+use super::import::ImportOptions;
 use super::Signal;
 use crate::error::{Error, Result};
 use nalgebra::Vector3;
@@ -29,6 +37,30 @@ pub enum SignalSource {
     Constant {
         /// ω, rad/s, sensor frame.
         omega: Vector3<f64>,
+    },
+    /// A built-in typical stride (`lower-back`, `foot`; see
+    /// [`crate::signal::gait::models`]), repeated for the scenario's duration
+    /// at its fs.
+    Gait {
+        /// Model name.
+        model: String,
+    },
+    /// A typical stride given as harmonics (e.g. made by the browser from an
+    /// uploaded recording), repeated for the scenario's duration at its fs.
+    Harmonics(HarmonicModel),
+    /// A recording in a text file (native only; in the browser, import the
+    /// bytes with [`crate::signal::import::import_bytes`] and pass `samples`).
+    /// Used sample for sample at its own rate, or, with `stride_average`, as
+    /// its typical stride resynthesised for the scenario's duration and fs.
+    Csv {
+        /// File path (relative to the working directory).
+        path: String,
+        /// What the importer should not detect by itself.
+        #[serde(default)]
+        import: ImportOptions,
+        /// Use the recording's typical stride instead of the samples.
+        #[serde(default)]
+        stride_average: bool,
     },
     /// Explicit samples at their own rate (the scenario's duration and fs are ignored).
     Samples {
@@ -49,6 +81,20 @@ impl SignalSource {
                 duration.unwrap_or(DEFAULT_DURATION),
                 fs.unwrap_or(DEFAULT_FS),
             ),
+            SignalSource::Gait { model } => {
+                models::builtin(model)?.synthesize(duration.unwrap_or(DEFAULT_DURATION), fs.unwrap_or(DEFAULT_FS))
+            }
+            SignalSource::Harmonics(m) => m.synthesize(duration.unwrap_or(DEFAULT_DURATION), fs.unwrap_or(DEFAULT_FS)),
+            SignalSource::Csv { path, import, stride_average } => {
+                let rec = read_recording(path, import)?;
+                if *stride_average {
+                    typical_stride(&rec, &StrideOptions::default())?
+                        .model
+                        .synthesize(duration.unwrap_or(DEFAULT_DURATION), fs.unwrap_or(DEFAULT_FS))
+                } else {
+                    Ok(rec)
+                }
+            }
             SignalSource::Samples { fs: rate, omega } => {
                 if omega.is_empty() {
                     return Err(Error::InvalidSignal("`samples.omega` is empty".into()));
@@ -65,6 +111,22 @@ impl SignalSource {
                 format!("constant ω = ({}, {}, {}) rad/s", omega.x, omega.y, omega.z)
             }
             SignalSource::Samples { fs, omega } => format!("{} samples at {fs} Hz", omega.len()),
+            SignalSource::Gait { model } => format!("typical stride gait:{model}"),
+            SignalSource::Harmonics(m) => format!("typical stride of {:.3} s given as harmonics", m.stride_time),
+            SignalSource::Csv { path, stride_average: false, .. } => format!("recording {path}"),
+            SignalSource::Csv { path, stride_average: true, .. } => format!("typical stride of recording {path}"),
         }
     }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+fn read_recording(path: &str, opts: &ImportOptions) -> Result<Signal> {
+    Ok(super::import::import_file(std::path::Path::new(path), opts)?.signal)
+}
+
+#[cfg(target_arch = "wasm32")]
+fn read_recording(path: &str, _opts: &ImportOptions) -> Result<Signal> {
+    Err(Error::Input(format!(
+        "cannot read the file `{path}` in the browser; import its bytes with signal::import::import_bytes and pass the samples"
+    )))
 }

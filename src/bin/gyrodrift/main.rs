@@ -8,10 +8,15 @@
 //! ```text
 //! gyrodrift simulate --omega 0,0,0 --rb 0.0023094011,0.0023094011,0.0023094011 --json
 //! gyrodrift bench
+//! gyrodrift inspect recording.csv --json
+//! gyrodrift simulate --csv recording.csv --rb 0.002,0,0
+//! gyrodrift simulate --signal gait:foot --wn 0.05
 //! ```
 
 mod args;
 mod bench;
+mod gait_model;
+mod inspect;
 mod output;
 mod simulate;
 
@@ -35,6 +40,10 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Measure the cost of one run-step (ns) on this machine.
     Bench(bench::BenchArgs),
+    /// Show what a recording contains: columns, units, rate, duration, strides.
+    Inspect(inspect::InspectArgs),
+    /// Regenerate the built-in gait models from the IPOL recordings.
+    GaitModel(gait_model::GaitModelArgs),
 }
 
 fn main() -> ExitCode {
@@ -42,6 +51,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Simulate(a) => simulate::main(a),
         Command::Bench(a) => bench::main(a),
+        Command::Inspect(a) => inspect::main(a),
+        Command::GaitModel(a) => gait_model::main(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

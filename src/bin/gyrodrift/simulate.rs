@@ -4,6 +4,7 @@
 use crate::args::{pair, per_axis, vector3};
 use crate::output;
 use gyrodrift::noise::{BiasInstability, NoiseModel, ResidualBias};
+use gyrodrift::signal::import::{ColumnRef, GyroUnit, ImportOptions};
 use gyrodrift::signal::SignalSource;
 use gyrodrift::sim::{parallel, Summary};
 use gyrodrift::Scenario;
@@ -23,12 +24,33 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "FILE")]
     scenario: Option<PathBuf>,
     /// Constant angular velocity ω, rad/s (sensor frame).
-    #[arg(long, value_name = "X,Y,Z", value_parser = vector3, allow_hyphen_values = true)]
+    #[arg(long, value_name = "X,Y,Z", value_parser = vector3, allow_hyphen_values = true, conflicts_with_all = ["signal", "csv"])]
     omega: Option<[f64; 3]>,
+    /// A built-in signal: gait:lower-back or gait:foot (typical strides, 60 s at 128 Hz by default).
+    #[arg(long, value_name = "gait:NAME", conflicts_with = "csv")]
+    signal: Option<String>,
+    /// A recording (CSV/TSV/whitespace text), used sample for sample at its own rate
+    /// (see `gyrodrift inspect FILE` for what is detected).
+    #[arg(long, value_name = "FILE")]
+    csv: Option<PathBuf>,
+    /// With --csv: the sensor whose gyro columns to use (files with several sensors).
+    #[arg(long, value_name = "NAME", requires = "csv")]
+    sensor: Option<String>,
+    /// With --csv: gyro x, y, z columns by name or 1-based number.
+    #[arg(long, value_name = "A,B,C", value_parser = gyro_cols, requires = "csv")]
+    gyro_cols: Option<[ColumnRef; 3]>,
+    /// With --csv: gyro units of the file (rad/s, deg/s, mdps) when the header does not say.
+    #[arg(long, value_name = "UNIT", requires = "csv")]
+    units: Option<GyroUnit>,
+    /// With --csv: use the recording's typical stride (15 harmonics averaged over the strides),
+    /// resynthesised for --duration (60 s) at 128 Hz, instead of the samples.
+    #[arg(long, requires = "csv")]
+    stride_average: bool,
     /// Signal duration, s [default: 60].
     #[arg(long, value_name = "S")]
     duration: Option<f64>,
-    /// Sampling rate, Hz [default: 128].
+    /// Sampling rate, Hz [default: 128]. With --csv: the file's sampling rate (when it has
+    /// no time column or rate line).
     #[arg(long, value_name = "HZ")]
     fs: Option<f64>,
     /// Residual bias b, rad/s per axis (constant, the same in every run).
@@ -72,19 +94,43 @@ pub struct SimulateArgs {
     print_scenario: bool,
 }
 
+fn gyro_cols(s: &str) -> Result<[ColumnRef; 3], String> {
+    let v: Vec<ColumnRef> = s.split(',').map(str::parse).collect::<Result<_, _>>()?;
+    v.try_into().map_err(|v: Vec<ColumnRef>| format!("expected three columns A,B,C, got {}", v.len()))
+}
+
+/// The signal of the flags: --csv, --signal gait:NAME or --omega.
+fn signal_source(a: &SimulateArgs) -> Result<SignalSource, String> {
+    if let Some(path) = &a.csv {
+        let import = ImportOptions { sensor: a.sensor.clone(), gyro_cols: a.gyro_cols.clone(), units: a.units, fs: a.fs, time_col: None };
+        return Ok(SignalSource::Csv { path: path.display().to_string(), import, stride_average: a.stride_average });
+    }
+    if let Some(s) = &a.signal {
+        let name = s.strip_prefix("gait:").ok_or_else(|| format!("--signal `{s}`: expected gait:NAME ({})", gait_names()))?;
+        gyrodrift::signal::gait::models::builtin(name).map_err(|e| e.to_string())?;
+        return Ok(SignalSource::Gait { model: name.to_string() });
+    }
+    let omega = a.omega.ok_or("give --scenario FILE or a signal (--omega X,Y,Z in rad/s, --signal gait:NAME or --csv FILE)")?;
+    Ok(SignalSource::Constant { omega: omega.into() })
+}
+
+fn gait_names() -> String {
+    gyrodrift::signal::gait::models::names().iter().map(|n| format!("gait:{n}")).collect::<Vec<_>>().join(", ")
+}
+
 /// The scenario described by the arguments.
 fn scenario(a: &SimulateArgs) -> Result<Scenario, String> {
     let flags_noise = a.rb.is_some() || a.sf.is_some() || a.wn.is_some() || a.bi_step.is_some() || a.bi_rrw.is_some() || a.bi_gm.is_some();
     let mut sc = match &a.scenario {
         Some(path) => {
-            if a.omega.is_some() || flags_noise {
-                return Err("--scenario gives the signal and noise; do not combine it with --omega/--rb/--sf/--wn/--bi-*".into());
+            if a.omega.is_some() || a.signal.is_some() || a.csv.is_some() || flags_noise {
+                return Err("--scenario gives the signal and noise; do not combine it with --omega/--signal/--csv/--rb/--sf/--wn/--bi-*".into());
             }
             let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
             Scenario::from_json(&text).map_err(|e| format!("{}: {e}", path.display()))?
         }
         None => {
-            let omega = a.omega.ok_or("give --scenario FILE or a signal (--omega X,Y,Z in rad/s)")?;
+            let signal = signal_source(a)?;
             let mut noise = NoiseModel::default();
             noise.residual_bias = a.rb.map(|b| ResidualBias::Fixed(b.into()));
             noise.scale_factor = a.sf.map(Into::into);
@@ -95,13 +141,13 @@ fn scenario(a: &SimulateArgs) -> Result<Scenario, String> {
                 (_, _, Some([sigma, tau])) => Some(BiasInstability::GaussMarkov { sigma: sigma.into(), tau }),
                 _ => None,
             };
-            Scenario { noise: noise.into(), ..Scenario::new(SignalSource::Constant { omega: omega.into() }) }
+            Scenario { noise: noise.into(), ..Scenario::new(signal) }
         }
     };
     if a.duration.is_some() {
         sc.duration = a.duration;
     }
-    if a.fs.is_some() {
+    if a.fs.is_some() && a.csv.is_none() {
         sc.fs = a.fs;
     }
     if let Some(r) = a.runs {

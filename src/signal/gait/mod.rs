@@ -5,9 +5,9 @@
 //! ```text
 //! Signal ─► walking part(s) (given [start, end) sample ranges, or detected)
 //!        ─► stride period T (autocorrelation, lags 0.5–2.5 s)
-//!        ─► segmentation axis (given, or the axis with the most power at the stride frequency 1/T)
-//!        ─► that axis smoothed to its fundamental (moving mean of T/2, twice); from its highest peak, the
-//!           highest point 0.7·T–1.4·T further on (and back), to the part's ends, bounds the strides
+//!        ─► segmentation axis (given, or the axis whose variance is most at the stride frequency 1/T)
+//!        ─► that axis band-passed to its fundamental (moving means of T/2 minus T, each twice); its upward zero crossings
+//!           (with hysteresis) 0.6·T–1.6·T apart bound the strides; strides more than 15 % off the median length are dropped
 //!        ─► per stride and axis, DFT coefficients c_h = (1/L)·Σ_j ω_j e^{−2πi·h·j/L}, h = 0..15
 //!        ─► align the strides in time: c_h ← c_h·e^{i·h·θ}, θ maximising the correlation with the mean stride
 //!        ─► average over strides: mean c_0, amplitudes 2|c_h|, circular mean of the phases, stride time
@@ -267,48 +267,45 @@ fn smooth(x: &[f64], w: usize) -> Vec<f64> {
     once(&once(x))
 }
 
+/// The fundamental of a stride of `t` samples: smooth(x, t/2) − smooth(x, t)
+/// (the second removes the fundamental and keeps the slow drift).
+fn fundamental(x: &[f64], t: usize) -> Vec<f64> {
+    let a = smooth(x, (t / 2).max(1));
+    let b = smooth(x, t.max(1));
+    a.iter().zip(&b).map(|(p, q)| p - q).collect()
+}
+
 /// Stride boundaries (sample indices into `x`) on a segmentation signal
-/// with stride period `t` (samples): from the highest peak (of the polarity
-/// with the larger excursion), step forward and backward to the highest
-/// value 0.7·t–1.4·t away, while it stays above the median, to the part's ends.
-fn stride_bounds(x: &[f64], t: usize) -> Vec<[usize; 2]> {
-    let n = x.len();
-    if n < 2 {
+/// smoothed to its fundamental, stride period `t` (samples): its upward
+/// crossings of the mean, with hysteresis (the signal must dip below
+/// −¼ SD between crossings); consecutive crossings 0.6·t–1.6·t apart bound
+/// a stride.
+fn stride_bounds(y: &[f64], t: usize) -> Vec<[usize; 2]> {
+    let n = y.len();
+    if n < 3 {
         return vec![];
     }
-    let mut sorted: Vec<f64> = x.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    let (p1, p99) = (percentile_sorted(&sorted, 1.0), percentile_sorted(&sorted, 99.0));
-    let m = percentile_sorted(&sorted, 50.0);
-    let sign = if p99 - m >= m - p1 { 1.0 } else { -1.0 };
-    let y: Vec<f64> = x.iter().map(|v| sign * (v - m)).collect();
-    let is_peak = |k: usize| k > 0 && k + 1 < n && y[k] >= y[k - 1] && y[k] >= y[k + 1];
-    let argmax = |a: usize, b: usize| (a..b).filter(|&k| is_peak(k)).max_by(|&i, &j| y[i].total_cmp(&y[j]));
-    let Some(anchor) = argmax(0, n) else { return vec![] };
-    let floor = 0.0; // above the median: a peak, not a trough
-    let (lo, hi) = ((0.7 * t as f64).round() as usize, (1.4 * t as f64).round() as usize);
-    let mut peaks = vec![anchor];
-    let mut p = anchor;
-    while p + lo < n {
-        match argmax(p + lo, (p + hi + 1).min(n)) {
-            Some(q) if y[q] > floor && (q + 1 < n || p + hi < n) && q + 1 < n => {
-                peaks.push(q);
-                p = q;
-            }
-            _ => break,
+    let m = y.iter().sum::<f64>() / n as f64;
+    let sd = (y.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / n as f64).sqrt();
+    let h = 0.25 * sd;
+    let mut ups = Vec::new();
+    let mut armed = false;
+    for k in 1..n {
+        if y[k] - m < -h {
+            armed = true;
+        }
+        if armed && y[k - 1] - m < 0.0 && y[k] - m >= 0.0 {
+            ups.push(k);
+            armed = false;
         }
     }
-    p = anchor;
-    while p >= lo {
-        match argmax(p.saturating_sub(hi), p - lo + 1) {
-            Some(q) if y[q] > floor && (q > 0 || p < hi) => {
-                peaks.insert(0, q);
-                p = q;
-            }
-            _ => break,
-        }
-    }
-    peaks.windows(2).map(|w| [w[0], w[1]]).collect()
+    ups.windows(2)
+        .filter(|w| {
+            let d = (w[1] - w[0]) as f64;
+            d >= 0.6 * t as f64 && d <= 1.6 * t as f64
+        })
+        .map(|w| [w[0], w[1]])
+        .collect()
 }
 
 /// DFT coefficients c_h, h = 0..=H, of one stride of one axis: (re, im).
@@ -403,9 +400,12 @@ pub fn typical_stride_pooled(recordings: &[(&Signal, Option<Vec<[usize; 2]>>)], 
             Some((t, _)) => {
                 periods.push(Some(t));
                 for k in 0..3 {
-                    let f = smooth(&seg.iter().map(|w| w[k]).collect::<Vec<_>>(), (t / 2).max(1));
-                    let m = f.iter().sum::<f64>() / f.len() as f64;
-                    power[k] += f.iter().map(|v| (v - m) * (v - m)).sum::<f64>();
+                    let f = fundamental(&seg.iter().map(|w| w[k]).collect::<Vec<_>>(), t);
+                    // the fundamental's share of the axis's variance: the axis
+                    // most dominated by the stride rhythm crosses zero most cleanly
+                    let x: Vec<f64> = seg.iter().map(|w| w[k]).collect();
+                    let var = autocorr(&x, 0).max(1e-300);
+                    power[k] += f.iter().map(|v| v * v).sum::<f64>() / f.len() as f64 / var;
                 }
             }
             None => periods.push(None),
@@ -417,10 +417,14 @@ pub fn typical_stride_pooled(recordings: &[(&Signal, Option<Vec<[usize; 2]>>)], 
     for ((s, [a, b]), t) in parts.iter().zip(&periods) {
         let Some(t) = t else { continue };
         let x: Vec<f64> = s.omega[*a..*b].iter().map(|w| w[axis]).collect();
-        strides.extend(stride_bounds(&smooth(&x, (t / 2).max(1)), *t).into_iter().map(|[p, q]| (*s, [a + p, a + q])));
+        strides.extend(stride_bounds(&fundamental(&x, *t), *t).into_iter().map(|[p, q]| (*s, [a + p, a + q])));
     }
-    if std::env::var_os("GYRODRIFT_DEBUG_STRIDES").is_some() {
-        eprintln!("axis {axis} periods {periods:?} strides {:?}", strides.iter().map(|s| s.1).collect::<Vec<_>>());
+    // drop mis-segmented strides: keep those within ±15 % of the median length
+    if !strides.is_empty() {
+        let mut len: Vec<f64> = strides.iter().map(|(s, [p, q])| (q - p) as f64 / s.fs).collect();
+        len.sort_by(f64::total_cmp);
+        let med = percentile_sorted(&len, 50.0);
+        strides.retain(|(s, [p, q])| ((q - p) as f64 / s.fs - med).abs() <= 0.15 * med);
     }
     if strides.len() < 2 {
         return Err(Error::InvalidSignal(format!(

@@ -159,7 +159,7 @@ pub mod ipol {
         Ok(ModelFile {
             attribution: "Derived from the IPOL gait data set: C. Voisard et al., \
                 \"A Reference Data Set for the Study of Healthy Subject Gait with Inertial Measurement Units\", \
-                Image Processing On Line 13 (2023), https://www.ipol.im/pub/art/2023/497/ (data under the AGPL-3.0). \
+                Image Processing On Line (2023), https://www.ipol.im/pub/art/2023/497/ (data under the AGPL-3.0). \
                 Xsens MTw Awinda, 100 Hz. Only harmonic coefficients are shipped."
                 .into(),
             regenerate: "gyrodrift gait-model --data ../shared/data/gait-ipol --out src/signal/gait/models.json".into(),

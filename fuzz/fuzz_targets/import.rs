@@ -1,0 +1,38 @@
+//! Fuzz target for the recording importer: any bytes, with options chosen
+//! by the first byte, must give a signal or an error — never a panic.
+//! Run: RUSTC_BOOTSTRAP=1 cargo fuzz run import -- -max_total_time=600
+#![no_main]
+
+use gyrodrift::signal::gait::{typical_stride, StrideOptions};
+use gyrodrift::signal::import::{import_bytes, ColumnRef, GyroUnit, ImportOptions};
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    let (flags, body) = match data.split_first() {
+        Some((f, b)) => (*f, b),
+        None => (0, data),
+    };
+    let mut opts = ImportOptions::default();
+    if flags & 1 != 0 {
+        opts.fs = Some(100.0);
+    }
+    if flags & 2 != 0 {
+        opts.units = Some(GyroUnit::DegPerS);
+    }
+    if flags & 4 != 0 {
+        opts.gyro_cols = Some([ColumnRef::Index(2), ColumnRef::Index(3), ColumnRef::Index(4)]);
+    }
+    if flags & 8 != 0 {
+        opts.sensor = Some("a".into());
+    }
+    if flags & 16 != 0 {
+        opts.time_col = Some(ColumnRef::Index(1));
+    }
+    if let Ok(im) = import_bytes(body, &opts) {
+        assert!(im.signal.omega.iter().all(|w| w.iter().all(|c| c.is_finite())));
+        assert!(im.signal.fs > 0.0 && im.signal.fs.is_finite());
+        if flags & 32 != 0 && im.signal.len() < 20_000 {
+            let _ = typical_stride(&im.signal, &StrideOptions::default());
+        }
+    }
+});

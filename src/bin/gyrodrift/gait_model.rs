@@ -1,0 +1,32 @@
+//! `gyrodrift gait-model`: regenerates the built-in gait models
+//! (src/signal/gait/models.json) from the IPOL recordings by the
+//! typical-stride pipeline.
+
+use gyrodrift::signal::gait::models::ipol;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct GaitModelArgs {
+    /// Folder of the IPOL gait data set (N-1.json, N-1_lb.txt, N-1_rf.txt).
+    #[arg(long, value_name = "DIR", default_value = "../shared/data/gait-ipol")]
+    data: PathBuf,
+    /// Write the JSON here (default: standard output).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+}
+
+pub fn main(a: GaitModelArgs) -> Result<(), String> {
+    let f = ipol::derive(&a.data).map_err(|e| e.to_string())?;
+    let text = serde_json::to_string_pretty(&f).expect("json") + "\n";
+    match a.out {
+        Some(p) => std::fs::write(&p, text).map_err(|e| format!("cannot write {}: {e}", p.display()))?,
+        None => print!("{text}"),
+    }
+    for (name, m) in &f.models {
+        eprintln!(
+            "gait:{name}: {} strides, T = {:.3} ± {:.3} s, mean |ω| {:.4} rad/s",
+            m.report.strides, m.report.stride_time_mean, m.report.stride_time_sd, m.report.mean_magnitude
+        );
+    }
+    Ok(())
+}
