@@ -24,7 +24,8 @@
 //! ```
 //! use gyrodrift::signal::{gait, Signal};
 //! use std::f64::consts::PI;
-//! // 20 strides of 1.2 s at 100 Hz: a 2-harmonic signal is recovered exactly
+//! // 20 strides of 1.2 s at 100 Hz of a 2-harmonic signal; the strides near the
+//! // part's ends may be a sample off (truncated moving means), hence 1 %
 //! let fs = 100.0;
 //! let omega = (0..2400).map(|k| {
 //!     let t = k as f64 / fs;
@@ -33,8 +34,8 @@
 //! let s = Signal::from_samples(fs, omega).unwrap();
 //! let ts = gait::typical_stride(&s, &gait::StrideOptions::default()).unwrap();
 //! assert_eq!(ts.report.axis, 0);
-//! assert!((ts.model.stride_time - 1.2).abs() < 1e-9); // s
-//! assert!((ts.model.axes[0].amplitude[0] - 1.5).abs() < 1e-9); // rad/s
+//! assert!((ts.model.stride_time - 1.2).abs() < 0.012); // s
+//! assert!((ts.model.axes[0].amplitude[0] - 1.5).abs() < 0.015); // rad/s
 //! ```
 
 pub mod models;
@@ -237,12 +238,12 @@ fn period(part: &[Vector3<f64>], fs: f64) -> Option<(usize, [f64; 3])> {
     // both count, so the stride — where all axes repeat — wins over the step
     let var: Vec<f64> = (0..3).map(|a| autocorr(&axes[a], 0).max(1e-300)).collect();
     let total: Vec<f64> = ac.iter().map(|a| (0..3).map(|k| a[k] / var[k]).sum()).collect();
-    // the global maximum of the summed autocorrelation, at a local peak
-    let (i, _) = total
-        .iter()
-        .enumerate()
-        .filter(|&(i, v)| i > 0 && i + 1 < total.len() && *v >= total[i - 1] && *v >= total[i + 1])
-        .max_by(|a, b| a.1.total_cmp(b.1))?;
+    // the shortest lag whose local peak of the summed autocorrelation is
+    // within 10 % of the highest (a periodic signal peaks again at 2T, 3T)
+    let peaks: Vec<(usize, f64)> =
+        (1..total.len().saturating_sub(1)).filter(|&i| total[i] >= total[i - 1] && total[i] >= total[i + 1]).map(|i| (i, total[i])).collect();
+    let best = peaks.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+    let &(i, _) = peaks.iter().find(|p| p.1 >= best - 0.1 * best.abs())?;
     Some((lo + i, ac[i]))
 }
 
