@@ -8,10 +8,15 @@
 //! ```text
 //! gyrodrift simulate --omega 0,0,0 --rb 0.0023094011,0.0023094011,0.0023094011 --json
 //! gyrodrift bench
+//! gyrodrift inspect recording.csv --json
+//! gyrodrift simulate --csv recording.csv --rb 0.002,0,0
+//! gyrodrift simulate --signal gait:foot --wn 0.05
 //! ```
 
 mod args;
 mod bench;
+mod gait_model;
+mod inspect;
 mod output;
 mod simulate;
 mod study;
@@ -42,6 +47,10 @@ enum Command {
     Study(study::StudyArgs),
     /// Regenerate the data, plots and findings of the paper's Fig. 3–7 into a directory.
     Reproduce(reproduce::ReproduceArgs),
+    /// Show what a recording contains: columns, units, rate, duration, strides.
+    Inspect(inspect::InspectArgs),
+    /// Regenerate the built-in gait models from the IPOL recordings.
+    GaitModel(gait_model::GaitModelArgs),
 }
 
 fn main() -> ExitCode {
@@ -51,6 +60,8 @@ fn main() -> ExitCode {
         Command::Bench(a) => bench::main(a),
         Command::Study(a) => study::main(a),
         Command::Reproduce(a) => reproduce::main(a),
+        Command::Inspect(a) => inspect::main(a),
+        Command::GaitModel(a) => gait_model::main(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
