@@ -3,16 +3,24 @@
 //!
 //! A [`NoiseModel`] says which of the paper's error types corrupt the
 //! reference signal and how strongly; all may be combined. Units are
-//! simulation units: rad/s, per sample, fractions. (Datasheet units are
-//! converted to these elsewhere.) The measured rate at sample k is built in
-//! this fixed order:
+//! simulation units: rad/s, per sample, fractions. Datasheet units are
+//! converted to these by [`spec::GyroSpec`] (values with units parsed by
+//! [`units`]; device figures in [`presets`]). The measured rate at sample k
+//! is built in this fixed order:
 //!
 //! ```text
-//! ω̃_k = (1 + s) ⊙ ω_k      scale factor s (per axis), multiplies the true rate
-//!     + b_rb                residual bias (constant over a run; fixed or drawn per run)
-//!     + b_bi,k              bias instability: random walk or Gauss–Markov, b_bi,0 = 0
-//!     + σ ⊙ n_k             white noise, n_k ~ N(0, I), per-sample σ per axis
+//! ω̃_k = Q( clip( (1 + s) ⊙ (M·ω_k)     misalignment M (3×3, identity = aligned), then scale factor s
+//!                + b_rb                residual bias (constant over a run; fixed or drawn per run)
+//!                + b_bi,k              bias instability: random walk or Gauss–Markov, b_bi,0 = 0
+//!                + σ ⊙ n_k ,           white noise, n_k ~ N(0, I), per-sample σ per axis
+//!            ±FS ) )                   saturation: each axis clipped to the full scale FS
+//!                                      quantisation: Q(x) = q·round(x/q), resolution q
 //! ```
+//!
+//! Misalignment, saturation and quantisation are optional; without them the
+//! kernel folds (1+s)⊙ω + additive noise straight into its half-angle
+//! vector (the fast path). With any of them it runs the same loop on the
+//! output of [`MeasurementStage`], which builds ω̃ for a block of samples.
 //!
 //! [`NoiseModel::validate`] rejects negative σ, τ ≤ 0 and non-finite values,
 //! naming the parameter. [`NoiseModel::components`] splits a combined model
@@ -32,9 +40,14 @@
 //! ```
 
 mod generators;
+mod measurement;
 mod per_axis;
+pub mod presets;
+pub mod spec;
+pub mod units;
 
 pub use generators::RunNoise;
+pub use measurement::MeasurementStage;
 pub use per_axis::PerAxis;
 
 use crate::error::{non_negative, positive, Result};
@@ -52,11 +65,28 @@ pub enum NoiseKind {
     WhiteNoise,
     /// Slowly wandering bias (random walk or Gauss–Markov).
     BiasInstability,
+    /// Sensor axes not aligned with the body axes (3×3 matrix M).
+    Misalignment,
+    /// Measurement range: rates clipped to the full scale.
+    Saturation,
+    /// Finite resolution: rates rounded to a multiple of one LSB.
+    Quantisation,
 }
 
 impl NoiseKind {
     /// All kinds in the order used for tables.
-    pub const ALL: [NoiseKind; 4] =
+    pub const ALL: [NoiseKind; 7] = [
+        NoiseKind::ResidualBias,
+        NoiseKind::ScaleFactor,
+        NoiseKind::WhiteNoise,
+        NoiseKind::BiasInstability,
+        NoiseKind::Misalignment,
+        NoiseKind::Saturation,
+        NoiseKind::Quantisation,
+    ];
+
+    /// The paper's four error types.
+    pub const PAPER: [NoiseKind; 4] =
         [NoiseKind::ResidualBias, NoiseKind::ScaleFactor, NoiseKind::WhiteNoise, NoiseKind::BiasInstability];
 
     /// Short code used by the CLI and the page (`rb`, `sf`, `wn`, `bi`).
@@ -66,6 +96,9 @@ impl NoiseKind {
             NoiseKind::ScaleFactor => "sf",
             NoiseKind::WhiteNoise => "wn",
             NoiseKind::BiasInstability => "bi",
+            NoiseKind::Misalignment => "ma",
+            NoiseKind::Saturation => "sat",
+            NoiseKind::Quantisation => "qz",
         }
     }
 
@@ -76,6 +109,9 @@ impl NoiseKind {
             NoiseKind::ScaleFactor => "scale factor",
             NoiseKind::WhiteNoise => "white noise",
             NoiseKind::BiasInstability => "bias instability",
+            NoiseKind::Misalignment => "misalignment",
+            NoiseKind::Saturation => "saturation",
+            NoiseKind::Quantisation => "quantisation",
         }
     }
 }
@@ -168,6 +204,19 @@ pub struct NoiseModel {
     /// Bias instability.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bias_instability: Option<BiasInstability>,
+    /// Misalignment matrix M, rows = sensor axes, applied as M·ω before the
+    /// scale factor; identity = aligned (fractions: 0.02 off the diagonal
+    /// = 2 % cross-axis sensitivity).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub misalignment: Option<[[f64; 3]; 3]>,
+    /// Full scale (measurement range) per axis, rad/s: each axis of the
+    /// measured rate is clipped to ±full_scale.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub full_scale: Option<PerAxis>,
+    /// Resolution (one LSB) per axis, rad/s: the measured rate is rounded
+    /// to the nearest multiple (quantisation).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub resolution: Option<PerAxis>,
 }
 
 impl NoiseModel {
@@ -202,6 +251,40 @@ impl NoiseModel {
         if let Some(b) = &self.bias_instability {
             b.validate()?;
         }
+        if let Some(m) = &self.misalignment {
+            for (i, row) in m.iter().enumerate() {
+                for (j, v) in row.iter().enumerate() {
+                    crate::error::finite(&format!("misalignment[{i}][{j}]"), *v)?;
+                }
+            }
+            let det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+                + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+            if det <= 0.0 {
+                return Err(crate::Error::param(
+                    "misalignment",
+                    format!("{m:?}"),
+                    "must be close to the identity (determinant > 0): it is the full matrix M, not M − I",
+                ));
+            }
+        }
+        for (name, v) in [("full_scale", &self.full_scale), ("resolution", &self.resolution)] {
+            if let Some(v) = v {
+                for (i, x) in v.0.iter().enumerate() {
+                    positive(&format!("{name}[{i}]"), *x)?;
+                }
+            }
+        }
+        if let (Some(fs), Some(q)) = (&self.full_scale, &self.resolution) {
+            for i in 0..3 {
+                if q.0[i] > fs.0[i] {
+                    return Err(crate::Error::param(
+                        format!("resolution[{i}]"),
+                        q.0[i],
+                        format!("must not exceed full_scale[{i}] = {} rad/s", fs.0[i]),
+                    ));
+                }
+            }
+        }
         Ok(())
     }
 
@@ -231,6 +314,15 @@ impl NoiseModel {
         }
         if let Some(bi) = &self.bias_instability {
             out.push((NoiseKind::BiasInstability, NoiseModel { bias_instability: Some(bi.clone()), ..Default::default() }));
+        }
+        if let Some(m) = &self.misalignment {
+            out.push((NoiseKind::Misalignment, NoiseModel { misalignment: Some(*m), ..Default::default() }));
+        }
+        if let Some(f) = &self.full_scale {
+            out.push((NoiseKind::Saturation, NoiseModel { full_scale: Some(*f), ..Default::default() }));
+        }
+        if let Some(q) = &self.resolution {
+            out.push((NoiseKind::Quantisation, NoiseModel { resolution: Some(*q), ..Default::default() }));
         }
         out
     }

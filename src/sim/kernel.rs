@@ -15,6 +15,13 @@
 //!     renormalise δq
 //! ```
 //!
+//! With misalignment, saturation or quantisation in the model the same loop
+//! runs as the `MEASURED = true` variant: once per block,
+//! [`MeasurementStage::half_angles`](crate::noise::MeasurementStage::half_angles)
+//! turns the additive noise into the full measured half-angle vector
+//! ω̃_kΔt/2, and `h` is read from it. The `MEASURED = false` fast path is
+//! unchanged.
+//!
 //! The fast path uses short series (exact to double precision, see
 //! [`super::quat`]) for every lane; a lane outside their range is redone
 //! with `libm`. A run's result depends only on the prepared signal, the
@@ -43,13 +50,19 @@ pub(crate) fn run_group(p: &Prepared, runs: &[u64], metrics: &mut Vec<RunMetrics
             return unsafe { run_group_avx2(p, runs, metrics, curves) };
         }
     }
-    run_group_generic(p, runs, metrics, curves)
+    if p.measurement().is_some() {
+        return run_group_generic::<true>(p, runs, metrics, curves);
+    }
+    run_group_generic::<false>(p, runs, metrics, curves)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn run_group_avx2(p: &Prepared, runs: &[u64], metrics: &mut Vec<RunMetrics>, curves: &mut Vec<f64>) {
-    run_group_generic(p, runs, metrics, curves)
+    if p.measurement().is_some() {
+        return run_group_generic::<true>(p, runs, metrics, curves);
+    }
+    run_group_generic::<false>(p, runs, metrics, curves)
 }
 
 #[inline(always)]
@@ -58,7 +71,7 @@ fn lanes(f: impl FnMut(usize) -> f64) -> Lanes {
 }
 
 #[inline(always)]
-fn run_group_generic(p: &Prepared, runs: &[u64], metrics: &mut Vec<RunMetrics>, curves: &mut Vec<f64>) {
+fn run_group_generic<const MEASURED: bool>(p: &Prepared, runs: &[u64], metrics: &mut Vec<RunMetrics>, curves: &mut Vec<f64>) {
     debug_assert!(!runs.is_empty() && runs.len() <= LANES);
     // Unused lanes repeat the last run; their results are dropped.
     let mut noise: [RunNoise; LANES] =
@@ -85,7 +98,14 @@ fn run_group_generic(p: &Prepared, runs: &[u64], metrics: &mut Vec<RunMetrics>, 
     let mut start = 0usize;
     while start < n {
         let len = BLOCK.min(n - start);
-        if varies {
+        if MEASURED {
+            let (stage, omega) = p.measurement().expect("MEASURED runs have a measurement stage");
+            for (l, b) in buf.iter_mut().enumerate() {
+                noise[l].fill(&mut b[..len]);
+                let rb = [bias[0][l], bias[1][l], bias[2][l]];
+                stage.half_angles(&omega[start..start + len], rb, hdt, &mut b[..len]);
+            }
+        } else if varies {
             for (l, b) in buf.iter_mut().enumerate() {
                 noise[l].fill(&mut b[..len]);
             }
@@ -95,9 +115,15 @@ fn run_group_generic(p: &Prepared, runs: &[u64], metrics: &mut Vec<RunMetrics>, 
             let hi = h_ideal[k];
             let [cw, cx, cy, cz] = inv_ideal[k];
             // Noisy half-angle vector and its exponential.
-            let hx = lanes(|l| gain[0] * hi[0] + (bias[0][l] + buf[l][i][0]) * hdt);
-            let hy = lanes(|l| gain[1] * hi[1] + (bias[1][l] + buf[l][i][1]) * hdt);
-            let hz = lanes(|l| gain[2] * hi[2] + (bias[2][l] + buf[l][i][2]) * hdt);
+            let (hx, hy, hz) = if MEASURED {
+                (lanes(|l| buf[l][i][0]), lanes(|l| buf[l][i][1]), lanes(|l| buf[l][i][2]))
+            } else {
+                (
+                    lanes(|l| gain[0] * hi[0] + (bias[0][l] + buf[l][i][0]) * hdt),
+                    lanes(|l| gain[1] * hi[1] + (bias[1][l] + buf[l][i][1]) * hdt),
+                    lanes(|l| gain[2] * hi[2] + (bias[2][l] + buf[l][i][2]) * hdt),
+                )
+            };
             let p2 = lanes(|l| hx[l] * hx[l] + hy[l] * hy[l] + hz[l] * hz[l]);
             let mut c = lanes(|l| cos_sinc_series(p2[l]).0);
             let mut s = lanes(|l| cos_sinc_series(p2[l]).1);

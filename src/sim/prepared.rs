@@ -15,7 +15,7 @@
 use super::kernel::{run_group, LANES};
 use super::quat::{conj, exp_half};
 use crate::error::{Error, Result};
-use crate::noise::NoiseModel;
+use crate::noise::{MeasurementStage, NoiseModel};
 use crate::signal::Signal;
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
@@ -97,6 +97,9 @@ pub struct Prepared {
     noise: NoiseModel,
     gain: [f64; 3],                 // 1 + s per axis
     seed: u64,
+    /// Misalignment / saturation / quantisation and the true rates ω_k (rad/s)
+    /// they need; `None` on the fast path.
+    measurement: Option<(MeasurementStage, Vec<[f64; 3]>)>,
 }
 
 impl Prepared {
@@ -124,7 +127,9 @@ impl Prepared {
             Some(s) => s.0.map(|s| 1.0 + s),
             None => [1.0; 3],
         };
-        Ok(Prepared { dt, half_angles, inverse_increments, curve_steps, noise: noise.clone(), gain, seed })
+        let measurement =
+            MeasurementStage::of(noise).map(|m| (m, signal.omega.iter().map(|w| [w.x, w.y, w.z]).collect()));
+        Ok(Prepared { dt, half_angles, inverse_increments, curve_steps, noise: noise.clone(), gain, seed, measurement })
     }
 
     /// Sampling interval Δt, s.
@@ -142,6 +147,11 @@ impl Prepared {
     /// The seed.
     pub fn seed(&self) -> u64 {
         self.seed
+    }
+    /// The measurement stage and the true rates ω_k (rad/s), when the model
+    /// has misalignment, saturation or quantisation.
+    pub fn measurement(&self) -> Option<(&MeasurementStage, &[[f64; 3]])> {
+        self.measurement.as_ref().map(|(m, w)| (m, w.as_slice()))
     }
     /// 1 + s per axis.
     pub fn gain(&self) -> [f64; 3] {
