@@ -21,6 +21,18 @@ fn run_step(c: &mut Criterion) {
                 scale_factor: Some(0.025.into()),
                 white_noise: Some(0.05.into()),
                 bias_instability: Some(BiasInstability::RandomWalk { step: 0.002.into() }),
+                ..Default::default()
+            },
+        ),
+        (
+            // The measurement stage (src/noise/measurement.rs): misalignment, saturation, quantisation.
+            "white_noise_measured",
+            NoiseModel {
+                white_noise: Some(0.05.into()),
+                misalignment: Some([[1.0, 0.02, 0.02], [0.02, 1.0, 0.02], [0.02, 0.02, 1.0]]),
+                full_scale: Some(34.9.into()),
+                resolution: Some(0.00106.into()),
+                ..Default::default()
             },
         ),
     ];

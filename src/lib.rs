@@ -23,6 +23,7 @@
 //! assert!((s.rms_deg.mean - 49.624).abs() < 1e-3); // degrees, 60 s at 128 Hz
 //! ```
 
+pub mod allan;
 pub mod error;
 pub mod noise;
 pub mod rng;

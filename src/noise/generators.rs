@@ -87,3 +87,25 @@ impl RunNoise {
         }
     }
 }
+
+/// The output of a gyro at rest (ω = 0) under `model`: `samples` measured
+/// rates (rad/s) at `fs` (Hz), drawn from the streams of run `run` of a
+/// scenario seeded `seed` — the noise the simulation integrates, e.g. for
+/// its Allan deviation. Saturation and quantisation apply (measurement stage).
+pub fn static_output(model: &NoiseModel, fs: f64, samples: usize, seed: u64, run: u64) -> crate::Result<Vec<[f64; 3]>> {
+    model.validate()?;
+    crate::error::positive("fs", fs)?;
+    let mut noise = RunNoise::new(model, 1.0 / fs, seed, run);
+    let bias = noise.constant_bias();
+    let mut out = vec![[0.0; 3]; samples];
+    noise.fill(&mut out);
+    let stage = super::MeasurementStage::of(model);
+    for o in out.iter_mut() {
+        let a = [o[0] + bias[0], o[1] + bias[1], o[2] + bias[2]];
+        *o = match &stage {
+            Some(s) => s.measure([0.0; 3], a),
+            None => a,
+        };
+    }
+    Ok(out)
+}

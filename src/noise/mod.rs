@@ -46,7 +46,7 @@ pub mod presets;
 pub mod spec;
 pub mod units;
 
-pub use generators::RunNoise;
+pub use generators::{static_output, RunNoise};
 pub use measurement::MeasurementStage;
 pub use per_axis::PerAxis;
 

@@ -32,6 +32,7 @@ pub fn models() -> Vec<(&'static str, NoiseModel)> {
         scale_factor: sf.scale_factor,
         white_noise: wn.white_noise,
         bias_instability: bi.bias_instability.clone(),
+        ..Default::default()
     };
     vec![("white noise", wn), ("residual bias", rb), ("scale factor", sf), ("bias instability", bi), ("combined", all)]
 }

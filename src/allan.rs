@@ -1,0 +1,377 @@
+//! Allan deviation and noise identification: from a static recording (or
+//! simulated noise, [`crate::noise::static_output`]) to the datasheet
+//! figures N, B and K.
+//!
+//! Data flow:
+//!
+//! ```text
+//! rate samples y_k (rad/s) at fs ─► phase x_k = Σ (y − ȳ)·τ0 (x_0 = 0)
+//!   ─► overlapping ADEV at τ = m·τ0, m = 1, 2, 4, …, 2m ≤ len − 1     (octave grid)
+//!      σ²(τ) = Σ_i (x_{i+2m} − 2x_{i+m} + x_i)² / (2 τ² (len+1−2m))
+//!   ─► noise type α per τ from the local slope (α = 2 only at the short-τ end), edf (NIST SP 1065 Table 5 "simple"),
+//!      confidence interval [√(ν σ²/χ²_{(1+c)/2}(ν)), √(ν σ²/χ²_{(1−c)/2}(ν))]   (statrs)
+//!   ─► fits on the log–log curve (MATLAB's "Inertial sensor noise analysis using Allan variance"):
+//!      N: line of slope −½ read at τ = 1 s; K: line of slope +½ read at τ = 3 s;
+//!      B: the flat part (slope 0) / √(2 ln 2/π)
+//! ```
+//!
+//! Removing the mean rate first does not change the ADEV (second
+//! differences cancel a constant) and keeps the phase small. The fits pick
+//! the interval whose slope is closest to the target, extend it to the
+//! neighbouring intervals within ±0.25 of the target slope, and average
+//! ln σ − μ ln τ over those points weighted by their edf. A slope further
+//! than 0.25 from every interval leaves that coefficient unidentified.
+//!
+//! ```
+//! use gyrodrift::allan::oadev;
+//! use rand::SeedableRng;
+//! use rand_distr::{Distribution, Normal};
+//! let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(1);
+//! let (fs, sigma) = (100.0, 0.01);
+//! let y: Vec<f64> = (0..100_000).map(|_| Normal::new(0.0, sigma).unwrap().sample(&mut rng)).collect();
+//! let a = oadev(&y, fs, 0.683).unwrap();
+//! let p = &a.points[4]; // τ = 16 samples
+//! let expected = sigma / (p.tau * fs).sqrt();
+//! assert!(p.ci_low <= expected && expected <= p.ci_high);
+//! let fit = a.fit();
+//! let n = fit.n.unwrap().value; // rad/√s
+//! assert!((n - sigma / fs.sqrt()).abs() < 0.02 * n);
+//! ```
+
+use crate::error::{positive, Error, Result};
+use crate::noise::spec::{flicker_floor_factor, GyroSpec};
+use crate::noise::units::Quantity;
+use serde::{Deserialize, Serialize};
+use statrs::distribution::{ChiSquared, ContinuousCDF};
+
+const RAD_TO_DEG: f64 = 180.0 / core::f64::consts::PI;
+
+/// Default two-sided confidence of the intervals (1 σ).
+pub const DEFAULT_CONFIDENCE: f64 = 0.683;
+
+/// Fewest samples an Allan deviation is computed from.
+pub const MIN_SAMPLES: usize = 8;
+
+/// One τ of an Allan deviation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct AllanPoint {
+    /// Averaging time τ = m/fs, s.
+    pub tau: f64,
+    /// Averaging factor m (samples).
+    pub m: usize,
+    /// Overlapping Allan deviation σ(τ), rad/s.
+    pub adev: f64,
+    /// Second differences summed.
+    pub terms: usize,
+    /// Power-law noise exponent α used for the edf (0 white rate, −1 flicker, −2 random walk, 2 white angle).
+    pub alpha: i32,
+    /// Equivalent degrees of freedom.
+    pub edf: f64,
+    /// Lower end of the confidence interval, rad/s.
+    pub ci_low: f64,
+    /// Upper end of the confidence interval, rad/s.
+    pub ci_high: f64,
+}
+
+/// An Allan deviation of one axis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AllanDeviation {
+    /// Sampling rate, Hz.
+    pub fs: f64,
+    /// Rate samples used.
+    pub samples: usize,
+    /// Two-sided confidence of the intervals (0.683 = 1 σ).
+    pub confidence: f64,
+    /// The octave grid.
+    pub points: Vec<AllanPoint>,
+}
+
+/// A fitted noise coefficient.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Coefficient {
+    /// Value in SI units (`unit`).
+    pub value: f64,
+    /// SI unit.
+    pub unit: String,
+    /// Value in datasheet units (`datasheet_unit`).
+    pub datasheet: f64,
+    /// Datasheet unit.
+    pub datasheet_unit: String,
+    /// The τ range (s) of the points the line was fitted on.
+    pub tau_range: [f64; 2],
+}
+
+/// N, B and K read off an Allan deviation (absent: not identified).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct NoiseFit {
+    /// Angle random walk N: the −½ line at τ = 1 s (rad/√s; °/√h).
+    pub n: Option<Coefficient>,
+    /// Bias instability B: flat part / 0.664 (rad/s; °/h).
+    pub b: Option<Coefficient>,
+    /// Rate random walk K: the +½ line at τ = 3 s (rad/s/√s; °/h/√h).
+    pub k: Option<Coefficient>,
+}
+
+impl NoiseFit {
+    /// The fitted figures as a datasheet spec (ARW, B, K; B's correlation time is not identified).
+    pub fn to_spec(&self) -> GyroSpec {
+        let q = |c: &Option<Coefficient>| c.as_ref().map(|c| Quantity::new(c.datasheet, &c.datasheet_unit.replace('√', "rt")));
+        GyroSpec {
+            angle_random_walk: q(&self.n),
+            bias_instability: q(&self.b),
+            rate_random_walk: q(&self.k),
+            ..Default::default()
+        }
+    }
+}
+
+/// edf of the overlapping ADEV, NIST SP 1065 Table 5 ("simple" formulae);
+/// `n` phase points, averaging factor `m`, noise exponent `alpha`.
+pub fn edf_simple(n: usize, m: usize, alpha: i32) -> f64 {
+    let (n, m) = (n as f64, m as f64);
+    match alpha {
+        2 => (n + 1.0) * (n - 2.0 * m) / (2.0 * (n - m)),
+        1 => {
+            let a = (n - 1.0) / (2.0 * m);
+            let b = (2.0 * m + 1.0) * (n - 1.0) / 4.0;
+            libm::exp(libm::sqrt(libm::log(a) * libm::log(b)))
+        }
+        0 => (3.0 * (n - 1.0) / (2.0 * m) - 2.0 * (n - 2.0) / n) * (4.0 * m * m / (4.0 * m * m + 5.0)),
+        -1 => {
+            if m == 1.0 {
+                2.0 * (n - 2.0) / (2.3 * n - 4.9)
+            } else {
+                5.0 * n * n / (4.0 * m * (n + 3.0 * m))
+            }
+        }
+        _ => {
+            let a = (n - 2.0) / (m * (n - 3.0) * (n - 3.0));
+            a * ((n - 1.0) * (n - 1.0) - 3.0 * m * (n - 1.0) + 4.0 * m * m)
+        }
+    }
+}
+
+/// Overlapping ADEV of `rate` (rad/s) sampled at `fs` (Hz) at averaging factors `ms` (unsorted ok).
+pub fn oadev_at(rate: &[f64], fs: f64, ms: &[usize], confidence: f64) -> Result<AllanDeviation> {
+    positive("fs", fs)?;
+    if !(confidence > 0.0 && confidence < 1.0) {
+        return Err(Error::param("confidence", confidence, "must be in (0, 1), e.g. 0.683"));
+    }
+    if rate.len() < MIN_SAMPLES {
+        return Err(Error::Input(format!("{} samples: the Allan deviation needs at least {MIN_SAMPLES}", rate.len())));
+    }
+    if let Some(k) = rate.iter().position(|v| !v.is_finite()) {
+        return Err(Error::Input(format!("sample {k} is not finite ({})", rate[k])));
+    }
+    let tau0 = 1.0 / fs;
+    let mean = rate.iter().sum::<f64>() / rate.len() as f64;
+    let mut phase = Vec::with_capacity(rate.len() + 1);
+    phase.push(0.0);
+    let mut x = 0.0;
+    for y in rate {
+        x += (y - mean) * tau0;
+        phase.push(x);
+    }
+    let np = phase.len();
+    let mut ms: Vec<usize> = ms.to_vec();
+    ms.sort_unstable();
+    ms.dedup();
+    let mut points = Vec::new();
+    for &m in &ms {
+        if m == 0 || 2 * m > np - 2 {
+            return Err(Error::param("m", m, format!("must be in 1..={} for {} samples", (np - 2) / 2, rate.len())));
+        }
+        let terms = np - 2 * m;
+        let s: f64 = (0..terms)
+            .map(|i| {
+                let d = phase[i + 2 * m] - 2.0 * phase[i + m] + phase[i];
+                d * d
+            })
+            .sum();
+        let tau = m as f64 * tau0;
+        let adev = (s / (2.0 * terms as f64)).sqrt() / tau;
+        points.push(AllanPoint { tau, m, adev, terms, alpha: 0, edf: 0.0, ci_low: 0.0, ci_high: 0.0 });
+    }
+    // Noise type from the local slope, then edf and interval.
+    // Phase-noise types (α = 2: white angle noise, e.g. quantisation) are
+    // accepted only at the short-τ end, before any frequency-noise type:
+    // at long τ a steep local slope is the estimator's scatter, and the
+    // white-phase edf would claim a precision the point does not have.
+    let slopes: Vec<f64> = points.windows(2).map(|w| slope(&w[0], &w[1])).collect();
+    let mut seen_frequency_noise = false;
+    for i in 0..points.len() {
+        let mu = match (i.checked_sub(1).and_then(|j| slopes.get(j)), slopes.get(i)) {
+            (Some(a), Some(b)) => 0.5 * (a + b),
+            (Some(a), None) => *a,
+            (None, Some(b)) => *b,
+            (None, None) => -0.5,
+        };
+        let alpha = if mu < -0.75 {
+            2
+        } else if mu < -0.25 {
+            0
+        } else if mu < 0.25 {
+            -1
+        } else {
+            -2
+        };
+        let alpha = if alpha > 0 && seen_frequency_noise { 0 } else { alpha };
+        seen_frequency_noise |= alpha <= 0;
+        let p = &mut points[i];
+        p.alpha = alpha;
+        // At least one degree of freedom: the simple formulae can fall below it at the longest τ.
+        p.edf = edf_simple(np, p.m, alpha).max(1.0);
+        let chi = ChiSquared::new(p.edf).map_err(|e| Error::param("edf", p.edf, e.to_string()))?;
+        let var = p.adev * p.adev;
+        p.ci_low = (p.edf * var / chi.inverse_cdf(0.5 + confidence / 2.0)).sqrt();
+        p.ci_high = (p.edf * var / chi.inverse_cdf(0.5 - confidence / 2.0)).sqrt();
+    }
+    Ok(AllanDeviation { fs, samples: rate.len(), confidence, points })
+}
+
+/// The octave grid m = 1, 2, 4, … with 2m ≤ samples − 1 (at least two
+/// second differences, as allantools keeps) for `samples` rate samples.
+pub fn octave_grid(samples: usize) -> Vec<usize> {
+    let mut out = Vec::new();
+    let mut m = 1usize;
+    while 2 * m < samples {
+        out.push(m);
+        m *= 2;
+    }
+    out
+}
+
+/// Overlapping ADEV on the octave grid.
+pub fn oadev(rate: &[f64], fs: f64, confidence: f64) -> Result<AllanDeviation> {
+    oadev_at(rate, fs, &octave_grid(rate.len()), confidence)
+}
+
+fn slope(a: &AllanPoint, b: &AllanPoint) -> f64 {
+    (b.adev / a.adev).ln() / (b.tau / a.tau).ln()
+}
+
+impl AllanDeviation {
+    /// Fits N, B and K (see the module doc).
+    pub fn fit(&self) -> NoiseFit {
+        let line = |mu: f64, read_at: f64| -> Option<(f64, [f64; 2])> {
+            let p = &self.points;
+            if p.len() < 2 {
+                return None;
+            }
+            let s: Vec<f64> = p.windows(2).map(|w| slope(&w[0], &w[1])).collect();
+            let (best, dist) = s
+                .iter()
+                .enumerate()
+                .map(|(i, v)| (i, (v - mu).abs()))
+                .min_by(|a, b| a.1.total_cmp(&b.1))?;
+            if !(dist <= 0.25) {
+                return None; // no interval near the slope (or a zero deviation)
+            }
+            let (mut lo, mut hi) = (best, best);
+            while lo > 0 && (s[lo - 1] - mu).abs() <= 0.25 {
+                lo -= 1;
+            }
+            while hi + 1 < s.len() && (s[hi + 1] - mu).abs() <= 0.25 {
+                hi += 1;
+            }
+            let pts = &p[lo..=hi + 1];
+            let w: f64 = pts.iter().map(|q| q.edf).sum();
+            let c = pts.iter().map(|q| q.edf * (q.adev.ln() - mu * q.tau.ln())).sum::<f64>() / w;
+            Some(((c + mu * read_at.ln()).exp(), [pts[0].tau, pts[pts.len() - 1].tau]))
+        };
+        let coef = |v: Option<(f64, [f64; 2])>, unit: &str, f: f64, du: &str| {
+            v.map(|(v, r)| Coefficient {
+                value: v,
+                unit: unit.into(),
+                datasheet: v * f,
+                datasheet_unit: du.into(),
+                tau_range: r,
+            })
+        };
+        NoiseFit {
+            n: coef(line(-0.5, 1.0), "rad/√s", RAD_TO_DEG * 60.0, "°/√h"),
+            b: coef(line(0.0, 1.0).map(|(v, r)| (v / flicker_floor_factor(), r)), "rad/s", RAD_TO_DEG * 3600.0, "°/h"),
+            k: coef(line(0.5, 3.0), "rad/s/√s", RAD_TO_DEG * 3600.0 * 60.0, "°/h/√h"),
+        }
+    }
+}
+
+/// Allan deviation and fit of one axis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AxisAllan {
+    /// `x`, `y` or `z`.
+    pub axis: String,
+    /// The Allan deviation.
+    pub adev: AllanDeviation,
+    /// The fitted N, B, K.
+    pub fit: NoiseFit,
+}
+
+/// A static recording's (or simulated noise's) analysis, per axis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AllanReport {
+    /// Sampling rate, Hz.
+    pub fs: f64,
+    /// Samples per axis.
+    pub samples: usize,
+    /// x, y, z.
+    pub axes: Vec<AxisAllan>,
+}
+
+/// The input of [`analyze_json`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AllanRequest {
+    /// Sampling rate, Hz.
+    pub fs: f64,
+    /// Rate samples [x, y, z], rad/s.
+    pub samples: Vec<[f64; 3]>,
+    /// Two-sided confidence (default 0.683).
+    #[serde(default = "default_confidence")]
+    pub confidence: f64,
+}
+
+fn default_confidence() -> f64 {
+    DEFAULT_CONFIDENCE
+}
+
+/// ADEV on the octave grid and the fit of each axis of `samples` (rad/s) at `fs` (Hz).
+pub fn analyze(samples: &[[f64; 3]], fs: f64, confidence: f64) -> Result<AllanReport> {
+    let mut axes = Vec::new();
+    for (i, name) in ["x", "y", "z"].iter().enumerate() {
+        let y: Vec<f64> = samples.iter().map(|s| s[i]).collect();
+        let adev = oadev(&y, fs, confidence).map_err(|e| Error::Input(format!("axis {name}: {e}")))?;
+        let fit = adev.fit();
+        axes.push(AxisAllan { axis: name.to_string(), adev, fit });
+    }
+    Ok(AllanReport { fs, samples: samples.len(), axes })
+}
+
+/// JSON in ([`AllanRequest`]), JSON out ([`AllanReport`]): for the browser.
+pub fn analyze_json(request: &str) -> Result<String> {
+    let r: AllanRequest = serde_json::from_str(request).map_err(|e| Error::Input(format!("allan request: {e}")))?;
+    let report = analyze(&r.samples, r.fs, r.confidence)?;
+    Ok(serde_json::to_string(&report).expect("a report serialises"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edf_white_frequency_matches_sp1065_table5() {
+        // NIST SP 1065 Table 5, white FM: ((3(N−1)/(2m)) − 2(N−2)/N)·4m²/(4m²+5).
+        // N = 1025 phase points, m = 1: (1536 − 1.99610)·4/9 = 681.780.
+        assert!((edf_simple(1025, 1, 0) - 681.7795).abs() < 1e-3, "{}", edf_simple(1025, 1, 0));
+    }
+
+    #[test]
+    fn bad_input_is_reported_not_panicked() {
+        assert!(oadev(&[0.0; 4], 100.0, 0.683).unwrap_err().to_string().contains("at least"));
+        let mut y = vec![0.0; 100];
+        y[7] = f64::NAN;
+        assert!(oadev(&y, 100.0, 0.683).unwrap_err().to_string().contains("sample 7"));
+        assert!(oadev(&[0.0; 100], 100.0, 1.5).unwrap_err().to_string().contains("confidence"));
+        assert!(oadev_at(&[0.0; 100], 100.0, &[60], 0.683).unwrap_err().to_string().contains("`m`"));
+    }
+}
