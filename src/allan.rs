@@ -11,8 +11,8 @@
 //!   ─► noise type α per τ from the local slope (α = 2 only at the short-τ end), edf (NIST SP 1065 Table 5 "simple"),
 //!      confidence interval [√(ν σ²/χ²_{(1+c)/2}(ν)), √(ν σ²/χ²_{(1−c)/2}(ν))]   (statrs)
 //!   ─► fits on the log–log curve (MATLAB's "Inertial sensor noise analysis using Allan variance"):
-//!      N: line of slope −½ read at τ = 1 s; K: line of slope +½ read at τ = 3 s;
-//!      B: the flat part (slope 0) / √(2 ln 2/π)
+//!      N: line of slope −½ read at τ = 1 s; K: line of slope +½ read at τ = 3 s
+//!      (fitted after removing the −½ line); B: the flat part (slope 0) / √(2 ln 2/π)
 //! ```
 //!
 //! Removing the mean rate first does not change the ADEV (second
@@ -21,6 +21,12 @@
 //! neighbouring intervals within ±0.25 of the target slope, and average
 //! ln σ − μ ln τ over those points weighted by their edf. A slope further
 //! than 0.25 from every interval leaves that coefficient unidentified.
+//! K is fitted after subtracting the white-noise line N²/τ from σ²: the
+//! random walk dominates only at long τ, where a 2 h recording has few
+//! independent intervals, and the points where both contribute carry most
+//! of the information (a flicker floor in that range still raises K). B is
+//! read at the flattest part of the curve; with white noise and a random
+//! walk alone that is the valley between them (an upper bound for B).
 //!
 //! ```
 //! use gyrodrift::allan::oadev;
@@ -288,10 +294,36 @@ impl AllanDeviation {
                 tau_range: r,
             })
         };
+        let n = line(-0.5, 1.0);
+        // K: the +½ line K²τ/3 fitted to what is left of σ² once the −½
+        // line N²/τ is removed, on the points past N's range where that
+        // remainder r is at least half of σ² and σ² lies above the white line
+        // at 95 % one-sided confidence; ln(3r/τ) averaged with weights
+        // edf·(r/σ²)² (its variance is 2/edf·(σ²/r)²). Without N: the plain +½ line.
+        let k = match n {
+            Some((nv, nr)) => {
+                let (mut w, mut sum, mut lo, mut hi) = (0.0, 0.0, f64::INFINITY, 0.0f64);
+                for p in self.points.iter().filter(|p| p.tau > nr[1]) {
+                    let var = p.adev * p.adev;
+                    let r = var - nv * nv / p.tau;
+                    // …and σ² must exceed the white line at 95 % one-sided confidence.
+                    let low95 = ChiSquared::new(p.edf).map_or(0.0, |c| p.edf * var / c.inverse_cdf(0.95));
+                    if r >= 0.5 * var && low95 > nv * nv / p.tau {
+                        let wi = p.edf * (r / var) * (r / var);
+                        w += wi;
+                        sum += wi * (3.0 * r / p.tau).ln();
+                        lo = lo.min(p.tau);
+                        hi = hi.max(p.tau);
+                    }
+                }
+                (w > 0.0).then(|| ((0.5 * sum / w).exp(), [lo, hi]))
+            }
+            None => line(0.5, 3.0),
+        };
         NoiseFit {
-            n: coef(line(-0.5, 1.0), "rad/√s", RAD_TO_DEG * 60.0, "°/√h"),
+            n: coef(n, "rad/√s", RAD_TO_DEG * 60.0, "°/√h"),
             b: coef(line(0.0, 1.0).map(|(v, r)| (v / flicker_floor_factor(), r)), "rad/s", RAD_TO_DEG * 3600.0, "°/h"),
-            k: coef(line(0.5, 3.0), "rad/s/√s", RAD_TO_DEG * 3600.0 * 60.0, "°/h/√h"),
+            k: coef(k, "rad/s/√s", RAD_TO_DEG * 3600.0 * 60.0, "°/h/√h"),
         }
     }
 }
