@@ -17,6 +17,7 @@
 //! ```
 
 use crate::error::{Error, Result};
+use crate::noise::spec::GyroSpec;
 use crate::noise::{NoiseKind, NoiseModel};
 use crate::signal::{Signal, SignalSource};
 use crate::sim::{Prepared, Summary, MAX_CURVE_POINTS};
@@ -158,13 +159,42 @@ impl Scenario {
     }
 }
 
-/// The noise part of a scenario: a model in simulation units. (Datasheet
-/// specs, resolved at the signal's sampling rate, join here.)
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
+/// The noise part of a scenario, in one of three forms (picked by the keys
+/// of the JSON object, so each form keeps its own precise error messages):
+///
+/// - a [`NoiseModel`] in simulation units: `{"white_noise": 0.05, …}`;
+/// - a datasheet spec, tagged: `{"spec": {"noise_density": "0.005 dps/rtHz", …}}`
+///   ([`GyroSpec`]);
+/// - a device preset, optionally with figures overridden:
+///   `{"device": "mpu-6050", "spec": {"bias_capture": {"samples": 500}}}`.
+///
+/// Specs and presets are converted at the signal's sampling rate by
+/// [`NoiseInput::resolve`]. (A tagged form rather than an untagged enum:
+/// serde's untagged enums report only "did not match any variant".)
+///
+/// ```
+/// use gyrodrift::Scenario;
+/// let sc = Scenario::from_json(r#"{"signal": {"constant": {"omega": [0, 0, 1]}}, "fs": 100,
+///     "noise": {"spec": {"noise_density": "0.005 deg/s/rtHz"}}}"#).unwrap();
+/// let m = sc.noise_model(100.0).unwrap();
+/// assert!((m.white_noise.unwrap().0[0] - 0.005f64.to_radians() * 10.0).abs() < 1e-15);
+/// let e = Scenario::from_json(r#"{"signal": {"constant": {"omega": [0, 0, 1]}},
+///     "noise": {"noise_density": "0.005 deg/s/rtHz"}}"#).unwrap_err();
+/// assert!(e.to_string().contains(r#"{"spec": {…}}"#), "{e}");
+/// ```
+#[derive(Debug, Clone, PartialEq)]
 pub enum NoiseInput {
     /// Simulation units (rad/s, per sample, fractions).
     Model(NoiseModel),
+    /// Datasheet figures with units.
+    Spec(GyroSpec),
+    /// A device preset ([`crate::noise::presets`]) with optional overrides.
+    Device {
+        /// Preset id or name, e.g. `mpu-6050`.
+        device: String,
+        /// Figures replacing the preset's.
+        spec: Option<GyroSpec>,
+    },
 }
 
 impl Default for NoiseInput {
@@ -179,11 +209,99 @@ impl From<NoiseModel> for NoiseInput {
     }
 }
 
+impl From<GyroSpec> for NoiseInput {
+    fn from(s: GyroSpec) -> Self {
+        NoiseInput::Spec(s)
+    }
+}
+
+impl Serialize for NoiseInput {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        match self {
+            NoiseInput::Model(m) => m.serialize(s),
+            NoiseInput::Spec(spec) => {
+                let mut map = s.serialize_map(Some(1))?;
+                map.serialize_entry("spec", spec)?;
+                map.end()
+            }
+            NoiseInput::Device { device, spec } => {
+                let mut map = s.serialize_map(None)?;
+                map.serialize_entry("device", device)?;
+                if let Some(spec) = spec {
+                    map.serialize_entry("spec", spec)?;
+                }
+                map.end()
+            }
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for NoiseInput {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        use serde::de::Error as _;
+        let v = serde_json::Value::deserialize(d)?;
+        let Some(obj) = v.as_object() else {
+            return Err(D::Error::custom(format!("`noise` must be an object (a noise model, {{\"spec\": …}} or {{\"device\": …}}), got {v}")));
+        };
+        let spec_of = |v: &serde_json::Value| {
+            serde_json::from_value::<GyroSpec>(v.clone()).map_err(|e| D::Error::custom(format!("noise.spec: {e}")))
+        };
+        if let Some(device) = obj.get("device") {
+            if let Some(k) = obj.keys().find(|k| *k != "device" && *k != "spec") {
+                return Err(D::Error::custom(format!("noise: unknown field `{k}` beside `device` (expected `spec` for overrides)")));
+            }
+            let device = device.as_str().ok_or_else(|| D::Error::custom("noise.device must be a preset name such as \"mpu-6050\""))?;
+            let spec = obj.get("spec").map(spec_of).transpose()?;
+            return Ok(NoiseInput::Device { device: device.to_string(), spec });
+        }
+        if let Some(spec) = obj.get("spec") {
+            if let Some(k) = obj.keys().find(|k| *k != "spec") {
+                return Err(D::Error::custom(format!("noise: unknown field `{k}` beside `spec` (a spec goes inside {{\"spec\": {{…}}}})")));
+            }
+            return Ok(NoiseInput::Spec(spec_of(spec)?));
+        }
+        serde_json::from_value::<NoiseModel>(v.clone()).map(NoiseInput::Model).map_err(|e| {
+            let looks_like_spec = obj.keys().any(|k| {
+                ["noise_density", "angle_random_walk", "bias_capture", "zero_rate_offset", "sensitivity_tolerance", "cross_axis", "rate_random_walk", "correlation_time", "density_reading"].contains(&k.as_str())
+            });
+            if looks_like_spec {
+                D::Error::custom(format!("noise: {e}; datasheet figures go inside {{\"spec\": {{…}}}}"))
+            } else {
+                D::Error::custom(format!("noise: {e}"))
+            }
+        })
+    }
+}
+
 impl NoiseInput {
+    /// The spec this input stands for (a preset merged with its overrides), if any.
+    pub fn spec(&self) -> Result<Option<GyroSpec>> {
+        match self {
+            NoiseInput::Model(_) => Ok(None),
+            NoiseInput::Spec(s) => Ok(Some(s.clone())),
+            NoiseInput::Device { device, spec } => {
+                let base = crate::noise::presets::get(device)?.spec;
+                Ok(Some(match spec {
+                    None => base,
+                    Some(o) => {
+                        let mut v = serde_json::to_value(&base).expect("a spec serialises");
+                        let over = serde_json::to_value(o).expect("a spec serialises");
+                        for (k, x) in over.as_object().expect("object") {
+                            v[k] = x.clone();
+                        }
+                        serde_json::from_value(v).map_err(|e| Error::InvalidScenario(format!("noise.spec: {e}")))?
+                    }
+                }))
+            }
+        }
+    }
+
     /// The model in simulation units at sampling rate `fs` (Hz).
-    pub fn resolve(&self, _fs: f64) -> Result<NoiseModel> {
+    pub fn resolve(&self, fs: f64) -> Result<NoiseModel> {
         match self {
             NoiseInput::Model(m) => Ok(m.clone()),
+            _ => Ok(self.spec()?.expect("spec or device").convert(fs)?.model),
         }
     }
 
@@ -191,6 +309,51 @@ impl NoiseInput {
     pub fn validate(&self) -> Result<()> {
         match self {
             NoiseInput::Model(m) => m.validate(),
+            _ => self.spec()?.expect("spec or device").validate(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_noise_form_round_trips_through_json() {
+        for text in [
+            r#"{"white_noise":[0.05,0.05,0.05]}"#,
+            r#"{"spec":{"noise_density":"0.005 deg/s/rtHz","bias_instability":"8 deg/h"}}"#,
+            r#"{"device":"mpu-6050"}"#,
+            r#"{"device":"adis16470","spec":{"correlation_time":"50 s"}}"#,
+        ] {
+            let n: NoiseInput = serde_json::from_str(text).unwrap();
+            assert_eq!(serde_json::to_string(&n).unwrap(), text);
+            n.validate().unwrap();
+        }
+    }
+
+    #[test]
+    fn a_device_with_overrides_resolves_at_the_signal_rate() {
+        let n: NoiseInput = serde_json::from_str(r#"{"device": "ADIS16470", "spec": {"correlation_time": "50 s"}}"#).unwrap();
+        let m = n.resolve(200.0).unwrap();
+        match m.bias_instability {
+            Some(crate::noise::BiasInstability::GaussMarkov { tau, .. }) => assert_eq!(tau, 50.0),
+            other => panic!("{other:?}"),
+        }
+        // σ = N·√fs with N = ARW 0.34 °/√h.
+        let sigma = m.white_noise.unwrap().0[0];
+        assert!((sigma - (0.34f64 / 60.0).to_radians() * 200f64.sqrt()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn errors_point_at_the_form() {
+        let e = serde_json::from_str::<NoiseInput>(r#"{"device": "mpu-6050", "white_noise": 1}"#).unwrap_err().to_string();
+        assert!(e.contains("white_noise") && e.contains("beside `device`"), "{e}");
+        let e = serde_json::from_str::<NoiseInput>(r#"{"spec": {"noise_density": "5 deg/s"}}"#).unwrap();
+        assert!(e.validate().unwrap_err().to_string().contains("noise_density"));
+        let e = serde_json::from_str::<NoiseInput>(r#"{"spec": {"noise_density": 0.005}}"#).unwrap_err().to_string();
+        assert!(e.contains("noise.spec") && e.contains("has no unit"), "{e}");
+        let e = serde_json::from_str::<NoiseInput>(r#"{"device": "mpu-9999"}"#).unwrap().validate().unwrap_err().to_string();
+        assert!(e.contains("unknown device"), "{e}");
     }
 }
