@@ -17,10 +17,12 @@
 //!
 //! Removing the mean rate first does not change the ADEV (second
 //! differences cancel a constant) and keeps the phase small. The fits pick
-//! the interval whose slope is closest to the target, extend it to the
-//! neighbouring intervals within ±0.25 of the target slope, and average
-//! ln σ − μ ln τ over those points weighted by their edf. A slope further
-//! than 0.25 from every interval leaves that coefficient unidentified.
+//! the run of consecutive τ intervals whose local slopes lie within ±0.25
+//! of the target slope and whose points carry the most degrees of freedom
+//! (MATLAB's example takes the single interval closest to the slope, which
+//! on an octave grid is easily a noisy long-τ one), and average
+//! ln σ − μ ln τ over those points weighted by their edf. No interval
+//! within 0.25 of the slope leaves that coefficient unidentified.
 //! K is fitted after subtracting the white-noise line N²/τ from σ²: the
 //! random walk dominates only at long τ, where a 2 h recording has few
 //! independent intervals, and the points where both contribute carry most
@@ -265,21 +267,27 @@ impl AllanDeviation {
                 return None;
             }
             let s: Vec<f64> = p.windows(2).map(|w| slope(&w[0], &w[1])).collect();
-            let (best, dist) = s
-                .iter()
-                .enumerate()
-                .map(|(i, v)| (i, (v - mu).abs()))
-                .min_by(|a, b| a.1.total_cmp(&b.1))?;
-            if !(dist <= 0.25) {
-                return None; // no interval near the slope (or a zero deviation)
+            // Runs of consecutive intervals within ±0.25 of μ; take the run
+            // whose points carry the most degrees of freedom.
+            let near = |i: usize| (s[i] - mu).abs() <= 0.25; // false for NaN (zero deviations)
+            let mut best: Option<(usize, usize, f64)> = None;
+            let mut i = 0;
+            while i < s.len() {
+                if !near(i) {
+                    i += 1;
+                    continue;
+                }
+                let lo = i;
+                while i + 1 < s.len() && near(i + 1) {
+                    i += 1;
+                }
+                let dof: f64 = p[lo..=i + 1].iter().map(|q| q.edf).sum();
+                if best.map_or(true, |b| dof > b.2) {
+                    best = Some((lo, i, dof));
+                }
+                i += 1;
             }
-            let (mut lo, mut hi) = (best, best);
-            while lo > 0 && (s[lo - 1] - mu).abs() <= 0.25 {
-                lo -= 1;
-            }
-            while hi + 1 < s.len() && (s[hi + 1] - mu).abs() <= 0.25 {
-                hi += 1;
-            }
+            let (lo, hi, _) = best?;
             let pts = &p[lo..=hi + 1];
             let w: f64 = pts.iter().map(|q| q.edf).sum();
             let c = pts.iter().map(|q| q.edf * (q.adev.ln() - mu * q.tau.ln())).sum::<f64>() / w;
@@ -386,6 +394,38 @@ pub fn analyze_json(request: &str) -> Result<String> {
     Ok(serde_json::to_string(&report).expect("a report serialises"))
 }
 
+/// The input of [`check_spec_json`]: a spec (or preset) whose noise at rest
+/// is simulated and analysed ("check my spec").
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CheckRequest {
+    /// Preset id or name.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub device: Option<String>,
+    /// Figures (alone, or overriding the preset's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spec: Option<GyroSpec>,
+    /// Sampling rate, Hz.
+    pub fs: f64,
+    /// Duration of the simulated recording, s.
+    pub duration: f64,
+    /// Seed (run 0 of this seed's streams).
+    #[serde(default)]
+    pub seed: u64,
+}
+
+/// JSON in ([`CheckRequest`]), JSON out (`{"conversion": …, "report": AllanReport}`):
+/// the Allan deviation of a spec's simulated noise next to the spec's own figures.
+pub fn check_spec_json(request: &str) -> Result<String> {
+    let r: CheckRequest = serde_json::from_str(request).map_err(|e| Error::Input(format!("check request: {e}")))?;
+    let spec = crate::noise::spec::SpecRequest { device: r.device, spec: r.spec, fs: r.fs }.resolve()?;
+    let c = spec.convert(r.fs)?;
+    let n = crate::signal::sample_count(r.duration, r.fs)?;
+    let y = crate::noise::static_output(&c.model, r.fs, n, r.seed, 0)?;
+    let report = analyze(&y, r.fs, DEFAULT_CONFIDENCE)?;
+    Ok(serde_json::json!({ "conversion": c, "report": report }).to_string())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -395,6 +435,18 @@ mod tests {
         // NIST SP 1065 Table 5, white FM: ((3(N−1)/(2m)) − 2(N−2)/N)·4m²/(4m²+5).
         // N = 1025 phase points, m = 1: (1536 − 1.99610)·4/9 = 681.780.
         assert!((edf_simple(1025, 1, 0) - 681.7795).abs() < 1e-3, "{}", edf_simple(1025, 1, 0));
+    }
+
+    #[test]
+    fn check_my_spec_round_trips_through_json() {
+        let out = check_spec_json(r#"{"device": "adis16470", "fs": 100, "duration": 600, "seed": 3}"#).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        // ARW 0.34 °/√h given; 10 min is enough for N within 5 %.
+        let n = v["report"]["axes"][0]["fit"]["n"]["datasheet"].as_f64().unwrap();
+        assert!((n - 0.34).abs() < 0.017, "{n}");
+        assert!(check_spec_json(r#"{"fs": 100, "duration": 10}"#).unwrap_err().to_string().contains("device"));
+        let e = analyze_json(r#"{"fs": 100, "samples": [[0, 0, 0]], "extra": 1}"#).unwrap_err().to_string();
+        assert!(e.contains("extra"), "{e}");
     }
 
     #[test]

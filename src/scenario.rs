@@ -280,20 +280,7 @@ impl NoiseInput {
         match self {
             NoiseInput::Model(_) => Ok(None),
             NoiseInput::Spec(s) => Ok(Some(s.clone())),
-            NoiseInput::Device { device, spec } => {
-                let base = crate::noise::presets::get(device)?.spec;
-                Ok(Some(match spec {
-                    None => base,
-                    Some(o) => {
-                        let mut v = serde_json::to_value(&base).expect("a spec serialises");
-                        let over = serde_json::to_value(o).expect("a spec serialises");
-                        for (k, x) in over.as_object().expect("object") {
-                            v[k] = x.clone();
-                        }
-                        serde_json::from_value(v).map_err(|e| Error::InvalidScenario(format!("noise.spec: {e}")))?
-                    }
-                }))
-            }
+            NoiseInput::Device { device, spec } => Ok(Some(crate::noise::presets::with_overrides(device, spec.as_ref())?)),
         }
     }
 

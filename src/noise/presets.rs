@@ -291,6 +291,18 @@ pub fn get(name: &str) -> crate::Result<Preset> {
     })
 }
 
+/// The preset `name` with the figures given in `overrides` replacing its own.
+pub fn with_overrides(name: &str, overrides: Option<&GyroSpec>) -> crate::Result<GyroSpec> {
+    let base = get(name)?.spec;
+    let Some(o) = overrides else { return Ok(base) };
+    let mut v = serde_json::to_value(&base).expect("a spec serialises");
+    let over = serde_json::to_value(o).expect("a spec serialises");
+    for (k, x) in over.as_object().expect("a spec is an object") {
+        v[k] = x.clone();
+    }
+    serde_json::from_value(v).map_err(|e| crate::Error::Input(format!("spec overrides: {e}")))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -453,6 +453,47 @@ impl GyroSpec {
     }
 }
 
+/// The input of [`convert_json`]: a spec, a device preset, or a preset with
+/// overrides, and the sampling rate.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpecRequest {
+    /// Preset id or name.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub device: Option<String>,
+    /// Figures (alone, or overriding the preset's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spec: Option<GyroSpec>,
+    /// Sampling rate, Hz.
+    pub fs: f64,
+}
+
+impl SpecRequest {
+    /// The spec requested (a preset merged with its overrides).
+    pub fn resolve(&self) -> Result<GyroSpec> {
+        match (&self.device, &self.spec) {
+            (Some(d), o) => super::presets::with_overrides(d, o.as_ref()),
+            (None, Some(s)) => Ok(s.clone()),
+            (None, None) => Err(Error::Input("spec request: give `device`, `spec` or both".into())),
+        }
+    }
+}
+
+/// JSON in ([`SpecRequest`]), JSON out (`{"preset": Preset | null, "conversion": Conversion}`): for the browser.
+///
+/// ```
+/// let out = gyrodrift::noise::spec::convert_json(r#"{"device": "mpu-6050", "fs": 100}"#).unwrap();
+/// let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+/// assert_eq!(v["preset"]["id"], "mpu-6050");
+/// assert!(v["conversion"]["model"]["white_noise"].is_array());
+/// ```
+pub fn convert_json(request: &str) -> Result<String> {
+    let r: SpecRequest = serde_json::from_str(request).map_err(|e| Error::Input(format!("spec request: {e}")))?;
+    let preset = r.device.as_deref().map(super::presets::get).transpose()?;
+    let c = r.resolve()?.convert(r.fs)?;
+    Ok(serde_json::json!({ "preset": preset, "conversion": c }).to_string())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -8,12 +8,17 @@
 //! ```text
 //! gyrodrift simulate --omega 0,0,0 --rb 0.0023094011,0.0023094011,0.0023094011 --json
 //! gyrodrift bench
+//! gyrodrift spec --device mpu-6050
+//! gyrodrift spec --nd 0.005dps/rtHz --bi 8deg/h --fs 100 --json
+//! gyrodrift allan recording.txt --fs 100 --unit dps
 //! ```
 
+mod allan;
 mod args;
 mod bench;
 mod output;
 mod simulate;
+mod spec;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -35,6 +40,10 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Measure the cost of one run-step (ns) on this machine.
     Bench(bench::BenchArgs),
+    /// Convert datasheet figures (or a device preset) to the noise model, showing every step.
+    Spec(spec::SpecArgs),
+    /// Allan deviation of a static recording (or a preset's simulated noise) and fitted N, B, K.
+    Allan(allan::AllanArgs),
 }
 
 fn main() -> ExitCode {
@@ -42,6 +51,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Simulate(a) => simulate::main(a),
         Command::Bench(a) => bench::main(a),
+        Command::Spec(a) => spec::main(a),
+        Command::Allan(a) => allan::main(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

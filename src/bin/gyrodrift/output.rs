@@ -48,6 +48,15 @@ pub fn describe_noise(n: &NoiseModel) -> Vec<String> {
         )),
         None => {}
     }
+    if let Some(m) = &n.misalignment {
+        out.push(format!("misalignment M = {m:?} (rows: sensor axes)"));
+    }
+    if let Some(f) = &n.full_scale {
+        out.push(format!("saturation at full scale ±{} rad/s", vec3(&f.0)));
+    }
+    if let Some(q) = &n.resolution {
+        out.push(format!("quantisation, resolution {} rad/s per LSB", vec3(&q.0)));
+    }
     if out.is_empty() {
         out.push("no error".into());
     }

@@ -1,0 +1,158 @@
+//! `gyrodrift spec`: a device preset or free datasheet figures converted to
+//! the simulation's noise model at a sampling rate, with every step shown.
+
+use gyrodrift::noise::presets::{self, Preset};
+use gyrodrift::noise::spec::{BiasCapture, DensityReading, GyroSpec};
+use gyrodrift::noise::units::Quantity;
+use serde_json::json;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+#[command(after_help = "Figures take their unit, written with or without a space: 0.005dps/rtHz, '0.005 °/s/√Hz', \
+5mdps/rtHz, 0.3deg/rth, 8deg/h, 3%, 16.4LSB/(deg/s), 8.75mdps/LSB, 2000dps. ASCII spellings: deg for °, rt or sqrt \
+for √, dps for °/s. With --device the flags override the preset's figures.")]
+pub struct SpecArgs {
+    /// A device preset (see --list), e.g. mpu-6050.
+    #[arg(long, value_name = "NAME")]
+    device: Option<String>,
+    /// List the device presets.
+    #[arg(long)]
+    list: bool,
+    /// A GyroSpec JSON file.
+    #[arg(long, value_name = "FILE", conflicts_with = "device")]
+    file: Option<PathBuf>,
+    /// Sampling rate of the conversion, Hz.
+    #[arg(long, value_name = "HZ", default_value_t = 128.0)]
+    fs: f64,
+    /// Rate noise density ND, e.g. 0.005dps/rtHz.
+    #[arg(long, value_name = "Q")]
+    nd: Option<Quantity>,
+    /// Read ND as a one-sided density (Analog Devices: ARW = ND·60/√2).
+    #[arg(long)]
+    one_sided: bool,
+    /// Angle random walk, e.g. 0.3deg/rth (wins over --nd).
+    #[arg(long, value_name = "Q")]
+    arw: Option<Quantity>,
+    /// Bias instability B, e.g. 8deg/h.
+    #[arg(long, value_name = "Q")]
+    bi: Option<Quantity>,
+    /// Correlation time τ of the Gauss–Markov bias, e.g. 100s [default: 100 s].
+    #[arg(long, value_name = "Q")]
+    tau: Option<Quantity>,
+    /// Rate random walk K, e.g. 2deg/h/rth (used without --bi).
+    #[arg(long, value_name = "Q")]
+    rrw: Option<Quantity>,
+    /// Bias capture of N samples at --fs → residual bias drawn per run.
+    #[arg(long, value_name = "N", conflicts_with = "capture")]
+    capture_samples: Option<u64>,
+    /// Bias capture of a duration, e.g. 5s.
+    #[arg(long, value_name = "Q")]
+    capture: Option<Quantity>,
+    /// Zero-rate offset, e.g. 20dps (used without a bias capture).
+    #[arg(long, value_name = "Q")]
+    zro: Option<Quantity>,
+    /// Sensitivity tolerance, e.g. 3%.
+    #[arg(long, value_name = "Q")]
+    sens_tol: Option<Quantity>,
+    /// Cross-axis sensitivity, e.g. 2% (or a misalignment angle, 0.25deg).
+    #[arg(long, value_name = "Q")]
+    cross_axis: Option<Quantity>,
+    /// Resolution, e.g. 16.4LSB/(deg/s) or 8.75mdps/LSB.
+    #[arg(long, value_name = "Q")]
+    resolution: Option<Quantity>,
+    /// Full scale, e.g. 2000dps.
+    #[arg(long, value_name = "Q")]
+    full_scale: Option<Quantity>,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+fn overlay(a: &SpecArgs, mut s: GyroSpec) -> GyroSpec {
+    fn set(dst: &mut Option<Quantity>, src: &Option<Quantity>) {
+        if src.is_some() {
+            dst.clone_from(src);
+        }
+    }
+    set(&mut s.noise_density, &a.nd);
+    set(&mut s.angle_random_walk, &a.arw);
+    set(&mut s.bias_instability, &a.bi);
+    set(&mut s.correlation_time, &a.tau);
+    set(&mut s.rate_random_walk, &a.rrw);
+    set(&mut s.zero_rate_offset, &a.zro);
+    set(&mut s.sensitivity_tolerance, &a.sens_tol);
+    set(&mut s.cross_axis, &a.cross_axis);
+    set(&mut s.resolution, &a.resolution);
+    set(&mut s.full_scale, &a.full_scale);
+    if a.one_sided {
+        s.density_reading = DensityReading::OneSided;
+    }
+    if a.capture_samples.is_some() || a.capture.is_some() {
+        s.bias_capture = Some(BiasCapture { samples: a.capture_samples, duration: a.capture.clone() });
+    }
+    s
+}
+
+fn list(json: bool) {
+    let all = presets::all();
+    if json {
+        println!("{}", serde_json::to_string_pretty(&all).expect("json"));
+        return;
+    }
+    println!("{:<18} {:<44} source, revision", "device", "name");
+    for p in all {
+        println!("{:<18} {:<44} {}, {}", p.id, p.name, p.source, p.revision);
+    }
+}
+
+pub fn main(a: SpecArgs) -> Result<(), String> {
+    if a.list {
+        list(a.json);
+        return Ok(());
+    }
+    let preset: Option<Preset> = match &a.device {
+        Some(name) => Some(presets::get(name).map_err(|e| e.to_string())?),
+        None => None,
+    };
+    let base = match (&preset, &a.file) {
+        (Some(p), _) => p.spec.clone(),
+        (None, Some(path)) => {
+            let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            GyroSpec::from_json(&text).map_err(|e| format!("{}: {e}", path.display()))?
+        }
+        (None, None) => GyroSpec::default(),
+    };
+    let spec = overlay(&a, base);
+    if spec == GyroSpec::default() {
+        return Err("give --device NAME (see --list), --file SPEC.json or datasheet figures (--nd, --bi, …; see --help)".into());
+    }
+    let c = spec.convert(a.fs).map_err(|e| e.to_string())?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&json!({ "preset": preset, "conversion": c })).expect("json"));
+        return Ok(());
+    }
+    if let Some(p) = &preset {
+        println!("{} ({})\nsource: {}, {}", p.name, p.id, p.source, p.revision);
+        for n in &p.notes {
+            println!("  note: {n}");
+        }
+        println!();
+    }
+    println!("datasheet figures:");
+    let v = serde_json::to_value(&spec).expect("json");
+    for (k, x) in v.as_object().expect("object") {
+        println!("  {k:<22} {}", x.to_string().trim_matches('"'));
+    }
+    println!("\nconversion at fs = {} Hz:", a.fs);
+    for l in &c.lines {
+        println!("  {:<52} {:>14.6e} {:<12} {}", l.name, l.value, l.unit, l.note);
+    }
+    if !c.missing.is_empty() {
+        println!("\nmissing (left error-free; give them to include them): {}", c.missing.join(", "));
+    }
+    for n in &c.notes {
+        println!("note: {n}");
+    }
+    println!("\nnoise model (simulation units, scenario JSON \"noise\"):\n{}", serde_json::to_string_pretty(&c.model).expect("json"));
+    Ok(())
+}
