@@ -1,0 +1,66 @@
+//! The `spec` and `allan` subcommands end to end (the built binary).
+
+use serde_json::Value;
+use std::process::Command;
+
+fn gyrodrift(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_gyrodrift")).args(args).output().expect("binary runs");
+    (out.status.success(), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+}
+
+#[test]
+fn spec_device_json_carries_preset_and_conversion() {
+    let (ok, out, err) = gyrodrift(&["spec", "--device", "MPU-6050", "--fs", "100", "--json"]);
+    assert!(ok, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["preset"]["revision"], "rev 3.4, §6.1");
+    // σ = 0.005 °/s/√Hz · √100 = 0.05 °/s per sample.
+    let sigma = v["conversion"]["model"]["white_noise"][0].as_f64().unwrap();
+    assert!((sigma - 0.05f64.to_radians()).abs() < 1e-15);
+    assert!(v["conversion"]["missing"].as_array().unwrap().iter().any(|m| m == "bias_instability"));
+}
+
+#[test]
+fn spec_free_figures_convert_and_bad_units_are_named() {
+    let (ok, out, err) = gyrodrift(&["spec", "--nd", "0.008deg/s/rtHz", "--one-sided", "--bi", "8deg/h", "--fs", "100"]);
+    assert!(ok, "{err}");
+    assert!(out.contains("ND·60/√2 (one-sided reading)") && out.contains("3.878509e-5"), "{out}");
+    let (ok, _, err) = gyrodrift(&["spec", "--bi", "8deg"]);
+    assert!(!ok && err.contains("bias_instability") && err.contains("expected an angular rate"), "{err}");
+    let (ok, out, _) = gyrodrift(&["spec", "--list"]);
+    assert!(ok && out.contains("gnss-ins-sim-high") && out.contains("adis16470"));
+}
+
+#[test]
+fn allan_reads_a_text_recording() {
+    let f = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/allan/rate.txt");
+    let (ok, out, err) = gyrodrift(&["allan", f, "--fs", "100", "--json"]);
+    assert!(ok, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["axes"].as_array().unwrap().len(), 1, "one column, one axis");
+    let r: Value = serde_json::from_str(&std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/allan/oadev_reference.json")).unwrap()).unwrap();
+    let got = v["axes"][0]["adev"]["points"][3]["adev"].as_f64().unwrap();
+    let want = r["oadev"][3].as_f64().unwrap();
+    assert!((got - want).abs() < 1e-10 * want);
+    let (ok, _, err) = gyrodrift(&["allan", f]);
+    assert!(!ok && err.contains("--fs"), "{err}");
+}
+
+#[test]
+fn scenario_with_a_device_preset_simulates() {
+    let dir = std::env::temp_dir().join(format!("gyrodrift-cli-spec-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("sc.json");
+    std::fs::write(
+        &p,
+        r#"{"signal": {"constant": {"omega": [0.3, 0.2, 0.1]}}, "duration": 10, "fs": 100, "runs": 8,
+            "noise": {"device": "adis16470", "spec": {"bias_capture": {"duration": "5 s"}}}}"#,
+    )
+    .unwrap();
+    let (ok, out, err) = gyrodrift(&["simulate", "--scenario", p.to_str().unwrap(), "--json", "--no-curve"]);
+    assert!(ok, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["runs"], 8);
+    assert!(v["noise"]["residual_bias"]["per_run_sigma"].is_array(), "{}", v["noise"]);
+    std::fs::remove_dir_all(&dir).ok();
+}
