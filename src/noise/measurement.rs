@@ -4,7 +4,7 @@
 //!
 //! When a [`NoiseModel`] has none of them the simulation kernel keeps its
 //! fast path (gain ⊙ ω + additive noise, folded into the half-angle
-//! vector). When it has any, [`MeasurementStage::half_angles`] computes
+//! vector). When it has any, [`MeasurementStage::measure`] computes
 //! the measured rate of each sample of a block, in the order of
 //! [`super`]'s doc comment,
 //!
@@ -12,7 +12,8 @@
 //! ω̃ = Q( clip( (1+s) ⊙ (M·ω) + b_rb + a_k , ±FS ) )      a_k = b_bi,k + σ⊙n_k
 //! ```
 //!
-//! and hands the kernel ω̃·Δt/2 in place of the additive noise.
+//! and the kernel's `MEASURED` variant integrates ω̃·Δt/2 (the stage
+//! [`scaled`](MeasurementStage::scaled) by Δt/2 acts on half-angle increments).
 //! Q(x) = q·round(x/q) is a mid-tread quantiser of resolution q (rad/s per
 //! LSB) and clip limits each axis to the full scale ±FS (rad/s).
 //!
@@ -76,15 +77,18 @@ impl MeasurementStage {
         out
     }
 
-    /// For one block of one run: `buf[i]` holds the additive noise of
-    /// sample i on entry and its measured half-angle vector ω̃_i·Δt/2 (rad)
-    /// on exit. `omega` are the true rates of the block (rad/s), `bias` the
-    /// run's residual bias (rad/s), `half_dt` = Δt/2 (s).
-    pub fn half_angles(&self, omega: &[[f64; 3]], bias: [f64; 3], half_dt: f64, buf: &mut [[f64; 3]]) {
-        for (b, w) in buf.iter_mut().zip(omega) {
-            let a = [b[0] + bias[0], b[1] + bias[1], b[2] + bias[2]];
-            let m = self.measure(*w, a);
-            *b = [m[0] * half_dt, m[1] * half_dt, m[2] * half_dt];
+    /// The same stage acting on rates multiplied by `k` > 0 (e.g. Δt/2, so
+    /// that it maps true half-angle increments ω·Δt/2 and scaled additive
+    /// noise to measured half-angle increments ω̃·Δt/2): full scale and
+    /// resolution are multiplied by `k`; misalignment and scale factor are
+    /// linear and stay. (Equal to scaling ω̃ except for rounding in the last
+    /// bit, which can move a value lying exactly on a quantisation midpoint.)
+    pub fn scaled(&self, k: f64) -> MeasurementStage {
+        MeasurementStage {
+            misalignment: self.misalignment,
+            gain: self.gain,
+            full_scale: self.full_scale.map(|f| f.map(|f| f * k)),
+            resolution: self.resolution.map(|q| q.map(|q| q * k)),
         }
     }
 }

@@ -92,14 +92,15 @@ impl RunSet {
 pub struct Prepared {
     dt: f64,                        // s
     half_angles: Vec<[f64; 3]>,     // ω_k·Δt/2, rad
+    scaled_half_angles: Vec<[f64; 3]>, // (1+s)⊙ω_k·Δt/2, rad
     inverse_increments: Vec<[f64; 4]>, // conj(exp(ω_k·Δt/2))
     curve_steps: Vec<usize>,        // k at which θ_k is kept, 1..=N
     noise: NoiseModel,
     gain: [f64; 3],                 // 1 + s per axis
     seed: u64,
-    /// Misalignment / saturation / quantisation and the true rates ω_k (rad/s)
-    /// they need; `None` on the fast path.
-    measurement: Option<(MeasurementStage, Vec<[f64; 3]>)>,
+    /// Misalignment / saturation / quantisation, acting on half-angle
+    /// increments (scaled by Δt/2); `None` on the fast path.
+    measurement: Option<MeasurementStage>,
 }
 
 impl Prepared {
@@ -127,9 +128,9 @@ impl Prepared {
             Some(s) => s.0.map(|s| 1.0 + s),
             None => [1.0; 3],
         };
-        let measurement =
-            MeasurementStage::of(noise).map(|m| (m, signal.omega.iter().map(|w| [w.x, w.y, w.z]).collect()));
-        Ok(Prepared { dt, half_angles, inverse_increments, curve_steps, noise: noise.clone(), gain, seed, measurement })
+        let scaled_half_angles = half_angles.iter().map(|h| [gain[0] * h[0], gain[1] * h[1], gain[2] * h[2]]).collect();
+        let measurement = MeasurementStage::of(noise).map(|m| m.scaled(0.5 * dt));
+        Ok(Prepared { dt, half_angles, scaled_half_angles, inverse_increments, curve_steps, noise: noise.clone(), gain, seed, measurement })
     }
 
     /// Sampling interval Δt, s.
@@ -148,18 +149,22 @@ impl Prepared {
     pub fn seed(&self) -> u64 {
         self.seed
     }
-    /// The measurement stage and the true rates ω_k (rad/s), when the model
-    /// has misalignment, saturation or quantisation.
-    pub fn measurement(&self) -> Option<(&MeasurementStage, &[[f64; 3]])> {
-        self.measurement.as_ref().map(|(m, w)| (m, w.as_slice()))
-    }
     /// 1 + s per axis.
     pub fn gain(&self) -> [f64; 3] {
         self.gain
     }
+    /// The measurement stage on half-angle increments (scaled by Δt/2), when
+    /// the model has misalignment, saturation or quantisation.
+    pub fn measurement(&self) -> Option<&MeasurementStage> {
+        self.measurement.as_ref()
+    }
     /// ω_k·Δt/2 per sample, rad.
     pub fn half_angles(&self) -> &[[f64; 3]] {
         &self.half_angles
+    }
+    /// (1+s)⊙ω_k·Δt/2 per sample (the scale factor applied), rad.
+    pub fn scaled_half_angles(&self) -> &[[f64; 3]] {
+        &self.scaled_half_angles
     }
     /// conj(Δq_ideal,k) per sample.
     pub fn inverse_increments(&self) -> &[[f64; 4]] {
