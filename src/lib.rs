@@ -30,6 +30,9 @@ pub mod rng;
 pub mod scenario;
 pub mod signal;
 pub mod sim;
+pub mod stats;
+pub mod study;
+
 
 pub use error::{Error, Result};
 pub use scenario::{NoiseInput, Scenario};

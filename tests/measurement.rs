@@ -175,3 +175,20 @@ fn invalid_sensor_parameters_are_rejected_by_name() {
     let e: Result<NoiseModel, _> = serde_json::from_str(r#"{"misalignment": [[1, 0], [0, 1]]}"#);
     assert!(e.is_err());
 }
+
+#[test]
+fn each_part_of_a_breakdown_keeps_the_measurement_stage() {
+    // Misalignment, saturation and quantisation belong to the sensor, not to one error type.
+    let noise = model(|n| {
+        n.white_noise = Some(0.01.into());
+        n.residual_bias = Some(ResidualBias::Fixed([0.001, 0.0, 0.0].into()));
+        n.full_scale = Some(5.0.into());
+        n.resolution = Some(1e-3.into());
+    });
+    let parts = noise.components();
+    assert_eq!(parts.len(), 2);
+    for (_, p) in &parts {
+        assert_eq!((p.full_scale, p.resolution), (noise.full_scale, noise.resolution));
+    }
+    assert!(!model(|n| n.misalignment = Some([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])).is_empty());
+}

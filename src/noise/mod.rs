@@ -65,28 +65,11 @@ pub enum NoiseKind {
     WhiteNoise,
     /// Slowly wandering bias (random walk or Gauss–Markov).
     BiasInstability,
-    /// Sensor axes not aligned with the body axes (3×3 matrix M).
-    Misalignment,
-    /// Measurement range: rates clipped to the full scale.
-    Saturation,
-    /// Finite resolution: rates rounded to a multiple of one LSB.
-    Quantisation,
 }
 
 impl NoiseKind {
     /// All kinds in the order used for tables.
-    pub const ALL: [NoiseKind; 7] = [
-        NoiseKind::ResidualBias,
-        NoiseKind::ScaleFactor,
-        NoiseKind::WhiteNoise,
-        NoiseKind::BiasInstability,
-        NoiseKind::Misalignment,
-        NoiseKind::Saturation,
-        NoiseKind::Quantisation,
-    ];
-
-    /// The paper's four error types.
-    pub const PAPER: [NoiseKind; 4] =
+    pub const ALL: [NoiseKind; 4] =
         [NoiseKind::ResidualBias, NoiseKind::ScaleFactor, NoiseKind::WhiteNoise, NoiseKind::BiasInstability];
 
     /// Short code used by the CLI and the page (`rb`, `sf`, `wn`, `bi`).
@@ -96,9 +79,6 @@ impl NoiseKind {
             NoiseKind::ScaleFactor => "sf",
             NoiseKind::WhiteNoise => "wn",
             NoiseKind::BiasInstability => "bi",
-            NoiseKind::Misalignment => "ma",
-            NoiseKind::Saturation => "sat",
-            NoiseKind::Quantisation => "qz",
         }
     }
 
@@ -109,9 +89,6 @@ impl NoiseKind {
             NoiseKind::ScaleFactor => "scale factor",
             NoiseKind::WhiteNoise => "white noise",
             NoiseKind::BiasInstability => "bias instability",
-            NoiseKind::Misalignment => "misalignment",
-            NoiseKind::Saturation => "saturation",
-            NoiseKind::Quantisation => "quantisation",
         }
     }
 }
@@ -297,32 +274,38 @@ impl NoiseModel {
 
     /// True when no error is present.
     pub fn is_empty(&self) -> bool {
-        self.components().is_empty()
+        self.components().is_empty() && !self.has_measurement_stage()
     }
 
-    /// Each error type present in the model, alone, in [`NoiseKind::ALL`] order.
+    /// True when the model has misalignment, saturation or quantisation.
+    pub fn has_measurement_stage(&self) -> bool {
+        self.misalignment.is_some() || self.full_scale.is_some() || self.resolution.is_some()
+    }
+
+    /// Each of the paper's error types present in the model, alone, in
+    /// [`NoiseKind::ALL`] order. Misalignment, saturation and quantisation
+    /// are properties of the measurement rather than error sources to
+    /// isolate: each part keeps them (so no part measures more ideally than
+    /// the sensor can).
     pub fn components(&self) -> Vec<(NoiseKind, NoiseModel)> {
+        let sensor = NoiseModel {
+            misalignment: self.misalignment,
+            full_scale: self.full_scale,
+            resolution: self.resolution,
+            ..Default::default()
+        };
         let mut out = Vec::new();
         if let Some(rb) = &self.residual_bias {
-            out.push((NoiseKind::ResidualBias, NoiseModel { residual_bias: Some(rb.clone()), ..Default::default() }));
+            out.push((NoiseKind::ResidualBias, NoiseModel { residual_bias: Some(rb.clone()), ..sensor.clone() }));
         }
         if let Some(sf) = &self.scale_factor {
-            out.push((NoiseKind::ScaleFactor, NoiseModel { scale_factor: Some(*sf), ..Default::default() }));
+            out.push((NoiseKind::ScaleFactor, NoiseModel { scale_factor: Some(*sf), ..sensor.clone() }));
         }
         if let Some(wn) = &self.white_noise {
-            out.push((NoiseKind::WhiteNoise, NoiseModel { white_noise: Some(*wn), ..Default::default() }));
+            out.push((NoiseKind::WhiteNoise, NoiseModel { white_noise: Some(*wn), ..sensor.clone() }));
         }
         if let Some(bi) = &self.bias_instability {
-            out.push((NoiseKind::BiasInstability, NoiseModel { bias_instability: Some(bi.clone()), ..Default::default() }));
-        }
-        if let Some(m) = &self.misalignment {
-            out.push((NoiseKind::Misalignment, NoiseModel { misalignment: Some(*m), ..Default::default() }));
-        }
-        if let Some(f) = &self.full_scale {
-            out.push((NoiseKind::Saturation, NoiseModel { full_scale: Some(*f), ..Default::default() }));
-        }
-        if let Some(q) = &self.resolution {
-            out.push((NoiseKind::Quantisation, NoiseModel { resolution: Some(*q), ..Default::default() }));
+            out.push((NoiseKind::BiasInstability, NoiseModel { bias_instability: Some(bi.clone()), ..sensor.clone() }));
         }
         out
     }

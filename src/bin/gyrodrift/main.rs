@@ -19,6 +19,9 @@ mod bench;
 mod output;
 mod simulate;
 mod spec;
+mod study;
+mod reproduce;
+mod plots;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -44,6 +47,10 @@ enum Command {
     Spec(spec::SpecArgs),
     /// Allan deviation of a static recording (or a preset's simulated noise) and fitted N, B, K.
     Allan(allan::AllanArgs),
+    /// Run a study (many scenarios → a table): levels, sphere, magnitude, mounting, rate, budget.
+    Study(study::StudyArgs),
+    /// Regenerate the data, plots and findings of the paper's Fig. 3–7 into a directory.
+    Reproduce(reproduce::ReproduceArgs),
 }
 
 fn main() -> ExitCode {
@@ -53,6 +60,8 @@ fn main() -> ExitCode {
         Command::Bench(a) => bench::main(a),
         Command::Spec(a) => spec::main(a),
         Command::Allan(a) => allan::main(a),
+        Command::Study(a) => study::main(a),
+        Command::Reproduce(a) => reproduce::main(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
