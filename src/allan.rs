@@ -229,12 +229,26 @@ pub fn oadev_at(rate: &[f64], fs: f64, ms: &[usize], confidence: f64) -> Result<
         p.alpha = alpha;
         // At least one degree of freedom: the simple formulae can fall below it at the longest τ.
         p.edf = edf_simple(np, p.m, alpha).max(1.0);
-        let chi = ChiSquared::new(p.edf).map_err(|e| Error::param("edf", p.edf, e.to_string()))?;
         let var = p.adev * p.adev;
-        p.ci_low = (p.edf * var / chi.inverse_cdf(0.5 + confidence / 2.0)).sqrt();
-        p.ci_high = (p.edf * var / chi.inverse_cdf(0.5 - confidence / 2.0)).sqrt();
+        p.ci_low = (p.edf * var / chi_square_quantile(p.edf, 0.5 + confidence / 2.0)?).sqrt();
+        p.ci_high = (p.edf * var / chi_square_quantile(p.edf, 0.5 - confidence / 2.0)?).sqrt();
     }
     Ok(AllanDeviation { fs, samples: rate.len(), confidence, points })
+}
+
+/// The chi-square quantile at probability `p` for `nu` degrees of freedom
+/// (statrs). statrs 0.18 returns NaN for very large ν (≳ 10⁵ at p = 0.005); there
+/// the Wilson–Hilferty approximation ν(1 − 2/(9ν) + z_p√(2/(9ν)))³ is used,
+/// whose relative error shrinks like 1/ν (far below the interval widths there).
+pub fn chi_square_quantile(nu: f64, p: f64) -> Result<f64> {
+    let chi = ChiSquared::new(nu).map_err(|e| Error::param("edf", nu, e.to_string()))?;
+    let q = chi.inverse_cdf(p);
+    if q.is_finite() && q > 0.0 {
+        return Ok(q);
+    }
+    let z = statrs::distribution::Normal::new(0.0, 1.0).expect("standard normal").inverse_cdf(p);
+    let a = 2.0 / (9.0 * nu);
+    Ok(nu * (1.0 - a + z * a.sqrt()).powi(3))
 }
 
 /// The octave grid m = 1, 2, 4, … with 2m ≤ samples − 1 (at least two
@@ -315,7 +329,7 @@ impl AllanDeviation {
                     let var = p.adev * p.adev;
                     let r = var - nv * nv / p.tau;
                     // …and σ² must exceed the white line at 95 % one-sided confidence.
-                    let low95 = ChiSquared::new(p.edf).map_or(0.0, |c| p.edf * var / c.inverse_cdf(0.95));
+                    let low95 = chi_square_quantile(p.edf, 0.95).map_or(0.0, |q| p.edf * var / q);
                     if r >= 0.5 * var && low95 > nv * nv / p.tau {
                         let wi = p.edf * (r / var) * (r / var);
                         w += wi;
