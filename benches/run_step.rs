@@ -24,6 +24,17 @@ fn run_step(c: &mut Criterion) {
                 ..Default::default()
             },
         ),
+        (
+            // The measurement stage (src/noise/measurement.rs): misalignment, saturation, quantisation.
+            "white_noise_measured",
+            NoiseModel {
+                white_noise: Some(0.05.into()),
+                misalignment: Some([[1.0, 0.02, 0.02], [0.02, 1.0, 0.02], [0.02, 0.02, 1.0]]),
+                full_scale: Some(34.9.into()),
+                resolution: Some(0.00106.into()),
+                ..Default::default()
+            },
+        ),
     ];
     let mut g = c.benchmark_group("run_step");
     g.throughput(Throughput::Elements(runs * signal.len() as u64));

@@ -3,16 +3,24 @@
 //!
 //! A [`NoiseModel`] says which of the paper's error types corrupt the
 //! reference signal and how strongly; all may be combined. Units are
-//! simulation units: rad/s, per sample, fractions. (Datasheet units are
-//! converted to these elsewhere.) The measured rate at sample k is built in
-//! this fixed order:
+//! simulation units: rad/s, per sample, fractions. Datasheet units are
+//! converted to these by [`spec::GyroSpec`] (values with units parsed by
+//! [`units`]; device figures in [`presets`]). The measured rate at sample k
+//! is built in this fixed order:
 //!
 //! ```text
-//! ω̃_k = (1 + s) ⊙ ω_k      scale factor s (per axis), multiplies the true rate
-//!     + b_rb                residual bias (constant over a run; fixed or drawn per run)
-//!     + b_bi,k              bias instability: random walk or Gauss–Markov, b_bi,0 = 0
-//!     + σ ⊙ n_k             white noise, n_k ~ N(0, I), per-sample σ per axis
+//! ω̃_k = Q( clip( (1 + s) ⊙ (M·ω_k)     misalignment M (3×3, identity = aligned), then scale factor s
+//!                + b_rb                residual bias (constant over a run; fixed or drawn per run)
+//!                + b_bi,k              bias instability: random walk or Gauss–Markov, b_bi,0 = 0
+//!                + σ ⊙ n_k ,           white noise, n_k ~ N(0, I), per-sample σ per axis
+//!            ±FS ) )                   saturation: each axis clipped to the full scale FS
+//!                                      quantisation: Q(x) = q·round(x/q), resolution q
 //! ```
+//!
+//! Misalignment, saturation and quantisation are optional; without them the
+//! kernel folds (1+s)⊙ω + additive noise straight into its half-angle
+//! vector (the fast path). With any of them it runs the same loop on the
+//! output of [`MeasurementStage`], which builds ω̃ for a block of samples.
 //!
 //! [`NoiseModel::validate`] rejects negative σ, τ ≤ 0 and non-finite values,
 //! naming the parameter. [`NoiseModel::components`] splits a combined model
@@ -33,9 +41,14 @@
 
 mod generators;
 pub mod normal;
+mod measurement;
 mod per_axis;
+pub mod presets;
+pub mod spec;
+pub mod units;
 
-pub use generators::RunNoise;
+pub use generators::{static_output, RunNoise};
+pub use measurement::MeasurementStage;
 pub use per_axis::PerAxis;
 
 use crate::error::{non_negative, positive, Result};
@@ -169,6 +182,19 @@ pub struct NoiseModel {
     /// Bias instability.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bias_instability: Option<BiasInstability>,
+    /// Misalignment matrix M, rows = sensor axes, applied as M·ω before the
+    /// scale factor; identity = aligned (fractions: 0.02 off the diagonal
+    /// = 2 % cross-axis sensitivity).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub misalignment: Option<[[f64; 3]; 3]>,
+    /// Full scale (measurement range) per axis, rad/s: each axis of the
+    /// measured rate is clipped to ±full_scale.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub full_scale: Option<PerAxis>,
+    /// Resolution (one LSB) per axis, rad/s: the measured rate is rounded
+    /// to the nearest multiple (quantisation).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub resolution: Option<PerAxis>,
 }
 
 impl NoiseModel {
@@ -203,6 +229,40 @@ impl NoiseModel {
         if let Some(b) = &self.bias_instability {
             b.validate()?;
         }
+        if let Some(m) = &self.misalignment {
+            for (i, row) in m.iter().enumerate() {
+                for (j, v) in row.iter().enumerate() {
+                    crate::error::finite(&format!("misalignment[{i}][{j}]"), *v)?;
+                }
+            }
+            let det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+                + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+            if det <= 0.0 {
+                return Err(crate::Error::param(
+                    "misalignment",
+                    format!("{m:?}"),
+                    "must be close to the identity (determinant > 0): it is the full matrix M, not M − I",
+                ));
+            }
+        }
+        for (name, v) in [("full_scale", &self.full_scale), ("resolution", &self.resolution)] {
+            if let Some(v) = v {
+                for (i, x) in v.0.iter().enumerate() {
+                    positive(&format!("{name}[{i}]"), *x)?;
+                }
+            }
+        }
+        if let (Some(fs), Some(q)) = (&self.full_scale, &self.resolution) {
+            for i in 0..3 {
+                if q.0[i] > fs.0[i] {
+                    return Err(crate::Error::param(
+                        format!("resolution[{i}]"),
+                        q.0[i],
+                        format!("must not exceed full_scale[{i}] = {} rad/s", fs.0[i]),
+                    ));
+                }
+            }
+        }
         Ok(())
     }
 
@@ -215,23 +275,38 @@ impl NoiseModel {
 
     /// True when no error is present.
     pub fn is_empty(&self) -> bool {
-        self.components().is_empty()
+        self.components().is_empty() && !self.has_measurement_stage()
     }
 
-    /// Each error type present in the model, alone, in [`NoiseKind::ALL`] order.
+    /// True when the model has misalignment, saturation or quantisation.
+    pub fn has_measurement_stage(&self) -> bool {
+        self.misalignment.is_some() || self.full_scale.is_some() || self.resolution.is_some()
+    }
+
+    /// Each of the paper's error types present in the model, alone, in
+    /// [`NoiseKind::ALL`] order. Misalignment, saturation and quantisation
+    /// are properties of the measurement rather than error sources to
+    /// isolate: each part keeps them (so no part measures more ideally than
+    /// the sensor can).
     pub fn components(&self) -> Vec<(NoiseKind, NoiseModel)> {
+        let sensor = NoiseModel {
+            misalignment: self.misalignment,
+            full_scale: self.full_scale,
+            resolution: self.resolution,
+            ..Default::default()
+        };
         let mut out = Vec::new();
         if let Some(rb) = &self.residual_bias {
-            out.push((NoiseKind::ResidualBias, NoiseModel { residual_bias: Some(rb.clone()), ..Default::default() }));
+            out.push((NoiseKind::ResidualBias, NoiseModel { residual_bias: Some(rb.clone()), ..sensor.clone() }));
         }
         if let Some(sf) = &self.scale_factor {
-            out.push((NoiseKind::ScaleFactor, NoiseModel { scale_factor: Some(*sf), ..Default::default() }));
+            out.push((NoiseKind::ScaleFactor, NoiseModel { scale_factor: Some(*sf), ..sensor.clone() }));
         }
         if let Some(wn) = &self.white_noise {
-            out.push((NoiseKind::WhiteNoise, NoiseModel { white_noise: Some(*wn), ..Default::default() }));
+            out.push((NoiseKind::WhiteNoise, NoiseModel { white_noise: Some(*wn), ..sensor.clone() }));
         }
         if let Some(bi) = &self.bias_instability {
-            out.push((NoiseKind::BiasInstability, NoiseModel { bias_instability: Some(bi.clone()), ..Default::default() }));
+            out.push((NoiseKind::BiasInstability, NoiseModel { bias_instability: Some(bi.clone()), ..sensor.clone() }));
         }
         out
     }

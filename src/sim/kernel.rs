@@ -16,6 +16,13 @@
 //!     renormalise δq
 //! ```
 //!
+//! With misalignment, saturation or quantisation in the model the same loop
+//! runs as the `MEASURED = true` variant: while drawing each block,
+//! [`MeasurementStage::measure`](crate::noise::MeasurementStage::measure)
+//! (scaled by Δt/2) turns the true increment ω_kΔt/2 and the additive noise
+//! into the full measured increment ω̃_kΔt/2, and `h` is that alone. The
+//! `MEASURED = false` fast path is unchanged.
+//!
 //! The fast path uses short series (exact to double precision, see
 //! [`super::quat`]) for every lane; a lane outside their range is redone
 //! with `libm`. A run's result depends only on the prepared signal, the
@@ -45,13 +52,19 @@ pub(crate) fn run_group(p: &Prepared, runs: &[u64], metrics: &mut Vec<RunMetrics
             return unsafe { run_group_avx2(p, runs, metrics, curves) };
         }
     }
-    run_group_generic(p, runs, metrics, curves)
+    if p.measurement().is_some() {
+        return run_group_generic::<true>(p, runs, metrics, curves);
+    }
+    run_group_generic::<false>(p, runs, metrics, curves)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn run_group_avx2(p: &Prepared, runs: &[u64], metrics: &mut Vec<RunMetrics>, curves: &mut Vec<f64>) {
-    run_group_generic(p, runs, metrics, curves)
+    if p.measurement().is_some() {
+        return run_group_generic::<true>(p, runs, metrics, curves);
+    }
+    run_group_generic::<false>(p, runs, metrics, curves)
 }
 
 #[inline(always)]
@@ -60,7 +73,7 @@ fn lanes(f: impl FnMut(usize) -> f64) -> Lanes {
 }
 
 #[inline(always)]
-fn run_group_generic(p: &Prepared, runs: &[u64], metrics: &mut Vec<RunMetrics>, curves: &mut Vec<f64>) {
+fn run_group_generic<const MEASURED: bool>(p: &Prepared, runs: &[u64], metrics: &mut Vec<RunMetrics>, curves: &mut Vec<f64>) {
     debug_assert!(!runs.is_empty() && runs.len() <= LANES);
     // Unused lanes repeat the last run; their results are dropped.
     let mut noise: [RunNoise; LANES] =
@@ -88,7 +101,25 @@ fn run_group_generic(p: &Prepared, runs: &[u64], metrics: &mut Vec<RunMetrics>, 
     let mut theta = V::splat(0.0);
     while start < n {
         let len = BLOCK.min(n - start);
-        if varies {
+        if MEASURED {
+            // The measurement stage: add ← ω̃·Δt/2, the whole measured increment.
+            let stage = p.measurement().expect("MEASURED runs have a measurement stage");
+            let h_true = &p.half_angles()[start..start + len];
+            for (l, lane_noise) in noise.iter_mut().enumerate() {
+                let b = [bias[0][l], bias[1][l], bias[2][l]];
+                let mut put = |i: usize, a: [f64; 3]| {
+                    let m = stage.measure(h_true[i], [b[0] + a[0], b[1] + a[1], b[2] + a[2]]);
+                    for c in 0..3 {
+                        add[c][i][l] = m[c];
+                    }
+                };
+                if varies {
+                    lane_noise.fill_with(len, put);
+                } else {
+                    (0..len).for_each(|i| put(i, [0.0; 3]));
+                }
+            }
+        } else if varies {
             for (l, lane_noise) in noise.iter_mut().enumerate() {
                 lane_noise.fill_with(len, |i, a| {
                     for c in 0..3 {
@@ -102,9 +133,11 @@ fn run_group_generic(p: &Prepared, runs: &[u64], metrics: &mut Vec<RunMetrics>, 
             let hi = h_ideal[k];
             let [cw, cx, cy, cz] = inv_ideal[k];
             // Noisy half-angle vector and its exponential.
-            let hx = hi[0] + V(add[0][i]);
-            let hy = hi[1] + V(add[1][i]);
-            let hz = hi[2] + V(add[2][i]);
+            let (hx, hy, hz) = if MEASURED {
+                (V(add[0][i]), V(add[1][i]), V(add[2][i]))
+            } else {
+                (hi[0] + V(add[0][i]), hi[1] + V(add[1][i]), hi[2] + V(add[2][i]))
+            };
             let p2 = hx * hx + hy * hy + hz * hz;
             let (c, s) = exp_parts(p2);
             let (nw, nx, ny, nz) = (c, s * hx, s * hy, s * hz);
@@ -242,7 +275,7 @@ mod tests {
         let p = Prepared::new(&signal, &noise, 3, 100).unwrap();
         let (mut m1, mut c1, mut m2, mut c2) = (vec![], vec![], vec![], vec![]);
         run_group(&p, &[0, 1, 2, 3], &mut m1, &mut c1);
-        run_group_generic(&p, &[0, 1, 2, 3], &mut m2, &mut c2);
+        run_group_generic::<false>(&p, &[0, 1, 2, 3], &mut m2, &mut c2);
         assert_eq!(m1, m2);
         assert_eq!(c1, c2);
         assert!(m1.iter().any(|m| m.max > 0.5), "the test reaches the libm angle path");

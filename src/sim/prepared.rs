@@ -15,7 +15,7 @@
 use super::kernel::{run_group, LANES};
 use super::quat::{conj, exp_half};
 use crate::error::{Error, Result};
-use crate::noise::NoiseModel;
+use crate::noise::{MeasurementStage, NoiseModel};
 use crate::signal::Signal;
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
@@ -98,6 +98,9 @@ pub struct Prepared {
     noise: NoiseModel,
     gain: [f64; 3],                 // 1 + s per axis
     seed: u64,
+    /// Misalignment / saturation / quantisation, acting on half-angle
+    /// increments (scaled by Δt/2); `None` on the fast path.
+    measurement: Option<MeasurementStage>,
 }
 
 impl Prepared {
@@ -126,7 +129,8 @@ impl Prepared {
             None => [1.0; 3],
         };
         let scaled_half_angles = half_angles.iter().map(|h| [gain[0] * h[0], gain[1] * h[1], gain[2] * h[2]]).collect();
-        Ok(Prepared { dt, half_angles, scaled_half_angles, inverse_increments, curve_steps, noise: noise.clone(), gain, seed })
+        let measurement = MeasurementStage::of(noise).map(|m| m.scaled(0.5 * dt));
+        Ok(Prepared { dt, half_angles, scaled_half_angles, inverse_increments, curve_steps, noise: noise.clone(), gain, seed, measurement })
     }
 
     /// Sampling interval Δt, s.
@@ -148,6 +152,11 @@ impl Prepared {
     /// 1 + s per axis.
     pub fn gain(&self) -> [f64; 3] {
         self.gain
+    }
+    /// The measurement stage on half-angle increments (scaled by Δt/2), when
+    /// the model has misalignment, saturation or quantisation.
+    pub fn measurement(&self) -> Option<&MeasurementStage> {
+        self.measurement.as_ref()
     }
     /// ω_k·Δt/2 per sample, rad.
     pub fn half_angles(&self) -> &[[f64; 3]] {

@@ -11,14 +11,19 @@
 //! gyrodrift inspect recording.csv --json
 //! gyrodrift simulate --csv recording.csv --rb 0.002,0,0
 //! gyrodrift simulate --signal gait:foot --wn 0.05
+//! gyrodrift spec --device mpu-6050
+//! gyrodrift spec --nd 0.005dps/rtHz --bi 8deg/h --fs 100 --json
+//! gyrodrift allan recording.txt --fs 100 --unit dps
 //! ```
 
+mod allan;
 mod args;
 mod bench;
 mod gait_model;
 mod inspect;
 mod output;
 mod simulate;
+mod spec;
 mod study;
 mod reproduce;
 mod plots;
@@ -43,6 +48,10 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Measure the cost of one run-step (ns) on this machine.
     Bench(bench::BenchArgs),
+    /// Convert datasheet figures (or a device preset) to the noise model, showing every step.
+    Spec(spec::SpecArgs),
+    /// Allan deviation of a static recording (or a preset's simulated noise) and fitted N, B, K.
+    Allan(allan::AllanArgs),
     /// Run a study (many scenarios → a table): levels, sphere, magnitude, mounting, rate, budget.
     Study(study::StudyArgs),
     /// Regenerate the data, plots and findings of the paper's Fig. 3–7 into a directory.
@@ -58,6 +67,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Simulate(a) => simulate::main(a),
         Command::Bench(a) => bench::main(a),
+        Command::Spec(a) => spec::main(a),
+        Command::Allan(a) => allan::main(a),
         Command::Study(a) => study::main(a),
         Command::Reproduce(a) => reproduce::main(a),
         Command::Inspect(a) => inspect::main(a),
