@@ -58,7 +58,8 @@ test('default scenario: every RMS mean equals the CLI breakdown', async () => {
   await withPage('', async (page) => {
     await runAndWait(page);
     const sc = await page.evaluate(() => window.gyrodrift.scenario());
-    // The default is the documented one: four error types on a constant ω, 500 runs, 60 s at 128 Hz.
+    // The default is the documented one: four error types on the built-in lower-back gait, 500 runs, 60 s at 128 Hz.
+    assert.deepEqual(sc.signal, { gait: { model: 'lower-back' } });
     assert.equal(sc.runs, 500);
     assert.equal(sc.seed, 1);
     const shown = await rmsMeans(page);
@@ -150,7 +151,7 @@ test('bad input shows an error naming the parameter; a Rust panic becomes an err
 });
 
 test('a share link restores the scenario (datasheet units converted as documented)', async () => {
-  const hash = 'wn_unit=arw&wn=0.5&sf_unit=ppm&sf=3000&rb_unit=deg%2Fh&rbx=36&rby=0&rbz=-36&sig_mode=polar&w_mag=90&w_unit=deg%2Fs&w_polar=90&w_azimuth=0&fs=200&bi_on=0';
+  const hash = 'sig_kind=constant&wn_unit=arw&wn=0.5&sf_unit=ppm&sf=3000&rb_unit=deg%2Fh&rbx=36&rby=0&rbz=-36&sig_mode=polar&w_mag=90&w_unit=deg%2Fs&w_polar=90&w_azimuth=0&fs=200&bi_on=0';
   await withPage(hash, async (page) => {
     const sc = await page.evaluate(() => window.gyrodrift.scenario());
     const deg = Math.PI / 180;

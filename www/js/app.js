@@ -81,7 +81,6 @@ function num(name, what, { min = -Infinity, positive = false, integer = false } 
 /** The signal's sampling rate, Hz, as the simulation will see it. */
 function signalFs(s) {
   if (s.sig_kind === 'csv' && csv.current()) return csv.current().fs;
-  if (s.sig_kind === 'gait' && gaitInfo(s.gait)) return gaitInfo(s.gait).fs;
   return form.elements.fs.valueAsNumber;
 }
 
@@ -104,7 +103,7 @@ function signal(s) {
   }
   if (s.sig_kind === 'gait') {
     if (!gaitInfo(s.gait)) throw new InputError('Built-in gait: not available in this build');
-    return { builtin: s.gait };
+    return { gait: { model: s.gait } };
   }
   return { constant: { omega: omega(s) } };
 }
@@ -189,14 +188,23 @@ function conversions() {
 
 // ---------------------------------------------------------------- built-in signals
 
-let gaits = []; // [{id, name, fs, help}] from the wasm module when it has built-in recordings
+// The built-in typical strides (src/signal/gait/models.json), resynthesised at the chosen duration and fs.
+const gaits = [
+  { id: 'lower-back', name: 'Lower back (L5, the paper\'s pelvis site)', help: 'Typical stride of healthy walking at the fifth lumbar vertebra: 15 Fourier harmonics averaged over the straight-walking strides of six IPOL recordings (Voisard et al., IPOL 2023; data AGPL-3.0), repeated for the duration at the chosen fs.' },
+  { id: 'foot', name: 'Right foot', help: 'Typical stride of the right foot from the same IPOL recordings (Voisard et al., IPOL 2023): 15 harmonics, repeated for the duration at the chosen fs.' },
+];
 function gaitInfo(id) { return gaits.find((g) => g.id === id); }
 
 function showGaits() {
   const radio = $('sig-gait-radio');
   radio.disabled = gaits.length === 0;
   radio.parentElement.title = gaits.length ? '' : 'no built-in recordings in this build';
-  $('gait-select').replaceChildren(...gaits.map((g) => new Option(g.name, g.id)));
+  const sel = $('gait-select');
+  const keep = sel.value;
+  sel.replaceChildren(...gaits.map((g) => new Option(g.name, g.id)));
+  if (gaitInfo(keep)) sel.value = keep;
+  const info = gaitInfo(sel.value);
+  $('gait-help').textContent = info ? info.help : '';
 }
 
 // ---------------------------------------------------------------- running
