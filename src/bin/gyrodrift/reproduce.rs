@@ -52,15 +52,22 @@ pub struct ReproduceArgs {
     timing: bool,
 }
 
-/// The gait signals of Fig. 3. PLACEHOLDER until the built-in gait
-/// signals (`gait:lower-back`, `gait:foot`) land: constant ω with the
-/// paper's mean |ω| of each site along a fixed direction.
+/// The gait signals of Fig. 3: the built-in typical strides `gait:lower-back`
+/// (the paper's pelvis site) and `gait:foot`, 60 s at 128 Hz. The flag marks a
+/// placeholder signal (none now; the report says so when one is used).
 fn gait_signals() -> Vec<(SignalSpec, bool)> {
-    let d = Vector3::new(0.3, 0.2, 0.1).normalize();
-    vec![
-        (SignalSpec::constant("PLACEHOLDER lower-back (constant, |ω| = 0.53 rad/s)", d * 0.53, 60.0, 128.0), true),
-        (SignalSpec::constant("PLACEHOLDER foot (constant, |ω| = 1.76 rad/s)", d * 1.76, 60.0, 128.0), true),
-    ]
+    ["lower-back", "foot"]
+        .into_iter()
+        .map(|m| {
+            let spec = SignalSpec {
+                name: format!("gait:{m}"),
+                source: gyrodrift::signal::SignalSource::Gait { model: m.into() },
+                duration: Some(60.0),
+                fs: Some(128.0),
+            };
+            (spec, false)
+        })
+        .collect()
 }
 
 struct Timer {
