@@ -12,7 +12,7 @@
 
 use super::{NoiseModel, ResidualBias};
 use crate::rng::{stream, Generator, Source};
-use super::normal::standard_normal;
+use super::normal::{sample, tables, Tables};
 
 /// Noise state of one run.
 #[derive(Debug, Clone)]
@@ -26,8 +26,8 @@ pub struct RunNoise {
 }
 
 #[inline(always)]
-fn normal3(rng: &mut Generator) -> [f64; 3] {
-    [standard_normal(rng), standard_normal(rng), standard_normal(rng)]
+fn normal3(t: &Tables, rng: &mut Generator) -> [f64; 3] {
+    [sample(t, rng), sample(t, rng), sample(t, rng)]
 }
 
 impl RunNoise {
@@ -44,7 +44,7 @@ impl RunNoise {
             None => [0.0; 3],
             Some(ResidualBias::Fixed(b)) => [b.x, b.y, b.z],
             Some(ResidualBias::Drawn { per_run_sigma }) => {
-                let n = normal3(&mut stream(seed, run, Source::ResidualBias));
+                let n = normal3(tables(), &mut stream(seed, run, Source::ResidualBias));
                 [0, 1, 2].map(|i| per_run_sigma.0[i] * n[i])
             }
         }
@@ -80,15 +80,16 @@ impl RunNoise {
     /// `put(k, a_k)` for k = 0..len, so callers choose their own layout.
     #[inline(always)]
     pub fn fill_with(&mut self, len: usize, mut put: impl FnMut(usize, [f64; 3])) {
+        let t = tables();
         if let (Some((rng, s)), None) = (&mut self.white, &self.instability) {
             // The common case, white noise alone: no per-sample branching.
             for k in 0..len {
-                let n = normal3(rng);
+                let n = normal3(t, rng);
                 put(k, [s[0] * n[0], s[1] * n[1], s[2] * n[2]]);
             }
         } else {
             for k in 0..len {
-                put(k, self.next_sample());
+                put(k, self.next_sample_with(t));
             }
         }
     }
@@ -107,9 +108,14 @@ impl RunNoise {
     /// The time-varying noise of the next sample, rad/s; advances the state.
     #[inline(always)]
     pub fn next_sample(&mut self) -> [f64; 3] {
+        self.next_sample_with(tables())
+    }
+
+    #[inline(always)]
+    fn next_sample_with(&mut self, t: &Tables) -> [f64; 3] {
         let mut a = match &mut self.white {
             Some((rng, s)) => {
-                let n = normal3(rng);
+                let n = normal3(t, rng);
                 [s[0] * n[0], s[1] * n[1], s[2] * n[2]]
             }
             None => [0.0; 3],
@@ -118,7 +124,7 @@ impl RunNoise {
             for i in 0..3 {
                 a[i] += b[i];
             }
-            let n = normal3(rng);
+            let n = normal3(t, rng);
             for i in 0..3 {
                 b[i] = ar[i] * b[i] + c[i] * n[i];
             }

@@ -28,7 +28,9 @@ const R: f64 = 3.654_152_885_361_008_8;
 /// Area of each layer, V.
 const V: f64 = 0.004_928_673_233_99;
 
-struct Tables {
+/// The ziggurat's layer tables (built once, with `libm`).
+#[derive(Debug)]
+pub struct Tables {
     x: [f64; LAYERS + 1],
     f: [f64; LAYERS + 1],
 }
@@ -38,7 +40,8 @@ fn pdf(x: f64) -> f64 {
     libm::exp(-0.5 * x * x)
 }
 
-fn tables() -> &'static Tables {
+/// The tables, built on first use.
+pub fn tables() -> &'static Tables {
     static T: OnceLock<Tables> = OnceLock::new();
     T.get_or_init(|| {
         let mut x = [0.0; LAYERS + 1];
@@ -65,7 +68,13 @@ fn open01<G: RngCore>(rng: &mut G) -> f64 {
 /// One N(0, 1) draw.
 #[inline(always)]
 pub fn standard_normal<G: RngCore>(rng: &mut G) -> f64 {
-    let t = tables();
+    sample(tables(), rng)
+}
+
+/// One N(0, 1) draw with tables fetched once by the caller (a hot loop
+/// hoists [`tables`] out of its iterations).
+#[inline(always)]
+pub fn sample<G: RngCore>(t: &Tables, rng: &mut G) -> f64 {
     loop {
         let bits = rng.next_u64();
         let i = (bits & 0xff) as usize;
