@@ -42,7 +42,7 @@ pub struct SimulateArgs {
     /// With --csv: gyro units of the file (rad/s, deg/s, mdps) when the header does not say.
     #[arg(long, value_name = "UNIT", requires = "csv")]
     units: Option<GyroUnit>,
-    /// With --csv: use the recording's typical stride (15 harmonics averaged over the strides),
+    /// With --csv: use the recording's typical stride (15 harmonics or more averaged over the steady strides),
     /// resynthesised for --duration (60 s) at 128 Hz, instead of the samples.
     #[arg(long, requires = "csv")]
     stride_average: bool,

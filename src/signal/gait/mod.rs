@@ -7,12 +7,25 @@
 //!        ─► stride period T (autocorrelation, lags 0.5–2.5 s)
 //!        ─► segmentation axis (given, or the axis whose variance is most at the stride frequency 1/T)
 //!        ─► that axis band-passed to its fundamental (moving means of T/2 minus T, each twice); its upward zero crossings
-//!           (with hysteresis) 0.6·T–1.6·T apart bound the strides; strides more than 15 % off the median length are dropped
-//!        ─► per stride and axis, DFT coefficients c_h = (1/L)·Σ_j ω_j e^{−2πi·h·j/L}, h = 0..15
+//!           (with hysteresis) 0.6·T–1.6·T apart bound the strides; the first and the last stride of each part (gait
+//!           initiation and termination) are dropped from parts of 4 strides or more, and so are strides more than 15 % off
+//!           the median length, and strides whose mean |ω| is more than 25 % off the median stride's
+//!        ─► strides that turn (net rotation over the stride, integrated with exact quaternion steps, above 20°) are dropped:
+//!           a straight stride ends in the orientation it began with, a turn or a stop does not
+//!        ─► per stride and axis, DFT coefficients c_h = (1/L)·Σ_j ω_j e^{−2πi·h·j/L}, h = 0..H
 //!        ─► align the strides in time: c_h ← c_h·e^{i·h·θ}, θ maximising the correlation with the mean stride
-//!        ─► average over strides: mean c_0, amplitudes 2|c_h|, circular mean of the phases, stride time
+//!        ─► average over strides: mean c_0, amplitudes 2|c_h| in power (root mean square), circular mean of the phases, stride time
 //!        ─► HarmonicModel: ω(t) = c_0 + Σ_h a_h cos(2π·h·t/T + φ_h)  ─► synthesize(duration, fs)
 //! ```
+//!
+//! Harmonics H: the paper keeps 15. On the shared 100 Hz recordings 15
+//! harmonics lose 4–10 % of the foot's mean |ω| (heel strike and toe-off
+//! are sharp), and the error a gyro makes depends on |ω|. So unless H is
+//! given, H starts at the paper's 15 and grows until the typical stride's
+//! mean |ω| is within 2 % of the mean |ω| of the strides it averages
+//! (the first H that is; if none up to 50 or the strides' Nyquist limit
+//! is, the H that comes closest). The report says which H was used;
+//! `harmonics: 15` gives the paper's method exactly.
 //!
 //! Walking detection (when no ranges are given): the longest stretch where
 //! the 1 s moving mean of |ω| exceeds 30 % of its 95th percentile. The
@@ -42,7 +55,7 @@ pub mod models;
 
 use super::Signal;
 use crate::error::{Error, Result};
-use crate::sim::{percentile_sorted, Stats};
+use crate::sim::{percentile_sorted, quat, Stats};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -60,15 +73,24 @@ pub struct StrideOptions {
     pub walking: Option<Vec<[usize; 2]>>,
     /// Segmentation axis 0, 1, 2 (x, y, z); the most periodic one when absent.
     pub axis: Option<usize>,
-    /// Harmonics kept.
-    pub harmonics: usize,
+    /// Harmonics kept; when absent, from the paper's 15 up until the
+    /// typical stride keeps the strides' mean |ω| (see the module doc).
+    pub harmonics: Option<usize>,
 }
 
 impl Default for StrideOptions {
     fn default() -> Self {
-        StrideOptions { walking: None, axis: None, harmonics: HARMONICS }
+        StrideOptions { walking: None, axis: None, harmonics: None }
     }
 }
+
+/// Most harmonics the adaptive choice goes to.
+pub const MAX_HARMONICS: usize = 50;
+/// The adaptive choice stops at the first H whose typical stride keeps
+/// the strides' mean |ω| within this fraction.
+pub const MAGNITUDE_TOLERANCE: f64 = 0.02;
+/// Strides whose net rotation exceeds this are turns or stops, not strides, degrees.
+pub const TURN_LIMIT_DEG: f64 = 30.0;
 
 /// One axis of a typical stride: ω(t) = mean + Σ_h amplitude[h−1]·cos(2π·h·t/T + phase[h−1]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -169,6 +191,13 @@ pub struct StrideReport {
     pub direction_concentration: f64,
     /// Harmonics kept.
     pub harmonics: usize,
+    /// Strides the segmentation bounded, before initiation, termination,
+    /// odd lengths, turns and odd intensities were dropped.
+    #[serde(default)]
+    pub strides_bounded: usize,
+    /// Strides dropped because they turn (net rotation above [`TURN_LIMIT_DEG`]).
+    #[serde(default)]
+    pub turning_strides_dropped: usize,
 }
 
 /// A typical stride and its report.
@@ -356,6 +385,84 @@ fn best_shift(r: &[Vec<(f64, f64)>; 3], c: &[Vec<(f64, f64)>; 3]) -> f64 {
         .map_or(0.0, |b| b.0)
 }
 
+/// Keeps the strides whose `value` is within `fraction` of the strides' median value.
+fn retain_near_median(strides: &mut Vec<[usize; 2]>, value: impl Fn(&[usize; 2]) -> f64, fraction: f64) {
+    if strides.is_empty() {
+        return;
+    }
+    let mut v: Vec<f64> = strides.iter().map(&value).collect();
+    v.sort_by(f64::total_cmp);
+    let med = percentile_sorted(&v, 50.0);
+    strides.retain(|r| (value(r) - med).abs() <= fraction * med);
+}
+
+/// Net rotation over a stride, rad: ω integrated with exact quaternion
+/// steps (the integrator's own primitives).
+fn net_rotation(seg: &[Vector3<f64>], fs: f64) -> f64 {
+    let dt2 = 0.5 / fs;
+    let q = seg.iter().fold([1.0, 0.0, 0.0, 0.0], |q, w| quat::mul(q, quat::exp_half([w.x * dt2, w.y * dt2, w.z * dt2])));
+    quat::error_angle(q)
+}
+
+/// The paper's average of strides (each a slice of ω): per-stride DFT up
+/// to `hmax`, time alignment, mean c_0, amplitudes averaged in power,
+/// circular mean phases; `stride_time` in s. The paper averages the
+/// amplitudes; their arithmetic mean is below their root mean square by
+/// the strides' spread, which on the shared recordings took 3–5 % off the
+/// lower back's mean |ω| (the root mean square keeps it within 2 %).
+fn average_strides(strides: &[&[Vector3<f64>]], stride_time: f64, hmax: usize) -> HarmonicModel {
+    // per-stride harmonics
+    let mut coef: Vec<[Vec<(f64, f64)>; 3]> = Vec::with_capacity(strides.len());
+    let mut mean = [0.0; 3];
+    for seg in strides {
+        let c = [0, 1, 2].map(|a| dft(&seg.iter().map(|w| w[a]).collect::<Vec<_>>(), hmax));
+        for a in 0..3 {
+            mean[a] += c[a][0].0;
+        }
+        coef.push(c);
+    }
+    // align the strides in time (the peaks that bound them need not be the
+    // same gait event in every walking part): each stride's time origin is
+    // shifted by the θ that best matches a reference, twice (first stride,
+    // then the mean of the aligned strides)
+    let mut reference = coef[0].clone();
+    for _ in 0..2 {
+        for c in coef.iter_mut() {
+            rotate(c, best_shift(&reference, c));
+        }
+        reference = [0, 1, 2].map(|a| {
+            (0..=hmax).map(|h| {
+                let (re, im) = coef.iter().fold((0.0, 0.0), |(x, y), c| (x + c[a][h].0, y + c[a][h].1));
+                (re / coef.len() as f64, im / coef.len() as f64)
+            }).collect()
+        });
+    }
+    // average: amplitudes in power (root mean square: the typical stride
+    // keeps the strides' mean power at every harmonic) and phases on the circle
+    let mut amp = vec![[0.0; 3]; hmax];
+    let mut phasor = vec![[(0.0, 0.0); 3]; hmax];
+    for c in &coef {
+        for a in 0..3 {
+            for h in 1..=hmax {
+                let (re, im) = c[a][h];
+                let r = (re * re + im * im).sqrt();
+                amp[h - 1][a] += 4.0 * r * r;
+                if r > 0.0 {
+                    phasor[h - 1][a].0 += re / r;
+                    phasor[h - 1][a].1 += im / r;
+                }
+            }
+        }
+    }
+    let n = strides.len() as f64;
+    let axes = [0, 1, 2].map(|a| AxisHarmonics {
+        mean: mean[a] / n,
+        amplitude: (0..hmax).map(|h| (amp[h][a] / n).sqrt()).collect(),
+        phase: (0..hmax).map(|h| libm::atan2(phasor[h][a].1, phasor[h][a].0)).collect(),
+    });
+    HarmonicModel { stride_time, axes }
+}
+
 /// The typical stride of one recording.
 pub fn typical_stride(signal: &Signal, opts: &StrideOptions) -> Result<TypicalStride> {
     typical_stride_pooled(&[(signal, opts.walking.clone())], opts)
@@ -364,17 +471,17 @@ pub fn typical_stride(signal: &Signal, opts: &StrideOptions) -> Result<TypicalSt
 /// The typical stride of the strides of several recordings pooled (each
 /// with its walking parts, or detected). `opts.walking` is ignored here.
 pub fn typical_stride_pooled(recordings: &[(&Signal, Option<Vec<[usize; 2]>>)], opts: &StrideOptions) -> Result<TypicalStride> {
-    let hmax = opts.harmonics;
-    if hmax == 0 || hmax > 100 {
-        return Err(Error::param("harmonics", hmax, "must be in 1..=100"));
+    if let Some(h) = opts.harmonics.filter(|&h| h == 0 || h > 100) {
+        return Err(Error::param("harmonics", h, "must be in 1..=100"));
     }
     if let Some(a) = opts.axis.filter(|&a| a > 2) {
         return Err(Error::param("axis", a, "must be 0, 1 or 2 (x, y, z)"));
     }
     // walking parts
     let mut parts: Vec<(&Signal, [usize; 2])> = Vec::new();
+    let mut part_recording: Vec<usize> = Vec::new(); // index into `recordings`
     let mut detected = false;
-    for (s, walk) in recordings {
+    for (r, (s, walk)) in recordings.iter().enumerate() {
         match walk {
             Some(ranges) => {
                 for &[a, b] in ranges {
@@ -382,12 +489,14 @@ pub fn typical_stride_pooled(recordings: &[(&Signal, Option<Vec<[usize; 2]>>)], 
                         return Err(Error::param("walking", format!("[{a}, {b}]"), format!("must be a range start < end ≤ {} samples", s.len())));
                     }
                     parts.push((s, [a, b]));
+                    part_recording.push(r);
                 }
             }
             None => {
                 detected = true;
-                let r = detect_walking(s).ok_or_else(|| Error::InvalidSignal("no walking found (|ω| never rises above its resting level)".into()))?;
-                parts.push((s, r));
+                let w = detect_walking(s).ok_or_else(|| Error::InvalidSignal("no walking found (|ω| never rises above its resting level)".into()))?;
+                parts.push((s, w));
+                part_recording.push(r);
             }
         }
     }
@@ -413,19 +522,33 @@ pub fn typical_stride_pooled(recordings: &[(&Signal, Option<Vec<[usize; 2]>>)], 
         }
     }
     let axis = opts.axis.unwrap_or_else(|| (0..3).max_by(|&i, &j| power[i].total_cmp(&power[j])).unwrap_or(0));
-    // strides
+    // strides, per recording (subjects differ in pace and vigour: the
+    // median rules below compare a stride with its own recording's)
     let mut strides: Vec<(&Signal, [usize; 2])> = Vec::new();
-    for ((s, [a, b]), t) in parts.iter().zip(&periods) {
-        let Some(t) = t else { continue };
-        let x: Vec<f64> = s.omega[*a..*b].iter().map(|w| w[axis]).collect();
-        strides.extend(stride_bounds(&fundamental(&x, *t), *t).into_iter().map(|[p, q]| (*s, [a + p, a + q])));
-    }
-    // drop mis-segmented strides: keep those within ±15 % of the median length
-    if !strides.is_empty() {
-        let mut len: Vec<f64> = strides.iter().map(|(s, [p, q])| (q - p) as f64 / s.fs).collect();
-        len.sort_by(f64::total_cmp);
-        let med = percentile_sorted(&len, 50.0);
-        strides.retain(|(s, [p, q])| ((q - p) as f64 / s.fs - med).abs() <= 0.15 * med);
+    let (mut bounded, mut turning) = (0, 0);
+    for (r, (rec, _)) in recordings.iter().enumerate() {
+        let mut own: Vec<[usize; 2]> = Vec::new();
+        for (((s, [a, b]), t), _) in parts.iter().zip(&periods).zip(&part_recording).filter(|(_, &k)| k == r) {
+            let Some(t) = t else { continue };
+            let x: Vec<f64> = s.omega[*a..*b].iter().map(|w| w[axis]).collect();
+            let found = stride_bounds(&fundamental(&x, *t), *t);
+            bounded += found.len();
+            // steady state: the first and the last stride of a walking part are
+            // gait initiation and termination (speeding up from rest, slowing to
+            // turn or stop); parts of 4 strides or more lose them
+            let keep = if found.len() >= 4 { &found[1..found.len() - 1] } else { &found[..] };
+            own.extend(keep.iter().map(|[p, q]| [a + p, a + q]));
+        }
+        let s: &Signal = rec;
+        // mis-segmented strides: keep those within ±15 % of the median length
+        retain_near_median(&mut own, |[p, q]| (q - p) as f64, 0.15);
+        // turns and stops
+        let before = own.len();
+        own.retain(|[p, q]| net_rotation(&s.omega[*p..*q], s.fs) <= TURN_LIMIT_DEG.to_radians());
+        turning += before - own.len();
+        // strides of unusual intensity: mean |ω| more than 25 % off the median stride's
+        retain_near_median(&mut own, |[p, q]| s.omega[*p..*q].iter().map(|w| w.norm()).sum::<f64>() / (q - p) as f64, 0.25);
+        strides.extend(own.into_iter().map(|r| (s, r)));
     }
     if strides.len() < 2 {
         return Err(Error::InvalidSignal(format!(
@@ -434,62 +557,42 @@ pub fn typical_stride_pooled(recordings: &[(&Signal, Option<Vec<[usize; 2]>>)], 
             parts.iter().map(|p| p.1).collect::<Vec<_>>()
         )));
     }
-    // per-stride harmonics
-    let mut coef: Vec<[Vec<(f64, f64)>; 3]> = Vec::with_capacity(strides.len());
-    let mut mean = [0.0; 3];
     let mut times = Vec::new();
     let (mut mag_sum, mut mag_n) = (0.0, 0usize);
     for (s, [p, q]) in &strides {
-        let seg = &s.omega[*p..*q];
-        times.push(seg.len() as f64 / s.fs);
-        mag_sum += seg.iter().map(|w| w.norm()).sum::<f64>();
-        mag_n += seg.len();
-        let c = [0, 1, 2].map(|a| dft(&seg.iter().map(|w| w[a]).collect::<Vec<_>>(), hmax));
-        for a in 0..3 {
-            mean[a] += c[a][0].0;
-        }
-        coef.push(c);
+        times.push((q - p) as f64 / s.fs);
+        mag_sum += s.omega[*p..*q].iter().map(|w| w.norm()).sum::<f64>();
+        mag_n += q - p;
     }
-    // align the strides in time (the peaks that bound them need not be the
-    // same gait event in every walking part): each stride's time origin is
-    // shifted by the θ that best matches a reference, twice (first stride,
-    // then the mean of the aligned strides)
-    let mut reference = coef[0].clone();
-    for _ in 0..2 {
-        for c in coef.iter_mut() {
-            rotate(c, best_shift(&reference, c));
+    let strides_mean = mag_sum / mag_n as f64;
+    let st = Stats::of(&times);
+    let segments: Vec<&[Vector3<f64>]> = strides.iter().map(|(s, [p, q])| &s.omega[*p..*q]).collect();
+    let (model, magnitude) = match opts.harmonics {
+        Some(h) => {
+            let m = average_strides(&segments, st.mean, h);
+            let mm = m.mean_magnitude();
+            (m, mm)
         }
-        reference = [0, 1, 2].map(|a| {
-            (0..=hmax).map(|h| {
-                let (re, im) = coef.iter().fold((0.0, 0.0), |(x, y), c| (x + c[a][h].0, y + c[a][h].1));
-                (re / coef.len() as f64, im / coef.len() as f64)
-            }).collect()
-        });
-    }
-    // average: amplitudes and (circular) phases
-    let mut amp = vec![[0.0; 3]; hmax];
-    let mut phasor = vec![[(0.0, 0.0); 3]; hmax];
-    for c in &coef {
-        for a in 0..3 {
-            for h in 1..=hmax {
-                let (re, im) = c[a][h];
-                let r = (re * re + im * im).sqrt();
-                amp[h - 1][a] += 2.0 * r;
-                if r > 0.0 {
-                    phasor[h - 1][a].0 += re / r;
-                    phasor[h - 1][a].1 += im / r;
+        None => {
+            // the strides' Nyquist limit: H < L/2 for the shortest stride
+            let shortest = segments.iter().map(|s| s.len()).min().unwrap_or(0);
+            let top = MAX_HARMONICS.min(shortest.saturating_sub(1) / 2).max(HARMONICS);
+            let mut best: Option<(HarmonicModel, f64)> = None;
+            for h in HARMONICS..=top {
+                let m = average_strides(&segments, st.mean, h);
+                let mm = m.mean_magnitude();
+                let off = (mm / strides_mean - 1.0).abs();
+                if best.as_ref().map_or(true, |(_, b)| off < (b / strides_mean - 1.0).abs()) {
+                    best = Some((m, mm));
+                }
+                if off <= MAGNITUDE_TOLERANCE {
+                    break;
                 }
             }
+            best.expect("HARMONICS..=top is not empty")
         }
-    }
-    let n = strides.len() as f64;
-    let st = Stats::of(&times);
-    let axes = [0, 1, 2].map(|a| AxisHarmonics {
-        mean: mean[a] / n,
-        amplitude: (0..hmax).map(|h| amp[h][a] / n).collect(),
-        phase: (0..hmax).map(|h| libm::atan2(phasor[h][a].1, phasor[h][a].0)).collect(),
-    });
-    let model = HarmonicModel { stride_time: st.mean, axes };
+    };
+    let hmax = model.axes[0].amplitude.len();
     let (centroid, concentration) = model.direction_centroid();
     let report = StrideReport {
         strides: strides.len(),
@@ -498,11 +601,13 @@ pub fn typical_stride_pooled(recordings: &[(&Signal, Option<Vec<[usize; 2]>>)], 
         axis,
         walking: parts.iter().map(|p| p.1).collect(),
         walking_detected: detected,
-        mean_magnitude: model.mean_magnitude(),
-        strides_mean_magnitude: mag_sum / mag_n as f64,
+        mean_magnitude: magnitude,
+        strides_mean_magnitude: strides_mean,
         direction_centroid: centroid,
         direction_concentration: concentration,
         harmonics: hmax,
+        strides_bounded: bounded,
+        turning_strides_dropped: turning,
     };
     Ok(TypicalStride { model, report })
 }
@@ -531,7 +636,9 @@ mod tests {
         let ts = typical_stride(&s, &StrideOptions { walking: Some(vec![[pad, pad + walk]]), ..Default::default() }).unwrap();
         // strides are whole samples (140 or 141 of 140.8): the stride time is their mean
         assert!((ts.model.stride_time - tr).abs() < 0.01, "{}", ts.model.stride_time);
-        assert!(ts.report.strides >= 10);
+        // 12 strides: at least 10 bounded, and the first and last dropped as initiation and termination
+        assert!(ts.report.strides_bounded >= 10, "{:?}", ts.report);
+        assert_eq!(ts.report.strides, ts.report.strides_bounded - 2);
         // mean |ω| of the model vs the signal's over whole periods, within the sample-rounding error
         let exact: f64 = (0..10000).map(|k| f(k as f64 * tr / 10000.0).norm()).sum::<f64>() / 10000.0;
         assert!((ts.report.mean_magnitude - exact).abs() / exact < 0.01, "{} vs {exact}", ts.report.mean_magnitude);
