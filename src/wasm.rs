@@ -298,6 +298,237 @@ pub fn summarize(scenario: JsValue, index: usize, partials: Array) -> Result<JsV
     to_js(&Summary::from_runs(&set, p.samples(), signal.fs, p.curve_times()))
 }
 
+// ---------------------------------------------------------------- studies
+//
+// The study page runs the library's studies (crate::study) with the same
+// split as the CLI: plan() → run_job per job → reduce(). Every worker builds
+// the plan from the same parameters (`new Study(name, params)`), runs
+// batches of tasks (a job's runs start..end, cut at multiples of LANES as the
+// CLI's chunks are, so every run shares its SIMD group with the same runs),
+// and one worker merges the parts of each job (RunSet::merge) into its
+// JobOutput and reduces the study to its table — the numbers of
+// `gyrodrift study NAME --params FILE --json` for any number of workers.
+
+/// The parameters of one study (the library's `study::NAME::Params`).
+#[derive(Debug, Clone)]
+enum StudyParams {
+    Levels(crate::study::levels::Params),
+    Sphere(crate::study::sphere::Params),
+    Magnitude(crate::study::magnitude::Params),
+    Mounting(crate::study::mounting::Params),
+    Rate(crate::study::rate::Params),
+    Budget(crate::study::budget::Params),
+}
+
+/// The study names the page offers, in the CLI's spelling.
+const STUDIES: [&str; 6] = ["levels", "sphere", "magnitude", "mounting", "rate", "budget"];
+
+impl StudyParams {
+    fn from_js(name: &str, params: JsValue) -> Result<StudyParams, JsError> {
+        fn read<P: serde::de::DeserializeOwned>(name: &str, v: JsValue) -> Result<P, JsError> {
+            if v.is_undefined() || v.is_null() {
+                return serde_wasm_bindgen::from_value(js_sys::Object::new().into()).map_err(|e| err(format!("{name} parameters: {e}")));
+            }
+            serde_wasm_bindgen::from_value(v).map_err(|e| err(format!("{name} parameters: {e}")))
+        }
+        use crate::study::*;
+        Ok(match name {
+            "levels" => StudyParams::Levels(read::<levels::Params>(name, params)?),
+            "sphere" => StudyParams::Sphere(read::<sphere::Params>(name, params)?),
+            "magnitude" => StudyParams::Magnitude(read::<magnitude::Params>(name, params)?),
+            "mounting" => StudyParams::Mounting(read::<mounting::Params>(name, params)?),
+            "rate" => StudyParams::Rate(read::<rate::Params>(name, params)?),
+            "budget" => StudyParams::Budget(read::<budget::Params>(name, params)?),
+            _ => return Err(err(format!("study `{name}` does not exist; expected one of {}", STUDIES.join(", ")))),
+        })
+    }
+
+    fn plan(&self) -> crate::error::Result<crate::study::Plan> {
+        use crate::study::*;
+        match self {
+            StudyParams::Levels(p) => levels::plan(p),
+            StudyParams::Sphere(p) => sphere::plan(p),
+            StudyParams::Magnitude(p) => magnitude::plan(p),
+            StudyParams::Mounting(p) => mounting::plan(p),
+            StudyParams::Rate(p) => rate::plan(p),
+            StudyParams::Budget(p) => budget::plan(p),
+        }
+    }
+
+    /// The table as JS (the CLI's `--json`) and its rows as CSV (the CLI's `--csv`).
+    fn reduce(&self, plan: &crate::study::Plan, out: &[crate::study::JobOutput]) -> Result<(JsValue, String), JsError> {
+        use crate::study::*;
+        fn pair<T: Serialize, R: Serialize>(t: &T, rows: &[R]) -> Result<(JsValue, String), JsError> {
+            Ok((to_js(t)?, rows_csv(rows).map_err(err)?))
+        }
+        match self {
+            StudyParams::Levels(p) => levels::reduce(p, plan, out).map_err(err).and_then(|t| pair(&t, &t.rows)),
+            StudyParams::Sphere(p) => sphere::reduce(p, plan, out).map_err(err).and_then(|t| pair(&t, &t.rows)),
+            StudyParams::Magnitude(p) => magnitude::reduce(p, plan, out).map_err(err).and_then(|t| pair(&t, &t.rows)),
+            StudyParams::Mounting(p) => mounting::reduce(p, plan, out).map_err(err).and_then(|t| pair(&t, &t.rows)),
+            StudyParams::Rate(p) => rate::reduce(p, plan, out).map_err(err).and_then(|t| pair(&t, &t.rows)),
+            StudyParams::Budget(p) => budget::reduce(p, plan, out).map_err(err).and_then(|t| pair(&t, &t.rows)),
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct JobInfo {
+    runs: u64,      // runs simulated (1 when the job draws nothing at random)
+    samples: usize, // N of the job's signal
+}
+
+/// A study made ready in a worker: its parameters and plan, and the last
+/// job prepared (consecutive ranges of one job reuse it).
+#[wasm_bindgen]
+pub struct Study {
+    params: StudyParams,
+    plan: crate::study::Plan,
+    jobs: Vec<JobInfo>,
+    prepared: Option<(usize, Prepared)>,
+}
+
+#[wasm_bindgen]
+impl Study {
+    /// Builds the plan of study `name` (levels, sphere, magnitude,
+    /// mounting, rate, budget) from `params` (the fields of the library's
+    /// `study::NAME::Params`; missing fields take their defaults).
+    #[wasm_bindgen(constructor)]
+    pub fn new(name: &str, params: JsValue) -> Result<Study, JsError> {
+        let params = StudyParams::from_js(name, params)?;
+        let plan = params.plan().map_err(err)?;
+        if let Some(j) = plan.jobs.iter().find(|j| j.runs == 0) {
+            return Err(err(crate::error::Error::param("runs", j.runs, "must be ≥ 1")));
+        }
+        let mut lens = Vec::with_capacity(plan.signals.len());
+        for s in &plan.signals {
+            lens.push(s.build().map_err(err)?.len());
+        }
+        let jobs = plan
+            .jobs
+            .iter()
+            .map(|j| JobInfo { runs: if j.noise.is_stochastic() { j.runs } else { 1 }, samples: lens[j.signal] })
+            .collect();
+        Ok(Study { params, plan, jobs, prepared: None })
+    }
+
+    /// `{jobs: [{runs, samples}], run_steps}`: each job's runs and samples
+    /// in plan order, and the run-steps of the whole study (Plan::run_steps).
+    pub fn info(&self) -> Result<JsValue, JsError> {
+        #[derive(Serialize)]
+        struct Info<'a> {
+            jobs: &'a [JobInfo],
+            run_steps: u64,
+        }
+        let run_steps = self.jobs.iter().map(|j| j.runs * j.samples as u64).sum();
+        to_js(&Info { jobs: &self.jobs, run_steps })
+    }
+
+    /// Simulates `tasks` (flat: job, start, end per task; runs start..end of
+    /// that job) one after another; calls `progress(run_steps_done)` after
+    /// each group of runs when given. Returns `{metrics, curves}`: (rms,
+    /// final, max) in rad and θ at the curve point per run, task order.
+    pub fn run(&mut self, tasks: &[f64], progress: Option<Function>) -> Result<JsValue, JsError> {
+        let tasks = self.tasks(tasks)?;
+        let (mut metrics, mut curves) = (Vec::new(), Vec::new());
+        let mut steps = 0u64;
+        for (job, a, b) in tasks {
+            if self.prepared.as_ref().map(|p| p.0) != Some(job) {
+                self.prepared = None;
+                let j = &self.plan.jobs[job];
+                let signal = self.plan.signals[j.signal].build().map_err(err)?;
+                // one curve point, as study::run_job
+                self.prepared = Some((job, Prepared::new(&signal, &j.noise, j.seed, 1).map_err(err)?));
+            }
+            let p = &self.prepared.as_ref().expect("prepared above").1;
+            let n = p.samples() as u64;
+            let set = p.simulate(a..b, &mut |done| {
+                if let Some(f) = &progress {
+                    let _ = f.call1(&JsValue::NULL, &JsValue::from_f64((steps + done * n) as f64));
+                }
+            });
+            steps += (b - a) * n;
+            metrics.extend(set.metrics.iter().flat_map(|m| [m.rms, m.last, m.max]));
+            curves.extend_from_slice(&set.curves);
+        }
+        let out = js_sys::Object::new();
+        let set = |k: &str, v: &JsValue| js_sys::Reflect::set(&out, &k.into(), v).map(|_| ()).map_err(|_| err("cannot build the result"));
+        set("metrics", &Float64Array::from(&metrics[..]).into())?;
+        set("curves", &Float64Array::from(&curves[..]).into())?;
+        Ok(out.into())
+    }
+
+    /// Merges the parts (`[{tasks, metrics, curves}]`, as given to and
+    /// returned by [`Study::run`], any order) into one JobOutput per job and
+    /// reduces the study: `{table, csv}` — the CLI's `--json` table and
+    /// `--csv` rows.
+    pub fn reduce(&self, parts: Array) -> Result<JsValue, JsError> {
+        let mut sets: Vec<Vec<RunSet>> = vec![Vec::new(); self.plan.jobs.len()];
+        for (i, part) in parts.iter().enumerate() {
+            let field = |k: &str| -> Result<Vec<f64>, JsError> {
+                let a = js_sys::Reflect::get(&part, &k.into()).map_err(|_| err(format!("part {i} lacks `{k}`")))?;
+                if !a.is_instance_of::<Float64Array>() {
+                    return Err(err(format!("part {i}: `{k}` must be a Float64Array")));
+                }
+                Ok(Float64Array::from(a).to_vec())
+            };
+            let tasks = self.tasks(&field("tasks")?)?;
+            let (m, c) = (field("metrics")?, field("curves")?);
+            let runs: u64 = tasks.iter().map(|t| t.2 - t.1).sum();
+            if m.len() as u64 != 3 * runs || c.len() as u64 != runs {
+                return Err(err(format!("part {i}: {runs} runs need {} metrics and {runs} curve values, got {} and {}", 3 * runs, m.len(), c.len())));
+            }
+            let mut at = 0usize;
+            for (job, a, b) in tasks {
+                let k = (b - a) as usize;
+                let metrics = m[3 * at..3 * (at + k)].chunks_exact(3).map(|c| RunMetrics { rms: c[0], last: c[1], max: c[2] }).collect();
+                sets[job].push(RunSet { first_run: a, metrics, curve_len: 1, curves: c[at..at + k].to_vec() });
+                at += k;
+            }
+        }
+        let mut outputs = Vec::with_capacity(sets.len());
+        let mut signal: Option<(usize, Signal)> = None;
+        for (job, parts) in sets.into_iter().enumerate() {
+            let set = RunSet::merge(parts).map_err(|e| err(format!("job {job}: {e}")))?;
+            let want = self.jobs[job].runs;
+            if set.first_run != 0 || set.len() as u64 != want {
+                return Err(err(format!("job {job}: parts cover runs {}..{}, expected 0..{want}", set.first_run, set.first_run + set.len() as u64)));
+            }
+            let s = self.plan.jobs[job].signal;
+            if signal.as_ref().map(|x| x.0) != Some(s) {
+                signal = Some((s, self.plan.signals[s].build().map_err(err)?));
+            }
+            outputs.push(crate::study::JobOutput::from_runs(&set, &signal.as_ref().expect("built above").1));
+        }
+        let (table, csv) = self.params.reduce(&self.plan, &outputs)?;
+        let out = js_sys::Object::new();
+        js_sys::Reflect::set(&out, &"table".into(), &table).map_err(|_| err("cannot build the result"))?;
+        js_sys::Reflect::set(&out, &"csv".into(), &csv.into()).map_err(|_| err("cannot build the result"))?;
+        Ok(out.into())
+    }
+}
+
+impl Study {
+    /// Checks flat (job, start, end) triples against the plan.
+    fn tasks(&self, flat: &[f64]) -> Result<Vec<(usize, u64, u64)>, JsError> {
+        if flat.len() % 3 != 0 {
+            return Err(err(format!("tasks: {} numbers is not a list of (job, start, end) triples", flat.len())));
+        }
+        flat.chunks_exact(3)
+            .enumerate()
+            .map(|(i, t)| {
+                let whole = t.iter().all(|v| *v >= 0.0 && v.fract() == 0.0);
+                let job = t[0] as usize;
+                if !whole || job >= self.jobs.len() || t[1] > t[2] || t[2] as u64 > self.jobs[job].runs {
+                    let runs = self.jobs.get(job).map_or(0, |j| j.runs);
+                    return Err(err(format!("task {i}: job {} runs {}..{} is not within the plan ({} jobs; this job has runs 0..{runs})", t[0], t[1], t[2], self.jobs.len())));
+                }
+                Ok((job, t[1] as u64, t[2] as u64))
+            })
+            .collect()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     //! Run with `wasm-pack test --node --release` or
