@@ -8,7 +8,7 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
-import { serve, launch, open, runAndWait, rmsMeans, cli, KINDS } from './browser.js';
+import { serve, launch, open, runAndWait, rmsMeans, cli, KINDS, assertClose, assertDeepClose } from './browser.js';
 
 let server, browser;
 before(async () => {
@@ -20,30 +20,8 @@ after(async () => {
   server?.stop();
 });
 
-const REL = 1e-9; // page cells print 12 significant digits; CLI and wasm agree bit for bit
-
-function assertClose(got, want, what) {
-  assert.ok(Number.isFinite(got), `${what}: page shows ${got}`);
-  const rel = Math.abs(got - want) / Math.abs(want);
-  assert.ok(rel <= REL, `${what}: page ${got}, CLI ${want}, relative difference ${rel}`);
-}
-
 /** Opens the page at `#hash`, runs `fn(page)`, then checks the page's problems
  * (except those matching `allow`). */
-/** Same shape, same strings, numbers equal to REL relative (exact zeros stay exact). */
-function assertDeepClose(got, want, where) {
-  if (typeof want === 'number') {
-    if (want === 0 || !Number.isFinite(want)) assert.equal(got, want, where);
-    else assertClose(got, want, where);
-  } else if (Array.isArray(want)) {
-    assert.ok(Array.isArray(got) && got.length === want.length, `${where}: length ${got?.length} ≠ ${want.length}`);
-    want.forEach((w, i) => assertDeepClose(got[i], w, `${where}[${i}]`));
-  } else if (want && typeof want === 'object') {
-    assert.deepEqual(Object.keys(got).sort(), Object.keys(want).sort(), `${where}: keys`);
-    for (const k of Object.keys(want)) assertDeepClose(got[k], want[k], `${where}.${k}`);
-  } else assert.equal(got, want, where);
-}
-
 async function withPage(hash, fn, allow = null) {
   const { page, problems } = await open(browser.context, `${server.url}${hash ? `#${hash}` : ''}`);
   try {

@@ -5,6 +5,7 @@ import { spawn, execFileSync } from 'node:child_process';
 import { mkdtempSync, writeFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import net from 'node:net';
+import assert from 'node:assert/strict';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
@@ -102,6 +103,47 @@ export function cli(scenario, { curve = false } = {}) {
   try {
     const out = execFileSync(path.join(root, 'target/release/gyrodrift'), ['simulate', '--scenario', f, '--breakdown', '--json', ...(curve ? [] : ['--no-curve'])], { encoding: 'utf8' });
     return JSON.parse(out);
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+}
+
+export const REL = 1e-9; // page cells print 12 significant digits; CLI and wasm agree bit for bit
+
+/** `got` equals `want` to REL relative. */
+export function assertClose(got, want, what, rel = REL) {
+  assert.ok(Number.isFinite(got), `${what}: page shows ${got}`);
+  const d = Math.abs(got - want) / Math.abs(want);
+  assert.ok(d <= rel, `${what}: page ${got}, CLI ${want}, relative difference ${d}`);
+}
+
+/**
+ * Same shape, same strings, numbers equal to REL relative (exact zeros and
+ * non-finite values stay exact); `tolerance(where)` may give a wider
+ * relative tolerance for some paths (say why where it is used).
+ */
+export function assertDeepClose(got, want, where, tolerance = () => REL) {
+  if (typeof want === 'number') {
+    if (want === 0 || !Number.isFinite(want)) assert.equal(got, want, where);
+    else assertClose(got, want, where, tolerance(where));
+  } else if (Array.isArray(want)) {
+    assert.ok(Array.isArray(got) && got.length === want.length, `${where}: length ${got?.length} ≠ ${want.length}`);
+    want.forEach((w, i) => assertDeepClose(got[i], w, `${where}[${i}]`, tolerance));
+  } else if (want && typeof want === 'object') {
+    assert.ok(got && typeof got === 'object', `${where}: page has ${got}`);
+    assert.deepEqual(Object.keys(got).sort(), Object.keys(want).sort(), `${where}: keys`);
+    for (const k of Object.keys(want)) assertDeepClose(got[k], want[k], `${where}.${k}`, tolerance);
+  } else assert.equal(got, want, where);
+}
+
+/** `gyrodrift study NAME --params FILE` with `--json` (parsed) or `--csv` (text). */
+export function cliStudy(name, params, format = 'json') {
+  const dir = mkdtempSync(path.join(tmpdir(), 'gyrodrift-study-'));
+  const f = path.join(dir, 'params.json');
+  writeFileSync(f, JSON.stringify(params));
+  try {
+    const out = execFileSync(path.join(root, 'target/release/gyrodrift'), ['study', name, '--params', f, `--${format}`], { encoding: 'utf8', maxBuffer: 1 << 28 });
+    return format === 'json' ? JSON.parse(out) : out;
   } finally {
     rmSync(dir, { recursive: true, force: true });
   }

@@ -43,3 +43,39 @@ export function signalChart(el, p) {
   };
   return new uPlot(opts, [p.t, p.norm, p.x, p.y, p.z], el);
 }
+
+const PALETTE = ['#1d4e89', '#c0392b', '#27ae60', '#8e44ad', '#d35400', '#16a085', '#7f8c8d', '#2c3e50'];
+
+/**
+ * A study's curves on one x axis: `x` (ascending) and `series` [{label, y,
+ * dash?, points?}] with `xLabel` and `yLabel` carrying their units; `logX`
+ * for a logarithmic x axis. Missing values are null.
+ */
+export function xyChart(el, { title, x, xLabel, yLabel, series, logX = false, height = 280 }) {
+  const box = document.createElement('div');
+  box.className = 'chart';
+  if (title) {
+    const h = document.createElement('h4');
+    h.textContent = title;
+    el.append(h);
+  }
+  el.append(box);
+  const opts = {
+    width: width(el),
+    height,
+    scales: { x: logX ? { time: false, distr: 3 } : { time: false } },
+    axes: [{ label: xLabel }, { label: yLabel }],
+    series: [
+      { label: xLabel },
+      ...series.map((s, i) => ({
+        label: s.label,
+        stroke: s.color || PALETTE[i % PALETTE.length],
+        width: s.dash ? 1 : 2,
+        dash: s.dash ? [6, 4] : undefined,
+        points: { show: s.points !== false, size: 5 },
+        spanGaps: true,
+      })),
+    ],
+  };
+  return new uPlot(opts, [x, ...series.map((s) => s.y)], box);
+}

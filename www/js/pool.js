@@ -170,6 +170,73 @@ export class Pool {
   }
 }
 
+/**
+ * Runs study `name` with `params` (the library's study::NAME::Params) on the
+ * pool: every worker builds the plan ('studyLoad'); jobs are cut into tasks
+ * (a job whole when it has few runs, else ranges of runs starting at
+ * multiples of LANES, as the CLI's chunks); consecutive tasks are batched
+ * to about 1/(4·workers) of the run-steps so small jobs (a sphere's
+ * directions) do not cost a message each; idle workers take the next
+ * batch; one worker merges and reduces ('studyReduce'). Numbers do not
+ * depend on the number of workers.
+ * @param onProgress (runStepsDone, runStepsTotal, jobsDone, jobsTotal) → void
+ * @returns {table, csv, jobs, run_steps}
+ */
+Pool.prototype.runStudy = async function runStudy(name, params, onProgress) {
+  const members = await this.members_();
+  const generation = this.generation;
+  const key = `study ${generation}:${++this.runs}`;
+  const infos = await Promise.all(members.map((m) => m.request({ op: 'studyLoad', key, name, params })));
+  const { jobs, run_steps: total } = infos[0];
+  const n = members.length;
+  const tasks = [];
+  jobs.forEach((job, index) => {
+    const chunk = job.runs <= 4 * LANES ? job.runs : Math.max(LANES, Math.ceil(job.runs / (3 * n) / LANES) * LANES);
+    for (let a = 0; a < job.runs; a += chunk) tasks.push({ job: index, start: a, end: Math.min(job.runs, a + chunk), steps: (Math.min(job.runs, a + chunk) - a) * job.samples });
+  });
+  const target = Math.max(1, total / (4 * n));
+  const batches = [];
+  let cur = null;
+  for (const t of tasks) {
+    if (!cur || cur.steps >= target) batches.push((cur = { tasks: [], steps: 0 }));
+    cur.tasks.push(t);
+    cur.steps += t.steps;
+  }
+  const running = new Map(); // batch → run-steps done so far
+  let finished = 0;
+  let jobsDone = 0;
+  const remaining = jobs.map((j) => j.runs); // runs still to come per job
+  const report = () => {
+    let d = finished;
+    for (const v of running.values()) d += v;
+    onProgress(d, total, jobsDone, jobs.length);
+  };
+  const parts = [];
+  let next = 0;
+  const loop = async (member) => {
+    while (next < batches.length) {
+      const b = batches[next++];
+      running.set(b, 0);
+      const flat = new Float64Array(b.tasks.flatMap((t) => [t.job, t.start, t.end]));
+      const r = await member.request({ op: 'studyRun', key, tasks: flat }, [], (done) => {
+        running.set(b, done);
+        report();
+      });
+      if (generation !== this.generation) throw new Error('cancelled');
+      running.delete(b);
+      finished += b.steps;
+      for (const t of b.tasks) if ((remaining[t.job] -= t.end - t.start) === 0) jobsDone++;
+      parts.push({ tasks: new Float64Array(b.tasks.flatMap((t) => [t.job, t.start, t.end])), metrics: r.metrics, curves: r.curves });
+      report();
+    }
+  };
+  await Promise.all(members.map(loop));
+  const transfer = parts.flatMap((p) => [p.tasks.buffer, p.metrics.buffer, p.curves.buffer]);
+  const out = await members[0].request({ op: 'studyReduce', key, parts }, transfer);
+  if (generation !== this.generation) throw new Error('cancelled');
+  return { ...out, jobs, run_steps: total };
+};
+
 /** Default pool size: one worker per logical core, capped. */
 export function defaultWorkers() {
   return Math.max(1, Math.min(navigator.hardwareConcurrency || 2, 16));

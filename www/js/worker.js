@@ -8,6 +8,9 @@
 //   {id, op: 'summarize', key, part, partials}          → summary of one part (degrees)
 //   {id, op: 'import',    bytes, options}               → a CSV recording: {report, fs, omega (Float64Array)}
 //   {id, op: 'panic',     message}                      → (tests) a deliberate Rust panic
+//   {id, op: 'studyLoad', key, name, params}            → builds the study's plan: {jobs: [{runs, samples}], run_steps}
+//   {id, op: 'studyRun',  key, tasks (Float64Array: job, start, end …)} → {metrics, curves} (transferred)
+//   {id, op: 'studyReduce', key, parts: [{tasks, metrics, curves}]}     → {table, csv} (the CLI's --json and --csv)
 //
 // While simulating it posts {id, progress: runsDone} at most every 50 ms.
 // Every failure is answered {id, error: message}; a Rust panic also sets
@@ -17,6 +20,12 @@ import init, * as gd from '../pkg/gyrodrift.js';
 let ready = null;
 let loaded = { key: null, scenario: null };
 let cached = { key: null, part: -1, sim: null };
+let study = { key: null, study: null };
+
+function loadedStudy(key) {
+  if (study.key !== key) throw new Error(`study ${key} was not loaded`);
+  return study.study;
+}
 
 // One Simulation (prepared signal) per part, kept while the worker runs that part's ranges.
 function simulation(key, part) {
@@ -60,6 +69,26 @@ function handle(m) {
       const r = gd.importCsv(m.bytes, m.options);
       return [r, [r.omega.buffer]];
     }
+    case 'studyLoad': {
+      if (study.study) study.study.free();
+      study = { key: null, study: null };
+      const st = new gd.Study(m.name, m.params);
+      study = { key: m.key, study: st };
+      return [st.info(), []];
+    }
+    case 'studyRun': {
+      let last = 0;
+      const r = loadedStudy(m.key).run(m.tasks, (done) => {
+        const now = performance.now();
+        if (now - last > 50) {
+          last = now;
+          postMessage({ id: m.id, progress: done });
+        }
+      });
+      return [r, [r.metrics.buffer, r.curves.buffer]];
+    }
+    case 'studyReduce':
+      return [loadedStudy(m.key).reduce(m.parts), []];
     case 'panic':
       gd.debugPanic(m.message);
       return [null, []];

@@ -1,0 +1,270 @@
+// End-to-end tests of the study page (www/study.html) in headless Chromium,
+// against `gyrodrift study NAME --params FILE --json|--csv` as the reference:
+// the page's parameters (the library's study::NAME::Params, shown and
+// downloadable) go to the CLI unchanged, and the page's table and CSV must
+// be the CLI's. Studies are kept small (2 cores; a few seconds each).
+//
+// Every page must show no console error, no page error and make no request
+// outside its own origin.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFile } from 'node:fs/promises';
+import path from 'node:path';
+import { serve, launch, open, root, assertDeepClose, cliStudy } from './browser.js';
+
+let server, browser;
+before(async () => {
+  server = await serve();
+  browser = await launch();
+});
+after(async () => {
+  await browser?.stop();
+  server?.stop();
+});
+
+/** Opens study.html at `#hash`, runs `fn(page)`, then checks the page's problems. */
+async function withPage(hash, fn) {
+  const { page, problems } = await open(browser.context, `${server.url}study.html${hash ? `#${hash}` : ''}`);
+  try {
+    await fn(page);
+  } finally {
+    await page.close();
+  }
+  assert.deepEqual(problems, [], 'console errors or requests outside the origin');
+}
+
+/** Clicks Run and waits for the results (or an error); returns {name, params, table, csv}. */
+async function runStudy(page, timeout = 60000) {
+  await page.getByTestId('run').click();
+  await page.waitForFunction(() => {
+    const r = window.gyrodriftStudy.result();
+    const e = document.querySelector('[data-testid=error]');
+    return !document.querySelector('[data-testid=run]').disabled && (r || !e.hidden);
+  }, null, { timeout });
+  const err = await page.getByTestId('error').textContent();
+  if (err) throw new Error(`the page shows an error: ${err}`);
+  return page.evaluate(() => {
+    const r = window.gyrodriftStudy.result();
+    return { name: r.name, params: r.params, table: JSON.parse(JSON.stringify(r.table)), csv: r.csv };
+  });
+}
+
+/** The page's JSON and CSV downloads. */
+async function downloads(page) {
+  const [dj] = await Promise.all([page.waitForEvent('download'), page.getByTestId('dl-json').click()]);
+  const [dc] = await Promise.all([page.waitForEvent('download'), page.getByTestId('dl-csv').click()]);
+  return { json: JSON.parse(await readFile(await dj.path(), 'utf8')), csv: await readFile(await dc.path(), 'utf8') };
+}
+
+/** The page's study equals the CLI's on the same parameters: the JSON download to
+ * 1e-9 relative on every number (`tolerance` widens it where stated), and the
+ * CSV download byte for byte when `exactCsv`. */
+async function assertEqualsCli(page, r, { tolerance, exactCsv = true } = {}) {
+  const { json, csv } = await downloads(page);
+  assert.deepEqual(json, r.table);
+  const ref = cliStudy(r.name, r.params, 'json');
+  assertDeepClose(json, ref, r.name, tolerance);
+  const refCsv = cliStudy(r.name, r.params, 'csv');
+  if (exactCsv) assert.equal(csv, refCsv, 'CSV download = gyrodrift study --csv');
+  else assert.equal(csv.split('\n')[0], refCsv.split('\n')[0], 'CSV columns');
+  return ref;
+}
+
+test('magnitude: plots with units, table and downloads equal `gyrodrift study magnitude` (1 worker = 2 workers)', async () => {
+  // (β = 30° and 90°: at β = 0 the error does not depend on |ω|, the straight-line fit is of a
+  // constant and its slope (~1e-14) and R² are rounding noise, which differs between native and
+  // wasm — nalgebra's SVD calls hypot, the platform libm natively and Rust's libm in wasm.)
+  const hash = 'study=magnitude&magnitudes=0,0.5,2&betas=30,90&runs=20&duration=5&fs=64&seed=3';
+  const tables = [];
+  for (const w of [1, 2]) {
+    await withPage(`${hash}&workers=${w}`, async (page) => {
+      const r = await runStudy(page);
+      assert.match(await page.getByTestId('status').textContent(), new RegExp(`on ${w} worker`));
+      assert.deepEqual(r.params.magnitudes, [0, 0.5, 2]);
+      assert.equal(r.params.runs, 20);
+      assert.equal(r.table.rows.length, (2 + 3) * 3); // rb at 2 β + sf, wn, bi; 3 |ω| each
+      tables.push(JSON.stringify(r.table));
+      if (w === 2) {
+        const ref = await assertEqualsCli(page, r);
+        // The page's plots: RB by β and the other types, every axis with its unit.
+        const axes = await page.evaluate(() => window.gyrodriftStudy.axes());
+        assert.deepEqual(axes, [['|ω|, rad/s', 'mean RMS error, °'], ['|ω|, rad/s', 'mean RMS error, °']]);
+        // The HTML table has the CLI's CSV columns and one row per CSV row.
+        const head = await page.locator('[data-testid=table] thead th').allTextContents();
+        assert.deepEqual(head, cliStudy(r.name, r.params, 'csv').split('\n')[0].split(','));
+        assert.equal(await page.locator('[data-testid=table] tbody tr').count(), ref.rows.length);
+      }
+    });
+  }
+  assert.equal(tables[0], tables[1], '1 and 2 workers give the same table');
+});
+
+test('sphere: equals the CLI; the heat map has its colour bar in ° and the largest RB error at the marked bias direction', async () => {
+  await withPage('study=sphere&ring_step=30&equator_step=30&runs=8&duration=5&fs=64&k_sf=0&k_bi=0&bdx=0.2&bdy=-0.5&bdz=1&workers=2', async (page) => {
+    const r = await runStudy(page);
+    assert.deepEqual(r.params.kinds, ['residual_bias', 'white_noise']);
+    // Kruskal–Wallis p (statrs' χ² tail) is computed with the platform's exp/ln natively and
+    // Rust's libm port in wasm: allow 1e-12 relative on those p-values only; every other number 1e-9
+    // (and, on this build, the CSV — which holds no p-value — byte for byte).
+    const ref = await assertEqualsCli(page, r, { tolerance: (where) => (/kruskal_p$/.test(where) ? 1e-12 : 1e-9) });
+    assert.equal(r.table.rows.length, 2 * ref.directions);
+    assert.ok(await page.locator('#map-box').isVisible());
+    const probe = await page.evaluate(() => {
+      const m = window.gyrodriftStudy.map();
+      const ctx = document.querySelector('[data-testid=map]').getContext('2d');
+      const b = window.gyrodriftStudy.result().params.bias_direction;
+      const at = (v) => { const { px, py } = m.pixelOf(v); return Array.from(ctx.getImageData(Math.round(px), Math.round(py), 1, 1).data.slice(0, 3)); };
+      return { min: m.min, max: m.max, atBias: at(b), hover: m.valueAt(m.pixelOf(b).px, m.pixelOf(b).py) };
+    });
+    const rb = ref.summary.find((s) => s.kind === 'rb');
+    assert.equal(probe.min, rb.min_deg);
+    assert.equal(probe.max, rb.max_deg);
+    // ω ∥ b is the largest error (the paper's finding, and the summary's β at max = 0):
+    // the pixel under the bias mark has the top colour of the bar (viridis(1) ≈ #fde725).
+    assert.ok(rb.beta_at_max_deg < 1e-9);
+    assert.equal(probe.hover.value, rb.max_deg);
+    for (const [got, want] of probe.atBias.map((c, i) => [c, [253, 231, 37][i]])) assert.ok(Math.abs(got - want) <= 2, `bias pixel ${probe.atBias}`);
+    // Another type on the same map.
+    await page.locator('#map-kind').selectOption('wn');
+    const wn = await page.evaluate(() => window.gyrodriftStudy.map().max);
+    assert.equal(wn, ref.summary.find((s) => s.kind === 'wn').max_deg);
+  });
+});
+
+test('levels (fits with R² and slope), rate and budget equal the CLI; budget identical with 1 and 2 workers', async () => {
+  await withPage('study=levels&k_rb=0&k_bi=0&runs=20&duration=5&fs=64&workers=2', async (page) => {
+    const r = await runStudy(page);
+    // Shapiro–Wilk p (statrs' normal quantiles and exp/ln: platform libm natively, Rust's libm
+    // in wasm) may differ in the last bits: 1e-12 relative on those only, in the JSON; the CSV
+    // carries them too, so it is compared by columns and then row by row to the same tolerances.
+    const ref = await assertEqualsCli(page, r, { tolerance: (where) => (/shapiro_p$/.test(where) ? 1e-12 : 1e-9), exactCsv: false });
+    assert.equal(ref.fits.length, 2);
+    const titles = await page.locator('#plots h4').allTextContents();
+    assert.equal(titles.length, 2);
+    for (const [i, f] of ref.fits.entries()) assert.match(titles[i], new RegExp(`slope ${Number(f.slope_deg_per_unit.toPrecision(6))} °.*R² ${Number(f.linear.r2.toPrecision(6))}`));
+    const axes = await page.evaluate(() => window.gyrodriftStudy.axes());
+    assert.deepEqual(axes, [['level, fraction', 'mean RMS error, °'], ['level, rad/s per sample', 'mean RMS error, °']]);
+  });
+  await withPage('study=rate&rates=32,64,200&k_sf=0&runs=12&duration=4&workers=2', async (page) => {
+    const r = await runStudy(page);
+    await assertEqualsCli(page, r);
+    const axes = await page.evaluate(() => window.gyrodriftStudy.axes());
+    assert.equal(axes.length, 3);
+    for (const a of axes) assert.deepEqual(a, ['sampling rate fs, Hz', 'mean RMS error, °']);
+  });
+  const budgets = [];
+  for (const w of [1, 2]) {
+    await withPage(`study=budget&sig_kind=gait&gait=foot&runs=40&duration=8&workers=${w}`, async (page) => {
+      const r = await runStudy(page);
+      budgets.push(JSON.stringify(r.table));
+      if (w === 2) {
+        const ref = await assertEqualsCli(page, r);
+        assert.equal(r.params.signal.name, 'gait:foot');
+        assert.equal(await page.locator('[data-testid=budget-bars] tr').count(), ref.rows.length + 1); // parts, combined, RSS
+      }
+    });
+  }
+  assert.equal(budgets[0], budgets[1], '1 and 2 workers give the same budget');
+});
+
+test('mounting on an uploaded CSV recording equals the CLI; best and worst are marked on the map', async () => {
+  await withPage('study=mounting&ring_step=30&equator_step=30&workers=2', async (page) => {
+    await page.locator('input[name=sig_kind][value=csv]').check();
+    await page.getByTestId('csv-input').setInputFiles(path.join(root, 'tests/e2e/fixtures/walk_dps.csv'));
+    await page.locator('#csv-preview').getByText('gyro_x_dps').waitFor();
+    const r = await runStudy(page);
+    assert.equal(r.params.signal.name, 'walk_dps.csv');
+    assert.equal(r.params.signal.source.samples.fs, 100);
+    const ref = await assertEqualsCli(page, r);
+    assert.ok(ref.spread_deg > 0);
+    const m = await page.evaluate(() => {
+      const map = window.gyrodriftStudy.map();
+      const { best, worst } = window.gyrodriftStudy.result().table;
+      const at = (v) => { const p = map.pixelOf([v.x, v.y, v.z]); return map.valueAt(p.px, p.py).value; };
+      return { min: map.min, max: map.max, best: at(best), worst: at(worst) };
+    });
+    assert.deepEqual(m, { min: ref.best.rms_deg, max: ref.worst.rms_deg, best: ref.best.rms_deg, worst: ref.worst.rms_deg });
+  });
+});
+
+test('progress moves, the page stays responsive, Cancel stops the workers within 200 ms and the next study runs', async () => {
+  await withPage('study=levels&runs=4000&workers=2', async (page) => {
+    await page.getByTestId('run').click();
+    await page.waitForFunction(() => document.querySelector('[data-testid=progress]').value > 0, null, { timeout: 30000 });
+    // While the workers run: the main thread answers timers promptly and the progress advances.
+    const probe = await page.evaluate(async () => {
+      const bar = document.querySelector('[data-testid=progress]');
+      const first = bar.value;
+      let worst = 0;
+      let t = performance.now();
+      for (let i = 0; i < 40; i++) {
+        await new Promise((r) => setTimeout(r, 10));
+        const now = performance.now();
+        worst = Math.max(worst, now - t - 10);
+        t = now;
+      }
+      return { first, later: bar.value, worst, status: document.querySelector('[data-testid=status]').textContent };
+    });
+    assert.ok(probe.later > probe.first, `progress ${probe.first} → ${probe.later}`);
+    assert.ok(probe.worst < 50, `a 10 ms timer was ${probe.worst} ms late`);
+    assert.match(probe.status, /% · jobs \d+\/44 · run-steps .* ETA/);
+    const ms = await page.evaluate(async () => {
+      const t0 = performance.now();
+      document.querySelector('[data-testid=cancel]').click();
+      await new Promise((resolve) => {
+        const check = () => (document.querySelector('[data-testid=status]').textContent === 'cancelled' ? resolve() : setTimeout(check, 1));
+        check();
+      });
+      return performance.now() - t0;
+    });
+    assert.ok(ms <= 200, `cancel took ${ms} ms`);
+    assert.equal(await page.getByTestId('run').isDisabled(), false);
+    assert.equal(await page.evaluate(() => window.gyrodriftStudy.result()), null);
+    // The pool restarts: a small study completes.
+    await page.locator('input[name=runs]').fill('8');
+    await page.locator('input[name=duration]').fill('2');
+    const r = await runStudy(page);
+    assert.equal(r.table.rows.length, 44);
+    assert.equal(await page.getByTestId('progress').evaluate((e) => e.value), 1);
+  });
+});
+
+test('bad parameters show an error naming them', async () => {
+  await withPage('study=magnitude&magnitudes=1,x', async (page) => {
+    await page.getByTestId('run').click();
+    await page.getByTestId('error').waitFor({ state: 'visible' });
+    assert.match(await page.getByTestId('error').textContent(), /\|ω\| values: value 2 is not a number/);
+    // Well-formed for the page, refused by the library: its message names the parameter.
+    await page.locator('input[name=magnitudes]').fill('1');
+    await page.locator('select[name=study]').selectOption('sphere');
+    await page.locator('input[name=ring_step]').fill('0.5');
+    await page.getByTestId('run').click();
+    await page.waitForFunction(() => /ring_step_deg/.test(document.querySelector('[data-testid=error]').textContent));
+    assert.match(await page.getByTestId('error').textContent(), /ring_step_deg.*between 1 and 90/);
+  });
+});
+
+test('the study page works offline after one visit and is linked from the calculator', async () => {
+  const own = await serve();
+  const { context, stop } = await launch();
+  try {
+    const { page, problems } = await open(context, own.url);
+    assert.equal(await page.getByTestId('studies-link').getAttribute('href'), 'study.html');
+    await page.evaluate(() => navigator.serviceWorker.ready);
+    await page.waitForFunction(async () => {
+      const keys = (await (await caches.open('gyrodrift-v1')).keys()).map((r) => new URL(r.url).pathname);
+      return ['/study.html', '/js/study.js', '/js/spheremap.js'].every((p) => keys.includes(p));
+    });
+    own.stop();
+    await context.setOffline(true);
+    await page.goto(`${own.url}study.html#study=budget&runs=8&duration=2`);
+    await page.waitForSelector('html[data-ready="1"]');
+    const r = await runStudy(page);
+    assert.equal(r.table.rows.length, 5);
+    await page.close();
+    assert.deepEqual(problems.filter((p) => !/ERR_INTERNET_DISCONNECTED|ERR_CONNECTION_REFUSED|Failed to load resource/.test(p)), []);
+  } finally {
+    await stop();
+    own.stop();
+  }
+});

@@ -1,0 +1,486 @@
+// The study page: the form ⇄ the library's study parameters ⇄ the worker
+// pool ⇄ plots, sphere maps, tables and downloads.
+//
+//   form ─ params() ─► {name, params}  (study::NAME::Params as JSON, the CLI's --params FILE)
+//        ─► pool.runStudy: plan in every worker → batches of job run ranges → merge + reduce in a worker
+//        ─► {table (the CLI's --json), csv (the CLI's --csv)} ─► charts (uPlot), sphere map (canvas), table
+//
+// The form state (every named input) lives in the URL's fragment, so a link
+// restores the study as typed. Nothing heavy runs on this thread: plans,
+// simulation and the reduction run in the workers; drawing a sphere map is
+// a nearest-direction search over 360 × 180 cells (a few ms).
+
+import { Pool, defaultWorkers, wasmModule } from './pool.js';
+import { xyChart } from './charts.js';
+import { drawSphereMap } from './spheremap.js';
+import * as csv from './csv.js';
+
+const form = document.getElementById('form');
+const $ = (id) => document.getElementById(id);
+const els = () => Array.from(form.elements).filter((e) => e.name && e.type !== 'file');
+
+const KINDS = [
+  { id: 'rb', serde: 'residual_bias', name: 'residual bias' },
+  { id: 'sf', serde: 'scale_factor', name: 'scale factor' },
+  { id: 'wn', serde: 'white_noise', name: 'white noise' },
+  { id: 'bi', serde: 'bias_instability', name: 'bias instability' },
+];
+const kindName = (code) => (KINDS.find((k) => k.id === code) || { name: code }).name;
+
+const HELP = {
+  levels: 'Error vs the paper\'s 11 levels of each error type on the chosen signal, with straight-line and parabola fits of the mean RMS error against |level|: the slope is a sensitivity coefficient (degrees per unit of noise) to scale by your own datasheet figure.',
+  sphere: 'Error over the directions of a constant ω of fixed |ω|, each type at its level; for the residual bias with the angle β between ω and b, the exact closed form and eq. A9. The map marks the bias direction b (and −b).',
+  magnitude: 'Error vs |ω| of a constant ω: the residual bias for directions at angles β from b (aligned, orthogonal and between), the other types along one direction (their models do not depend on it).',
+  mounting: 'For your recording (or any signal), the error of a residual bias of magnitude |b| as a function of its direction in the sensor frame: which way to mount the sensor. Deterministic, one run per direction.',
+  rate: 'Error vs sampling rate for each type, the signal resampled; white noise keeps its noise density, bias instability is a rate random walk.',
+  budget: 'Each error type alone, all combined, and the root-sum-square of the parts — how far "adding in quadrature" is from the combined simulation. Every part draws the same noise as in the combined run.',
+};
+
+// ---------------------------------------------------------------- form state
+
+function state() {
+  const s = {};
+  for (const e of els()) {
+    if (e.type === 'radio') { if (e.checked) s[e.name] = e.value; }
+    else if (e.type === 'checkbox') s[e.name] = e.checked ? '1' : '0';
+    else s[e.name] = e.value;
+  }
+  return s;
+}
+
+function applyState(s) {
+  for (const e of els()) {
+    if (!(e.name in s)) continue;
+    if (e.type === 'radio') e.checked = e.value === s[e.name];
+    else if (e.type === 'checkbox') e.checked = s[e.name] === '1';
+    else e.value = s[e.name];
+  }
+}
+
+const defaults = state();
+
+function showHide() {
+  const s = state();
+  for (const el of document.querySelectorAll('[data-studies]')) el.hidden = !el.dataset.studies.split(' ').includes(s.study);
+  for (const el of document.querySelectorAll('[data-show]')) {
+    const [k, v] = el.dataset.show.split('=');
+    el.hidden = s[k] !== v;
+  }
+  $('study-help').textContent = HELP[s.study];
+}
+
+function onChange() {
+  showHide();
+  const diff = new URLSearchParams();
+  for (const [k, v] of Object.entries(state())) if (defaults[k] !== v) diff.set(k, v);
+  history.replaceState(null, '', `#${diff}`);
+}
+
+// ---------------------------------------------------------------- parameters
+
+class InputError extends Error {}
+
+function num(name, what, { min = -Infinity, positive = false, integer = false } = {}) {
+  const e = form.elements[name];
+  const v = e.valueAsNumber;
+  const fail = (why) => { e.setAttribute('aria-invalid', 'true'); throw new InputError(`${what}: ${why} (got "${e.value}")`); };
+  e.removeAttribute('aria-invalid');
+  if (!Number.isFinite(v)) fail('enter a number');
+  if (positive && !(v > 0)) fail('must be > 0');
+  if (v < min) fail(`must be ≥ ${min}`);
+  if (integer && !Number.isSafeInteger(v)) fail('must be a whole number');
+  return v;
+}
+
+/** A list "a,b,c" or a range "from:step:to" of numbers. */
+function list(name, what, { min = -Infinity } = {}) {
+  const e = form.elements[name];
+  const text = e.value.trim();
+  const fail = (why) => { e.setAttribute('aria-invalid', 'true'); throw new InputError(`${what}: ${why} (got "${e.value}")`); };
+  e.removeAttribute('aria-invalid');
+  let out;
+  const range = text.split(':');
+  if (range.length === 3) {
+    const [a, step, b] = range.map(Number);
+    if (![a, step, b].every(Number.isFinite) || !(step > 0) || b < a) fail('a range is from:step:to with step > 0 and to ≥ from');
+    const n = Math.round((b - a) / step);
+    if (n > 10000) fail('more than 10000 values');
+    out = Array.from({ length: n + 1 }, (_, i) => a + i * step);
+  } else {
+    out = text.split(',').map((t, i) => {
+      const v = Number(t.trim());
+      if (t.trim() === '' || !Number.isFinite(v)) fail(`value ${i + 1} is not a number`);
+      return v;
+    });
+  }
+  if (out.length === 0) fail('give at least one value');
+  const bad = out.findIndex((v) => v < min);
+  if (bad >= 0) fail(`value ${bad + 1} must be ≥ ${min}`);
+  return out;
+}
+
+function kinds(s) {
+  const k = KINDS.filter((x) => s[`k_${x.id}`] === '1').map((x) => x.serde);
+  if (k.length === 0) throw new InputError('Error types: tick at least one');
+  return k;
+}
+
+function biasDirection() {
+  const v = ['bdx', 'bdy', 'bdz'].map((n) => num(n, `bias direction ${n[2]}`));
+  if (v.every((c) => c === 0)) throw new InputError('Residual-bias direction: must not be (0, 0, 0)');
+  return v;
+}
+
+/** The study's signal (study::SignalSpec). */
+function signalSpec(s) {
+  const duration = num('duration', 'duration (s)', { positive: true });
+  const fs = num('fs', 'sampling rate fs (Hz)', { positive: true });
+  if (s.sig_kind === 'csv') {
+    const c = csv.current();
+    if (!c) throw new InputError('Recording: choose or drop a CSV file first');
+    return { name: c.name, source: csv.source(c), duration: null, fs: null };
+  }
+  if (s.sig_kind === 'gait') return { name: `gait:${s.gait}`, source: { gait: { model: s.gait } }, duration, fs };
+  const omega = ['wx', 'wy', 'wz'].map((n) => num(n, `ω${n[1]} (rad/s)`));
+  return { name: 'constant', source: { constant: { omega } }, duration, fs };
+}
+
+const runsSeed = () => ({
+  runs: num('runs', 'Monte Carlo runs', { min: 1, integer: true }),
+  seed: num('seed', 'seed', { min: 0, integer: true }),
+});
+
+/** {name, params}: the study and its parameters (the library's study::NAME::Params, simulation units). */
+export function params() {
+  const s = state();
+  const name = s.study;
+  const synthetic = () => ({ duration: num('duration', 'duration (s)', { positive: true }), fs: num('fs', 'sampling rate fs (Hz)', { positive: true }) });
+  const grid = () => ({ ring_step_deg: num('ring_step', 'ring spacing (°)', { positive: true }), equator_step_deg: num('equator_step', 'azimuth spacing (°)', { positive: true }) });
+  switch (name) {
+    case 'levels':
+      return { name, params: { signals: [signalSpec(s)], kinds: kinds(s), bias_direction: biasDirection(), bi: s.bi, ...runsSeed() } };
+    case 'sphere':
+      return { name, params: {
+        magnitude: num('magnitude', '|ω| (rad/s)', { min: 0 }), ...grid(), grid_around_bias: s.grid_around_bias === '1',
+        kinds: kinds(s), bias_direction: biasDirection(),
+        levels: [num('lv_rb', 'residual bias |b|', { min: 0 }), num('lv_sf', 'scale factor'), num('lv_wn', 'white noise σ', { min: 0 }), num('lv_bi', 'bias instability', { min: 0 })],
+        bi: s.bi, ...synthetic(), ...runsSeed() } };
+    case 'magnitude':
+      return { name, params: { magnitudes: list('magnitudes', '|ω| values', { min: 0 }), betas_deg: list('betas', 'β values'),
+        kinds: kinds(s), bias_direction: biasDirection(), bi: s.bi, ...synthetic(), ...runsSeed() } };
+    case 'mounting':
+      return { name, params: { signal: signalSpec(s), bias_magnitude: num('bias_magnitude', 'residual bias |b| (rad/s)', { min: 0 }), ...grid() } };
+    case 'rate':
+      return { name, params: { signal: signalSpec(s), rates: list('rates', 'sampling rates', { min: 0 }), reference_fs: num('reference_fs', 'white-noise reference rate (Hz)', { positive: true }),
+        kinds: kinds(s), bias_direction: biasDirection(), ...runsSeed() } };
+    case 'budget': {
+      const d = biasDirection();
+      const norm = Math.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      const rb = num('lv_rb', 'residual bias |b|', { min: 0 }), sf = num('lv_sf', 'scale factor'), wn = num('lv_wn', 'white noise σ', { min: 0 }), bi = num('lv_bi', 'bias instability K', { min: 0 });
+      const noise = {};
+      if (rb !== 0) noise.residual_bias = d.map((c) => (c / norm) * rb);
+      if (sf !== 0) noise.scale_factor = sf;
+      if (wn !== 0) noise.white_noise = wn;
+      if (bi !== 0) noise.bias_instability = { rate_random_walk: { k: bi } };
+      if (Object.keys(noise).length === 0) throw new InputError('Levels: give at least one type a level other than 0');
+      return { name, params: { signal: signalSpec(s), noise, ...runsSeed() } };
+    }
+    default:
+      throw new InputError(`unknown study ${name}`);
+  }
+}
+
+function workers() {
+  const v = form.elements.workers.valueAsNumber;
+  return Number.isFinite(v) && v >= 1 ? Math.min(16, Math.floor(v)) : defaultWorkers();
+}
+
+// ---------------------------------------------------------------- running
+
+let pool = null;
+let busy = false;
+let last = null;
+let charts = [];
+let map = null;
+
+function setError(msg) {
+  $('error').textContent = msg || '';
+  $('error').hidden = !msg;
+}
+
+function setBusy(b) {
+  busy = b;
+  $('run').disabled = b;
+  $('cancel').disabled = !b;
+}
+
+const secs = (s) => (!Number.isFinite(s) ? '…' : s < 1 ? '< 1 s' : `${s.toFixed(s < 10 ? 1 : 0)} s`);
+
+async function run() {
+  if (busy) return;
+  setError('');
+  let p;
+  try { p = params(); } catch (e) { setError(e.message); return; }
+  const n = workers();
+  if (!pool || pool.size !== n) { if (pool) pool.cancel('replaced'); pool = new Pool(n); }
+  setBusy(true);
+  const bar = $('progress');
+  bar.value = 0;
+  $('status').textContent = 'planning…';
+  const t0 = performance.now();
+  try {
+    const out = await pool.runStudy(p.name, p.params, (done, total, jobsDone, jobs) => {
+      bar.value = total > 0 ? done / total : 0;
+      const el = (performance.now() - t0) / 1000;
+      $('status').textContent = `${Math.round((100 * done) / total)} % · jobs ${jobsDone}/${jobs} · run-steps ${done.toExponential(2)}/${total.toExponential(2)} · ${el.toFixed(1)} s · ETA ${secs(done > 0 ? (el * (total - done)) / done : NaN)}`;
+    });
+    const seconds = (performance.now() - t0) / 1000;
+    bar.value = 1;
+    $('status').textContent = `done in ${seconds.toFixed(2)} s on ${pool.size} worker${pool.size > 1 ? 's' : ''} (${out.jobs.length} jobs, ${out.run_steps.toExponential(3)} run-steps)`;
+    last = { ...p, ...out, seconds, workers: pool.size };
+    render(last);
+  } catch (e) {
+    if (e.message === 'cancelled') $('status').textContent = 'cancelled';
+    else { $('status').textContent = 'failed'; setError(e.message); }
+  } finally {
+    setBusy(false);
+  }
+}
+
+function cancel() {
+  if (!busy || !pool) return;
+  pool.cancel('cancelled');
+  $('progress').value = 0;
+}
+
+// ---------------------------------------------------------------- results
+
+const fmt = (x) => (x === null || x === undefined ? '' : typeof x === 'number' ? (Number.isInteger(x) ? String(x) : String(Number(x.toPrecision(6)))) : String(x));
+
+function el(tag, text, attrs = {}) {
+  const e = document.createElement(tag);
+  if (text !== undefined) e.textContent = text;
+  Object.assign(e, attrs);
+  return e;
+}
+
+/** A table of objects: one column per key (nested objects flattened as a.b). */
+function objectTable(items) {
+  const flat = (o, pre = '') => Object.entries(o).flatMap(([k, v]) => (v && typeof v === 'object' && !Array.isArray(v) ? flat(v, `${pre}${k}.`) : [[`${pre}${k}`, Array.isArray(v) ? v.map(fmt).join(', ') : v]]));
+  const rows = items.map((o) => flat(o));
+  const t = el('table');
+  const head = el('tr');
+  for (const [k] of rows[0]) head.append(el('th', k, { scope: 'col' }));
+  t.append(el('thead'));
+  t.tHead.append(head);
+  const body = el('tbody');
+  for (const r of rows) {
+    const tr = el('tr');
+    for (const [, v] of r) tr.append(el('td', fmt(v)));
+    body.append(tr);
+  }
+  t.append(body);
+  return t;
+}
+
+const MAX_ROWS = 1000;
+function rowsTable(r) {
+  const cols = r.csv.split('\n', 1)[0].split(',');
+  const thead = $('table').tHead;
+  const tbody = $('table').tBodies[0];
+  const head = el('tr');
+  for (const c of cols) head.append(el('th', c, { scope: 'col' }));
+  thead.replaceChildren(head);
+  const frag = document.createDocumentFragment();
+  for (const row of r.table.rows.slice(0, MAX_ROWS)) {
+    const tr = el('tr');
+    for (const c of cols) tr.append(el('td', fmt(row[c])));
+    frag.append(tr);
+  }
+  tbody.replaceChildren(frag);
+  const n = r.table.rows.length;
+  $('table-note').textContent = `Columns as gyrodrift study ${r.name} --csv; angles in degrees. ${n > MAX_ROWS ? `First ${MAX_ROWS} of ${n} rows shown; the downloads hold all.` : `${n} rows.`}`;
+}
+
+function sortedBy(x, ...ys) {
+  const idx = x.map((_, i) => i).sort((a, b) => x[a] - x[b]);
+  return [idx.map((i) => x[i]), ...ys.map((y) => idx.map((i) => y[i]))];
+}
+
+const plots = {
+  levels(r, box) {
+    for (const f of r.table.fits) {
+      const rows = r.table.rows.filter((row) => row.signal === f.signal && row.kind === f.kind);
+      const x = rows.map((row) => row.level);
+      const ev = (fit, v) => fit.coefficients.reduceRight((acc, c) => acc * Math.abs(v) + c, 0);
+      charts.push(xyChart(box, {
+        title: `${f.signal} — ${kindName(f.kind)}: slope ${fmt(f.slope_deg_per_unit)} °/(${f.unit}), R² ${fmt(f.linear.r2)} (line), ${fmt(f.quadratic.r2)} (parabola)`,
+        x, xLabel: `level, ${f.unit}`, yLabel: 'mean RMS error, °',
+        series: [
+          { label: 'simulation, °', y: rows.map((row) => row.rms_mean_deg) },
+          { label: `line: ${fmt(f.linear.coefficients[0])} + ${fmt(f.linear.coefficients[1])}·|level| °, R² ${fmt(f.linear.r2)}`, y: x.map((v) => ev(f.linear, v)), dash: true, points: false },
+          { label: `parabola, R² ${fmt(f.quadratic.r2)}`, y: x.map((v) => ev(f.quadratic, v)), dash: true, points: false },
+        ],
+        height: 240,
+      }));
+    }
+  },
+  magnitude(r, box) {
+    const mags = r.params.magnitudes;
+    const curve = (c) => r.table.rows.filter((row) => row.kind === c.kind && row.beta_deg === c.beta_deg);
+    const rb = r.table.summary.filter((c) => c.kind === 'rb');
+    const other = r.table.summary.filter((c) => c.kind !== 'rb');
+    if (rb.length) {
+      const series = rb.flatMap((c) => {
+        const rows = curve(c);
+        return [
+          { label: `simulation β = ${c.beta_deg}°, °`, y: rows.map((row) => row.rms_mean_deg) },
+          { label: `exact β = ${c.beta_deg}°, °`, y: rows.map((row) => row.exact_deg), dash: true, points: false },
+        ];
+      });
+      const [x, ...ys] = sortedBy(mags, ...series.map((s) => s.y));
+      charts.push(xyChart(box, { title: 'Residual bias: error vs |ω| for directions at β from b', x, xLabel: '|ω|, rad/s', yLabel: 'mean RMS error, °',
+        series: series.map((s, i) => ({ ...s, y: ys[i], color: ['#1d4e89', '#c0392b', '#27ae60', '#8e44ad', '#d35400', '#16a085'][Math.floor(i / 2) % 6] })) }));
+    }
+    if (other.length) {
+      const series = other.map((c) => ({ label: `${kindName(c.kind)}, °`, y: curve(c).map((row) => row.rms_mean_deg) }));
+      const [x, ...ys] = sortedBy(mags, ...series.map((s) => s.y));
+      charts.push(xyChart(box, { title: 'Scale factor, white noise, bias instability: error vs |ω|', x, xLabel: '|ω|, rad/s', yLabel: 'mean RMS error, °', series: series.map((s, i) => ({ ...s, y: ys[i] })) }));
+    }
+  },
+  rate(r, box) {
+    for (const k of KINDS) {
+      const rows = r.table.rows.filter((row) => row.kind === k.id);
+      if (!rows.length) continue;
+      const [x, y, sd] = sortedBy(rows.map((row) => row.fs), rows.map((row) => row.rms_mean_deg), rows.map((row) => row.rms_sd_deg));
+      charts.push(xyChart(box, { title: `${k.name}: error vs sampling rate`, x, xLabel: 'sampling rate fs, Hz', yLabel: 'mean RMS error, °', logX: x[0] > 0,
+        series: [{ label: 'mean RMS, °', y }, { label: 'SD over runs, °', y: sd, dash: true }], height: 220 }));
+    }
+  },
+  budget(r, box) {
+    const t = el('table');
+    t.dataset.testid = 'budget-bars';
+    const top = Math.max(r.table.rss_deg, ...r.table.rows.map((row) => row.rms_mean_deg));
+    const bar = (label, v, colour) => {
+      const tr = el('tr');
+      tr.append(el('th', label, { scope: 'row' }));
+      const td = el('td');
+      td.style.textAlign = 'left';
+      td.style.width = '70%';
+      const b = el('div');
+      b.style.cssText = `height: 1rem; background: ${colour}; width: ${(100 * v) / top}%`;
+      td.append(b);
+      tr.append(td, el('td', `${fmt(v)} °`));
+      t.append(tr);
+    };
+    for (const row of r.table.rows) bar(row.part === 'combined' ? 'all combined' : kindName(row.part), row.rms_mean_deg, row.part === 'combined' ? '#c0392b' : '#1d4e89');
+    bar('root-sum-square of the parts', r.table.rss_deg, '#7f8c8d');
+    box.append(el('h4', 'Mean RMS error of each part alone, all combined, and the root-sum-square of the parts, °'), t);
+  },
+  sphere(r) {
+    const sel = $('map-kind');
+    const keep = sel.value;
+    sel.replaceChildren(...r.table.summary.map((s) => new Option(kindName(s.kind), s.kind)));
+    if (r.table.summary.some((s) => s.kind === keep)) sel.value = keep;
+    $('map-kind-label').hidden = false;
+    $('map-title').textContent = `Sphere map: mean RMS error over directions of ω, |ω| = ${r.params.magnitude} rad/s`;
+    $('map-box').hidden = false;
+    drawMap();
+  },
+  mounting(r) {
+    $('map-kind-label').hidden = true;
+    $('map-title').textContent = `Mounting map: RMS error vs the direction of a residual bias |b| = ${r.params.bias_magnitude} rad/s on ${r.table.signal}`;
+    $('map-box').hidden = false;
+    drawMap();
+  },
+};
+
+function drawMap() {
+  const r = last;
+  if (!r || !['sphere', 'mounting'].includes(r.name)) return;
+  if (r.name === 'sphere') {
+    const kind = $('map-kind').value;
+    const rows = r.table.rows.filter((row) => row.kind === kind).map((row) => ({ x: row.x, y: row.y, z: row.z, value: row.rms_mean_deg }));
+    const b = r.params.bias_direction;
+    map = drawSphereMap($('map'), rows, { label: `mean RMS error (${kindName(kind)}), °`, marks: [{ v: b, label: 'b', shape: 'ring' }, { v: b.map((c) => -c), label: '−b', shape: 'cross' }] });
+  } else {
+    const rows = r.table.rows.map((row) => ({ x: row.x, y: row.y, z: row.z, value: row.rms_deg }));
+    const { best, worst } = r.table;
+    map = drawSphereMap($('map'), rows, { label: 'RMS error, °', marks: [
+      { v: [best.x, best.y, best.z], label: `best ${fmt(best.rms_deg)}°`, shape: 'ring' },
+      { v: [worst.x, worst.y, worst.z], label: `worst ${fmt(worst.rms_deg)}°`, shape: 'cross' }] });
+  }
+}
+
+function summary(r) {
+  const t = r.table;
+  const box = $('summary');
+  switch (r.name) {
+    case 'levels': box.replaceChildren(objectTable(t.fits.map((f) => ({ signal: f.signal, kind: f.kind, slope_deg_per_unit: f.slope_deg_per_unit, unit: f.unit, linear_r2: f.linear.r2, quadratic_r2: f.quadratic.r2, linear: f.linear.coefficients, quadratic: f.quadratic.coefficients })))); break;
+    case 'sphere': case 'magnitude': box.replaceChildren(objectTable(t.summary)); break;
+    case 'mounting': box.replaceChildren(el('p', `Best mounting (smallest error): bias along (${[t.best.x, t.best.y, t.best.z].map(fmt).join(', ')}), ${fmt(t.best.rms_deg)}°; worst: (${[t.worst.x, t.worst.y, t.worst.z].map(fmt).join(', ')}), ${fmt(t.worst.rms_deg)}°; spread ${fmt(t.spread_deg)}°, mean over directions ${fmt(t.mean_deg)}°.`), objectTable([t.best, t.worst].map((x, i) => ({ which: i ? 'worst' : 'best', ...x })))); break;
+    case 'rate': box.replaceChildren(el('p', `Signal: ${t.signal}.`)); break;
+    case 'budget': box.replaceChildren(el('p', `Root-sum-square of the parts ${fmt(t.rss_deg)}°, combined ${fmt(t.combined_deg)}°: combined / RSS = ${fmt(t.combined_over_rss)}.`)); break;
+    default: box.replaceChildren();
+  }
+}
+
+function render(r) {
+  for (const c of charts) c.destroy();
+  charts = [];
+  map = null;
+  const box = $('plots');
+  box.replaceChildren();
+  $('map-box').hidden = true;
+  $('results-caption').textContent = `Study ${r.name}: ${r.jobs.length} jobs, ${r.run_steps.toExponential(3)} run-steps, ${r.seconds.toFixed(2)} s on ${r.workers} worker(s). Errors are the RMS over time of the orientation error θ, degrees.`;
+  $('results').hidden = false;
+  plots[r.name](r, box);
+  summary(r);
+  rowsTable(r);
+  $('params-json').textContent = JSON.stringify(r.params, null, 2);
+}
+
+function download(name, type, text) {
+  const a = document.createElement('a');
+  a.href = URL.createObjectURL(new Blob([text], { type }));
+  a.download = name;
+  a.click();
+  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+}
+
+// ---------------------------------------------------------------- wiring
+
+function init() {
+  if (location.hash.length > 1) applyState(Object.fromEntries(new URLSearchParams(location.hash.slice(1))));
+  form.elements.workers.placeholder = String(defaultWorkers());
+  form.addEventListener('input', onChange);
+  form.addEventListener('change', onChange);
+  form.addEventListener('submit', (e) => { e.preventDefault(); run(); });
+  $('cancel').addEventListener('click', cancel);
+  document.addEventListener('keydown', (e) => { if (e.key === 'Escape') cancel(); });
+  $('map-kind').addEventListener('change', drawMap);
+  $('map').addEventListener('mousemove', (e) => {
+    if (!map) return;
+    const rect = e.target.getBoundingClientRect();
+    const v = map.valueAt(((e.clientX - rect.left) * e.target.width) / rect.width, ((e.clientY - rect.top) * e.target.height) / rect.height);
+    $('map-hover').textContent = v ? `Direction ${v.index}: azimuth ${v.az.toFixed(1)}°, elevation ${v.el.toFixed(1)}°, ${fmt(v.value)}°.` : '';
+  });
+  $('dl-json').addEventListener('click', () => last && download(`gyrodrift-study-${last.name}.json`, 'application/json', JSON.stringify(last.table, null, 2)));
+  $('dl-csv').addEventListener('click', () => last && download(`gyrodrift-study-${last.name}.csv`, 'text/csv', last.csv));
+  $('dl-params').addEventListener('click', () => last && download(`gyrodrift-study-${last.name}-params.json`, 'application/json', JSON.stringify(last.params, null, 2)));
+  let resize;
+  addEventListener('resize', () => { clearTimeout(resize); resize = setTimeout(() => last && render(last), 200); });
+  csv.wire({ onLoaded: () => { form.elements.sig_kind.value = 'csv'; onChange(); }, onError: setError, pool: () => (pool ||= new Pool(workers())) });
+  showHide();
+  wasmModule()
+    .then(() => {
+      if (!pool) pool = new Pool(workers());
+      return pool.members_().then((ms) => ms[0].ready).then((v) => { $('version').textContent = v; }, () => {});
+    })
+    .catch((e) => setError(`cannot load the WebAssembly module: ${e.message}`));
+  if ('serviceWorker' in navigator) navigator.serviceWorker.register('sw.js').catch(() => {});
+  window.gyrodriftStudy = { params, run, cancel, result: () => last, map: () => map, axes: () => charts.map((c) => c.axes.map((a) => a.label)) };
+  document.documentElement.dataset.ready = '1';
+}
+
+init();
