@@ -631,6 +631,87 @@ mod tests {
         assert!(msg.contains("line 5") && msg.contains("column 3"), "{msg}");
     }
 
+    fn study_js(study: &Study, tasks: &[(usize, u64, u64)]) -> JsValue {
+        let mut st = Study { params: study.params.clone(), plan: study.plan.clone(), jobs: study.jobs.iter().map(|j| JobInfo { runs: j.runs, samples: j.samples }).collect(), prepared: None };
+        let flat: Vec<f64> = tasks.iter().flat_map(|t| [t.0 as f64, t.1 as f64, t.2 as f64]).collect();
+        let r = st.run(&flat, None).unwrap();
+        js_sys::Reflect::set(&r, &"tasks".into(), &Float64Array::from(&flat[..]).into()).unwrap();
+        r
+    }
+
+    /// A study run as the page does — the plan built from the params in each
+    /// "worker" (two Study instances), jobs cut into ranges at multiples of
+    /// LANES in a different way per worker, parts merged out of order — gives
+    /// the library's table from `run_job` per job (what `run_plan` does
+    /// natively, for any thread count), row for row, and the CLI's CSV.
+    #[wasm_bindgen_test]
+    fn study_split_over_workers_equals_run_job_per_job() {
+        use crate::study::{magnitude, run_job, rows_csv};
+        let p = magnitude::Params { magnitudes: vec![0.0, 0.7, 2.0], betas_deg: vec![30.0, 90.0], duration: 2.0, fs: 64.0, runs: 37, seed: 5, ..Default::default() };
+        let params = to_js(&p).unwrap();
+        let a = Study::new("magnitude", params.clone()).unwrap();
+        let b = Study::new("magnitude", params).unwrap();
+        // rb (2 β) and sf are deterministic: 1 run; wn and bi: 37.
+        let runs: Vec<u64> = a.jobs.iter().map(|j| j.runs).collect();
+        assert_eq!(runs, [vec![1; 9], vec![37; 6]].concat());
+        let (mut ta, mut tb) = (vec![], vec![]);
+        for (j, &n) in runs.iter().enumerate() {
+            if n == 1 {
+                if j % 2 == 0 { ta.push((j, 0, 1)) } else { tb.push((j, 0, 1)) }
+            } else {
+                let cut = (4 * LANES * (1 + j % 2)) as u64; // 16 or 32
+                ta.push((j, cut, n));
+                tb.push((j, 0, LANES as u64));
+                tb.push((j, LANES as u64, cut));
+            }
+        }
+        let parts = Array::new();
+        parts.push(&study_js(&b, &tb));
+        parts.push(&study_js(&a, &ta));
+        let got = a.reduce(parts).unwrap();
+        let table: magnitude::Table = serde_wasm_bindgen::from_value(js_sys::Reflect::get(&got, &"table".into()).unwrap()).unwrap();
+        let plan = magnitude::plan(&p).unwrap();
+        let outs: Vec<_> = plan.jobs.iter().map(|j| run_job(&plan, j).unwrap()).collect();
+        let want = magnitude::reduce(&p, &plan, &outs).unwrap();
+        assert_eq!(table, want);
+        let csv = js_sys::Reflect::get(&got, &"csv".into()).unwrap().as_string().unwrap();
+        assert_eq!(csv, rows_csv(&want.rows).unwrap());
+        assert_eq!(csv.lines().count(), 1 + want.rows.len());
+    }
+
+    /// Every study name builds from empty parameters (the library's
+    /// defaults) with the plan's size; bad names, zero runs, tasks outside
+    /// the plan and parts that leave runs out are errors naming what is wrong.
+    #[wasm_bindgen_test]
+    fn study_plans_and_bad_input() {
+        let msg = |e: JsError| js_sys::Error::from(JsValue::from(e)).message().as_string().unwrap();
+        for name in STUDIES {
+            let st = Study::new(name, JsValue::NULL).unwrap();
+            let plan = st.params.plan().unwrap();
+            assert_eq!(st.jobs.len(), plan.jobs.len(), "{name}");
+            #[derive(serde::Deserialize)]
+            struct Info {
+                run_steps: u64,
+            }
+            let info: Info = serde_wasm_bindgen::from_value(st.info().unwrap()).unwrap();
+            assert_eq!(info.run_steps, plan.run_steps().unwrap(), "{name}");
+        }
+        assert!(msg(Study::new("spheres", JsValue::NULL).err().unwrap()).contains("expected one of levels, sphere"));
+        let zero = js_sys::JSON::parse(r#"{"runs": 0}"#).unwrap();
+        assert!(msg(Study::new("budget", zero).err().unwrap()).contains("`runs`"));
+        let bad = js_sys::JSON::parse(r#"{"magnitudes": [1, -2]}"#).unwrap();
+        assert!(msg(Study::new("magnitude", bad).err().unwrap()).contains("magnitudes[1]"));
+        let small = js_sys::JSON::parse(r#"{"runs": 8, "signal": {"name": "c", "source": {"constant": {"omega": [0, 0, 1]}}, "duration": 1, "fs": 32}}"#).unwrap();
+        let mut st = Study::new("budget", small).unwrap();
+        assert!(msg(st.run(&[0.0, 0.0, 9.0], None).err().unwrap()).contains("task 0: job 0 runs 0..9"));
+        assert!(msg(st.run(&[5.0, 0.0, 1.0], None).err().unwrap()).contains("5 jobs"));
+        // Every job but the last simulated: the reduction names the job left out.
+        let tasks: Vec<(usize, u64, u64)> = (0..4).map(|j| (j, 0, st.jobs[j].runs)).collect();
+        let parts = Array::new();
+        parts.push(&study_js(&st, &tasks));
+        assert!(msg(st.reduce(parts).err().unwrap()).contains("job 4"));
+    }
+
     /// Partial results that do not tile the runs are refused.
     #[wasm_bindgen_test]
     fn gaps_are_refused() {

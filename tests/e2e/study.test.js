@@ -66,7 +66,18 @@ async function assertEqualsCli(page, r, { tolerance, exactCsv = true } = {}) {
   assertDeepClose(json, ref, r.name, tolerance);
   const refCsv = cliStudy(r.name, r.params, 'csv');
   if (exactCsv) assert.equal(csv, refCsv, 'CSV download = gyrodrift study --csv');
-  else assert.equal(csv.split('\n')[0], refCsv.split('\n')[0], 'CSV columns');
+  else {
+    // Same columns and rows; cells equal as text, or as numbers to the JSON's tolerance of their column.
+    const [got, want] = [csv, refCsv].map((t) => t.trim().split('\n').map((l) => l.split(',')));
+    assert.deepEqual(got[0], want[0], 'CSV columns');
+    assert.equal(got.length, want.length, 'CSV rows');
+    for (let i = 1; i < want.length; i++) {
+      want[i].forEach((w, j) => {
+        if (got[i][j] === w) return;
+        assertDeepClose(Number(got[i][j]), Number(w), `csv row ${i} ${want[0][j]}`, () => tolerance(want[0][j]));
+      });
+    }
+  }
   return ref;
 }
 
