@@ -124,17 +124,30 @@ test('sphere: equals the CLI; the heat map has its colour bar in ° and the larg
       const m = window.gyrodriftStudy.map();
       const ctx = document.querySelector('[data-testid=map]').getContext('2d');
       const b = window.gyrodriftStudy.result().params.bias_direction;
-      const at = (v) => { const { px, py } = m.pixelOf(v); return Array.from(ctx.getImageData(Math.round(px), Math.round(py), 1, 1).data.slice(0, 3)); };
-      return { min: m.min, max: m.max, atBias: at(b), hover: m.valueAt(m.pixelOf(b).px, m.pixelOf(b).py) };
+      const at = (v) => {
+        const { px, py } = m.pixelOf(v);
+        return { rgb: Array.from(ctx.getImageData(Math.round(px), Math.round(py), 1, 1).data.slice(0, 3)), value: m.valueAt(px, py).value };
+      };
+      const rows = window.gyrodriftStudy.result().table.rows.filter((r) => r.kind === 'rb');
+      const low = rows.find((r) => r.rms_mean_deg === m.min);
+      return { min: m.min, max: m.max, b: at(b), minusB: at(b.map((c) => -c)), low: at([low.x, low.y, low.z]) };
     });
     const rb = ref.summary.find((s) => s.kind === 'rb');
     assert.equal(probe.min, rb.min_deg);
     assert.equal(probe.max, rb.max_deg);
-    // ω ∥ b is the largest error (the paper's finding, and the summary's β at max = 0):
-    // the pixel under the bias mark has the top colour of the bar (viridis(1) ≈ #fde725).
-    assert.ok(rb.beta_at_max_deg < 1e-9);
-    assert.equal(probe.hover.value, rb.max_deg);
-    for (const [got, want] of probe.atBias.map((c, i) => [c, [253, 231, 37][i]])) assert.ok(Math.abs(got - want) <= 2, `bias pixel ${probe.atBias}`);
+    // ω ∥ b (or antiparallel: the two tie to rounding) is the largest error (the paper's finding;
+    // the summary's β at the max is 0° or 180°), ω ⊥ b the smallest: the cells under the marks
+    // of b and −b hold the largest value and have the top colour of the bar (matplotlib's viridis(1)
+    // = #fde725; the page's polynomial fit of viridis is within 5/255 of it), the smallest the bottom
+    // colour (#440154).
+    assert.ok(rb.beta_at_max_deg < 1e-9 || rb.beta_at_max_deg > 180 - 1e-9, `β at max ${rb.beta_at_max_deg}`);
+    assert.ok(Math.abs(rb.beta_at_min_deg - 90) < 1e-9);
+    for (const at of [probe.b, probe.minusB]) {
+      assert.ok(Math.abs(at.value - rb.max_deg) <= 1e-12 * rb.max_deg, `value under the mark ${at.value}, max ${rb.max_deg}`);
+      at.rgb.forEach((c, i) => assert.ok(Math.abs(c - [253, 231, 37][i]) <= 5, `pixel under the mark ${at.rgb}`));
+    }
+    assert.equal(probe.low.value, rb.min_deg);
+    probe.low.rgb.forEach((c, i) => assert.ok(Math.abs(c - [68, 1, 84][i]) <= 5, `pixel at the smallest error ${probe.low.rgb}`));
     // Another type on the same map.
     await page.locator('#map-kind').selectOption('wn');
     const wn = await page.evaluate(() => window.gyrodriftStudy.map().max);

@@ -84,7 +84,7 @@ function nearestMap(dirs) {
 
 /**
  * Draws the map. `rows`: [{x, y, z, value}] (value in °); `marks`:
- * [{v: [x, y, z], label, shape: 'ring' | 'cross'}]. Returns {min, max,
+ * [{v: [x, y, z], label, shape: 'ring' | 'square'}]. Returns {min, max,
  * valueAt(px, py), pixelOf} for hovering and tests.
  */
 export function drawSphereMap(canvas, rows, { marks = [], label = 'RMS error, °' } = {}) {
@@ -151,14 +151,14 @@ export function drawSphereMap(canvas, rows, { marks = [], label = 'RMS error, °
   ctx.translate(canvas.width - 8, M.top + H / 2); ctx.rotate(-Math.PI / 2); ctx.textAlign = 'center';
   ctx.fillText(label, 0, 0);
   ctx.restore();
-  // Marks: a ring (hollow, the cell under it stays visible) or a cross, with a label.
+  // Marks: a ring or a square, hollow (the cell under it stays visible), with a label.
   for (const m of marks) {
     const { px, py } = pixelOf(m.v);
     ctx.lineWidth = 2;
     for (const [colour, w] of [['#fff', 4], ['#000', 2]]) {
       ctx.strokeStyle = colour; ctx.lineWidth = w;
       ctx.beginPath();
-      if (m.shape === 'cross') { ctx.moveTo(px - 7, py - 7); ctx.lineTo(px + 7, py + 7); ctx.moveTo(px - 7, py + 7); ctx.lineTo(px + 7, py - 7); }
+      if (m.shape === 'square') ctx.rect(px - 7, py - 7, 14, 14);
       else ctx.arc(px, py, 8, 0, 2 * Math.PI);
       ctx.stroke();
     }

@@ -402,13 +402,13 @@ function drawMap() {
     const kind = $('map-kind').value;
     const rows = r.table.rows.filter((row) => row.kind === kind).map((row) => ({ x: row.x, y: row.y, z: row.z, value: row.rms_mean_deg }));
     const b = r.params.bias_direction;
-    map = drawSphereMap($('map'), rows, { label: `mean RMS error (${kindName(kind)}), °`, marks: [{ v: b, label: 'b', shape: 'ring' }, { v: b.map((c) => -c), label: '−b', shape: 'cross' }] });
+    map = drawSphereMap($('map'), rows, { label: `mean RMS error (${kindName(kind)}), °`, marks: [{ v: b, label: 'b', shape: 'ring' }, { v: b.map((c) => -c), label: '−b', shape: 'square' }] });
   } else {
     const rows = r.table.rows.map((row) => ({ x: row.x, y: row.y, z: row.z, value: row.rms_deg }));
     const { best, worst } = r.table;
     map = drawSphereMap($('map'), rows, { label: 'RMS error, °', marks: [
       { v: [best.x, best.y, best.z], label: `best ${fmt(best.rms_deg)}°`, shape: 'ring' },
-      { v: [worst.x, worst.y, worst.z], label: `worst ${fmt(worst.rms_deg)}°`, shape: 'cross' }] });
+      { v: [worst.x, worst.y, worst.z], label: `worst ${fmt(worst.rms_deg)}°`, shape: 'square' }] });
   }
 }
 
