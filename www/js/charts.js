@@ -64,7 +64,8 @@ export function xyChart(el, { title, x, xLabel, yLabel, series, logX = false, he
     width: width(el),
     height,
     scales: { x: logX ? { time: false, distr: 3 } : { time: false } },
-    axes: [{ label: xLabel }, { label: yLabel }],
+    // tick labels with 3 significant digits (small levels such as 0.0008 rad/s stay distinct)
+    axes: [{ label: xLabel, values: (u, ticks) => ticks.map((v) => String(Number(v.toPrecision(3)))) }, { label: yLabel }],
     series: [
       { label: xLabel },
       ...series.map((s, i) => ({
