@@ -5,25 +5,17 @@
 //
 // Each test opens a fresh page; every page must show no console error, no
 // page error and make no request outside its own origin.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
-import { serve, launch, open, runAndWait, rmsMeans, cli, KINDS, assertClose, assertDeepClose } from './browser.js';
+import { serve, launch, open, sharedBrowser, runAndWait, rmsMeans, cli, KINDS, assertClose, assertDeepClose } from './browser.js';
 
-let server, browser;
-before(async () => {
-  server = await serve();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.stop();
-  server?.stop();
-});
+const env = sharedBrowser();
 
 /** Opens the page at `#hash`, runs `fn(page)`, then checks the page's problems
  * (except those matching `allow`). */
 async function withPage(hash, fn, allow = null) {
-  const { page, problems } = await open(browser.context, `${server.url}${hash ? `#${hash}` : ''}`);
+  const { page, problems } = await open(env.browser.context, `${env.server.url}${hash ? `#${hash}` : ''}`);
   try {
     await fn(page);
   } finally {

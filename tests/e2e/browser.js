@@ -6,6 +6,7 @@ import { mkdtempSync, writeFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import net from 'node:net';
 import assert from 'node:assert/strict';
+import { before, after } from 'node:test';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
@@ -49,6 +50,23 @@ export async function launch() {
     viewport: { width: 1366, height: 768 },
   });
   return { context: browser, stop: async () => { await browser.close(); rmSync(dir, { recursive: true, force: true }); } };
+}
+
+/**
+ * One static server and one browser for a test file: registers before/after
+ * hooks; returns {server, browser}, filled in once the hooks have run.
+ */
+export function sharedBrowser() {
+  const env = {};
+  before(async () => {
+    env.server = await serve();
+    env.browser = await launch();
+  });
+  after(async () => {
+    await env.browser?.stop();
+    env.server?.stop();
+  });
+  return env;
 }
 
 /**

@@ -1,25 +1,17 @@
 // End-to-end tests of CSV recordings in the page: upload, preview of what
 // the importer detected, overrides, a run equal to the CLI on the same
 // samples, and a malformed file whose error names the line and column.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
-import { serve, launch, open, runAndWait, rmsMeans, cli, root } from './browser.js';
+import { open, sharedBrowser, runAndWait, rmsMeans, cli, root } from './browser.js';
 
 const fixture = (name) => path.join(root, 'tests/e2e/fixtures', name);
-let server, browser;
-before(async () => {
-  server = await serve();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.stop();
-  server?.stop();
-});
+const env = sharedBrowser();
 
 test('a CSV recording: detected columns, units and rate; the run equals the CLI on the same samples', async () => {
-  const { page, problems } = await open(browser.context, `${server.url}#runs=40&bi_on=0`);
+  const { page, problems } = await open(env.browser.context, `${env.server.url}#runs=40&bi_on=0`);
   await page.getByTestId('csv-input').setInputFiles(fixture('walk_dps.csv'));
   const preview = page.locator('#csv-preview');
   await preview.getByText('gyro_x_dps').waitFor();
@@ -56,7 +48,7 @@ test('a CSV recording: detected columns, units and rate; the run equals the CLI 
 });
 
 test('a malformed CSV shows an error naming the line and the column', async () => {
-  const { page, problems } = await open(browser.context, server.url);
+  const { page, problems } = await open(env.browser.context, env.server.url);
   await page.getByTestId('csv-input').setInputFiles(fixture('bad_cell.csv'));
   await page.getByTestId('error').waitFor({ state: 'visible' });
   const msg = await page.getByTestId('error').textContent();

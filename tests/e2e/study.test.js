@@ -6,25 +6,17 @@
 //
 // Every page must show no console error, no page error and make no request
 // outside its own origin.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
 import path from 'node:path';
-import { serve, launch, open, root, assertDeepClose, cliStudy } from './browser.js';
+import { serve, launch, open, sharedBrowser, root, assertDeepClose, cliStudy } from './browser.js';
 
-let server, browser;
-before(async () => {
-  server = await serve();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.stop();
-  server?.stop();
-});
+const env = sharedBrowser();
 
 /** Opens study.html at `#hash`, runs `fn(page)`, then checks the page's problems. */
 async function withPage(hash, fn) {
-  const { page, problems } = await open(browser.context, `${server.url}study.html${hash ? `#${hash}` : ''}`);
+  const { page, problems } = await open(env.browser.context, `${env.server.url}study.html${hash ? `#${hash}` : ''}`);
   try {
     await fn(page);
   } finally {

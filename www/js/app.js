@@ -10,31 +10,15 @@ import { Pool, defaultWorkers, wasmModule } from './pool.js';
 import * as U from './units.js';
 import { thetaChart, signalChart } from './charts.js';
 import * as csv from './csv.js';
+import * as F from './form.js';
 
 const form = document.getElementById('form');
 const $ = (id) => document.getElementById(id);
-const els = () => Array.from(form.elements).filter((e) => e.name && e.type !== 'file');
 
 // ---------------------------------------------------------------- form state
 
-function state() {
-  const s = {};
-  for (const e of els()) {
-    if (e.type === 'radio') { if (e.checked) s[e.name] = e.value; }
-    else if (e.type === 'checkbox') s[e.name] = e.checked ? '1' : '0';
-    else s[e.name] = e.value;
-  }
-  return s;
-}
-
-function applyState(s) {
-  for (const e of els()) {
-    if (!(e.name in s)) continue;
-    if (e.type === 'radio') e.checked = e.value === s[e.name];
-    else if (e.type === 'checkbox') e.checked = s[e.name] === '1';
-    else e.value = s[e.name];
-  }
-}
+const state = () => F.state(form);
+const applyState = (s) => F.applyState(form, s);
 
 const defaults = state();
 
@@ -61,22 +45,8 @@ function showHide() {
 
 // ---------------------------------------------------------------- scenario
 
-class InputError extends Error {}
-
-function num(name, what, { min = -Infinity, positive = false, integer = false } = {}) {
-  const e = form.elements[name];
-  const v = e.valueAsNumber;
-  const fail = (why) => {
-    e.setAttribute('aria-invalid', 'true');
-    throw new InputError(`${what}: ${why} (got "${e.value}")`);
-  };
-  e.removeAttribute('aria-invalid');
-  if (!Number.isFinite(v)) fail('enter a number');
-  if (positive && !(v > 0)) fail('must be > 0');
-  if (v < min) fail(`must be ≥ ${min}`);
-  if (integer && !Number.isSafeInteger(v)) fail('must be a whole number');
-  return v;
-}
+const { InputError } = F;
+const num = (...args) => F.num(form, ...args);
 
 /** The signal's sampling rate, Hz, as the simulation will see it. */
 function signalFs(s) {
@@ -334,13 +304,7 @@ function breakdownJson(r) {
   return { scenario: r.plan.scenario, parts };
 }
 
-function download(name, type, text) {
-  const a = document.createElement('a');
-  a.href = URL.createObjectURL(new Blob([text], { type }));
-  a.download = name;
-  a.click();
-  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
-}
+const { download } = F;
 
 function resultsCsv(r) {
   const rows = [['part', 'runs', 'metric', 'mean_deg', 'sd_deg', 'min_deg', 'p5_deg', 'p50_deg', 'p95_deg', 'max_deg']];

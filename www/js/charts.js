@@ -65,7 +65,7 @@ export function xyChart(el, { title, x, xLabel, yLabel, series, logX = false, he
     height,
     scales: { x: logX ? { time: false, distr: 3 } : { time: false } },
     // tick labels with 3 significant digits (small levels such as 0.0008 rad/s stay distinct)
-    axes: [{ label: xLabel, values: (u, ticks) => ticks.map((v) => String(Number(v.toPrecision(3)))) }, { label: yLabel }],
+    axes: [{ label: xLabel, values: (u, ticks) => ticks.map((v) => (v == null ? '' : String(Number(v.toPrecision(3))))) }, { label: yLabel }],
     series: [
       { label: xLabel },
       ...series.map((s, i) => ({

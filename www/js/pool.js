@@ -180,7 +180,7 @@ export class Pool {
  * batch; one worker merges and reduces ('studyReduce'). Numbers do not
  * depend on the number of workers.
  * @param onProgress (runStepsDone, runStepsTotal, jobsDone, jobsTotal) → void
- * @returns {table, csv, jobs, run_steps}
+ * @returns {table, csv, jobs, run_steps, reduce_ms (the merge and reduction in a worker, ms)}
  */
 Pool.prototype.runStudy = async function runStudy(name, params, onProgress) {
   const members = await this.members_();
@@ -232,9 +232,10 @@ Pool.prototype.runStudy = async function runStudy(name, params, onProgress) {
   };
   await Promise.all(members.map(loop));
   const transfer = parts.flatMap((p) => [p.tasks.buffer, p.metrics.buffer, p.curves.buffer]);
+  const t0 = performance.now();
   const out = await members[0].request({ op: 'studyReduce', key, parts }, transfer);
   if (generation !== this.generation) throw new Error('cancelled');
-  return { ...out, jobs, run_steps: total };
+  return { ...out, jobs, run_steps: total, reduce_ms: performance.now() - t0 };
 };
 
 /** Default pool size: one worker per logical core, capped. */

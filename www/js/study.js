@@ -14,10 +14,10 @@ import { Pool, defaultWorkers, wasmModule } from './pool.js';
 import { xyChart } from './charts.js';
 import { drawSphereMap } from './spheremap.js';
 import * as csv from './csv.js';
+import * as F from './form.js';
 
 const form = document.getElementById('form');
 const $ = (id) => document.getElementById(id);
-const els = () => Array.from(form.elements).filter((e) => e.name && e.type !== 'file');
 
 const KINDS = [
   { id: 'rb', serde: 'residual_bias', name: 'residual bias' },
@@ -38,24 +38,8 @@ const HELP = {
 
 // ---------------------------------------------------------------- form state
 
-function state() {
-  const s = {};
-  for (const e of els()) {
-    if (e.type === 'radio') { if (e.checked) s[e.name] = e.value; }
-    else if (e.type === 'checkbox') s[e.name] = e.checked ? '1' : '0';
-    else s[e.name] = e.value;
-  }
-  return s;
-}
-
-function applyState(s) {
-  for (const e of els()) {
-    if (!(e.name in s)) continue;
-    if (e.type === 'radio') e.checked = e.value === s[e.name];
-    else if (e.type === 'checkbox') e.checked = s[e.name] === '1';
-    else e.value = s[e.name];
-  }
-}
+const state = () => F.state(form);
+const applyState = (s) => F.applyState(form, s);
 
 const defaults = state();
 
@@ -78,19 +62,8 @@ function onChange() {
 
 // ---------------------------------------------------------------- parameters
 
-class InputError extends Error {}
-
-function num(name, what, { min = -Infinity, positive = false, integer = false } = {}) {
-  const e = form.elements[name];
-  const v = e.valueAsNumber;
-  const fail = (why) => { e.setAttribute('aria-invalid', 'true'); throw new InputError(`${what}: ${why} (got "${e.value}")`); };
-  e.removeAttribute('aria-invalid');
-  if (!Number.isFinite(v)) fail('enter a number');
-  if (positive && !(v > 0)) fail('must be > 0');
-  if (v < min) fail(`must be ≥ ${min}`);
-  if (integer && !Number.isSafeInteger(v)) fail('must be a whole number');
-  return v;
-}
+const { InputError } = F;
+const num = (...args) => F.num(form, ...args);
 
 /** A list "a,b,c" or a range "from:step:to" of numbers. */
 function list(name, what, { min = -Infinity } = {}) {
@@ -432,7 +405,7 @@ function render(r) {
   const box = $('plots');
   box.replaceChildren();
   $('map-box').hidden = true;
-  $('results-caption').textContent = `Study ${r.name}: ${r.jobs.length} jobs, ${r.run_steps.toExponential(3)} run-steps, ${r.seconds.toFixed(2)} s on ${r.workers} worker(s). Errors are the RMS over time of the orientation error θ, degrees.`;
+  $('results-caption').textContent = `Study ${r.name}: ${r.jobs.length} jobs, ${r.run_steps.toExponential(3)} run-steps, ${r.seconds.toFixed(2)} s on ${r.workers} worker(s), of which ${r.reduce_ms.toFixed(0)} ms merging and reducing (in a worker). Errors are the RMS over time of the orientation error θ, degrees.`;
   $('results').hidden = false;
   plots[r.name](r, box);
   summary(r);
@@ -440,13 +413,7 @@ function render(r) {
   $('params-json').textContent = JSON.stringify(r.params, null, 2);
 }
 
-function download(name, type, text) {
-  const a = document.createElement('a');
-  a.href = URL.createObjectURL(new Blob([text], { type }));
-  a.download = name;
-  a.click();
-  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
-}
+const { download } = F;
 
 // ---------------------------------------------------------------- wiring
 
