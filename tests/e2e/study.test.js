@@ -111,6 +111,7 @@ test('sphere: equals the CLI; the heat map has its colour bar in ° and the larg
     // (and, on this build, the CSV — which holds no p-value — byte for byte).
     const ref = await assertEqualsCli(page, r, { tolerance: (where) => (/kruskal_p$/.test(where) ? 1e-12 : 1e-9) });
     assert.equal(r.table.rows.length, 2 * ref.directions);
+    assert.equal(await page.getByTestId('rows-shown').textContent(), `rows 1–${r.table.rows.length} of ${r.table.rows.length}`);
     assert.ok(await page.locator('#map-box').isVisible());
     const probe = await page.evaluate(() => {
       const m = window.gyrodriftStudy.map();

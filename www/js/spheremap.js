@@ -50,32 +50,40 @@ export function pixelOf(v) {
 
 // Index of the nearest direction for each 1° × 1° cell (360 × 180).
 function nearestMap(dirs) {
+  const n = dirs.length;
   const polar = dirs.map((d) => Math.acos(Math.max(-1, Math.min(1, d[2]))) / DEG);
   const order = dirs.map((_, i) => i).sort((a, b) => polar[a] - polar[b]);
-  const sortedPolar = order.map((i) => polar[i]);
+  // Directions sorted by polar angle, as flat typed arrays for the inner loop.
+  const sp = Float64Array.from(order, (i) => polar[i]);
+  const sx = Float64Array.from(order, (i) => dirs[i][0]);
+  const sy = Float64Array.from(order, (i) => dirs[i][1]);
+  const sz = Float64Array.from(order, (i) => dirs[i][2]);
   const lower = (p) => { // first index with polar ≥ p
-    let lo = 0, hi = sortedPolar.length;
-    while (lo < hi) { const mid = (lo + hi) >> 1; if (sortedPolar[mid] < p) lo = mid + 1; else hi = mid; }
+    let lo = 0, hi = n;
+    while (lo < hi) { const mid = (lo + hi) >> 1; if (sp[mid] < p) lo = mid + 1; else hi = mid; }
     return lo;
   };
   const map = new Int32Array(360 * 180);
+  const cosAz = Float64Array.from({ length: 360 }, (_, c) => Math.cos((c + 0.5) * DEG));
+  const sinAz = Float64Array.from({ length: 360 }, (_, c) => Math.sin((c + 0.5) * DEG));
   for (let r = 0; r < 180; r++) {
     const el = 89.5 - r;
-    const p = 90 - el;
+    const p = 90 - el; // the cell's polar angle, the same along the row
     const ce = Math.cos(el * DEG), se = Math.sin(el * DEG);
+    // Directions outside the polar band p ± band are more than band degrees away:
+    // widen the band until the nearest found lies within it.
+    let band = 8, k0 = lower(p - band), k1 = lower(p + band + 1e-9);
     for (let c = 0; c < 360; c++) {
-      const az = (c + 0.5) * DEG;
-      const u = [ce * Math.cos(az), ce * Math.sin(az), se];
-      // Directions outside the polar band ±band are farther than band degrees:
-      // widen the band until the best found lies within it.
-      for (let band = 8; ; band *= 2) {
+      const ux = ce * cosAz[c], uy = ce * sinAz[c], uz = se;
+      for (;;) {
         let best = -2, bi = -1;
-        for (let k = lower(p - band), end = lower(p + band + 1e-9); k < end && k < order.length; k++) {
-          const d = dirs[order[k]];
-          const dot = u[0] * d[0] + u[1] * d[1] + u[2] * d[2];
-          if (dot > best) { best = dot; bi = order[k]; }
+        for (let k = k0; k < k1; k++) {
+          const dot = ux * sx[k] + uy * sy[k] + uz * sz[k];
+          if (dot > best) { best = dot; bi = k; }
         }
-        if (bi >= 0 && (Math.acos(Math.min(1, best)) / DEG <= band || band >= 360)) { map[r * 360 + c] = bi; break; }
+        if (bi >= 0 && (Math.acos(Math.min(1, best)) / DEG <= band || band >= 360)) { map[r * 360 + c] = order[bi]; break; }
+        band *= 2;
+        k0 = lower(p - band); k1 = lower(p + band + 1e-9);
       }
     }
   }

@@ -211,7 +211,7 @@ async function run() {
     bar.value = 1;
     $('status').textContent = `done in ${seconds.toFixed(2)} s on ${pool.size} worker${pool.size > 1 ? 's' : ''} (${out.jobs.length} jobs, ${out.run_steps.toExponential(3)} run-steps)`;
     last = { ...p, ...out, seconds, workers: pool.size };
-    render(last);
+    await render(last);
   } catch (e) {
     if (e.message === 'cancelled') $('status').textContent = 'cancelled';
     else { $('status').textContent = 'failed'; setError(e.message); }
@@ -256,23 +256,30 @@ function objectTable(items) {
   return t;
 }
 
-const MAX_ROWS = 1000;
+// The HTML table shows a page of rows at a time (laying out thousands of
+// cells would hold the main thread for long); the downloads hold every row.
+const PAGE_ROWS = 200;
+let tablePage = 0;
 function rowsTable(r) {
   const cols = r.csv.split('\n', 1)[0].split(',');
-  const thead = $('table').tHead;
-  const tbody = $('table').tBodies[0];
+  const n = r.table.rows.length;
+  const pages = Math.max(1, Math.ceil(n / PAGE_ROWS));
+  tablePage = Math.min(Math.max(0, tablePage), pages - 1);
   const head = el('tr');
   for (const c of cols) head.append(el('th', c, { scope: 'col' }));
-  thead.replaceChildren(head);
+  $('table').tHead.replaceChildren(head);
   const frag = document.createDocumentFragment();
-  for (const row of r.table.rows.slice(0, MAX_ROWS)) {
+  const first = tablePage * PAGE_ROWS;
+  for (const row of r.table.rows.slice(first, first + PAGE_ROWS)) {
     const tr = el('tr');
     for (const c of cols) tr.append(el('td', fmt(row[c])));
     frag.append(tr);
   }
-  tbody.replaceChildren(frag);
-  const n = r.table.rows.length;
-  $('table-note').textContent = `Columns as gyrodrift study ${r.name} --csv; angles in degrees. ${n > MAX_ROWS ? `First ${MAX_ROWS} of ${n} rows shown; the downloads hold all.` : `${n} rows.`}`;
+  $('table').tBodies[0].replaceChildren(frag);
+  $('rows-shown').textContent = `rows ${n ? first + 1 : 0}–${Math.min(n, first + PAGE_ROWS)} of ${n}`;
+  $('rows-prev').disabled = tablePage === 0;
+  $('rows-next').disabled = tablePage >= pages - 1;
+  $('table-note').textContent = `Columns as gyrodrift study ${r.name} --csv; angles in degrees; the downloads hold every row.`;
 }
 
 function sortedBy(x, ...ys) {
@@ -398,7 +405,7 @@ function summary(r) {
   }
 }
 
-function render(r) {
+async function render(r) {
   for (const c of charts) c.destroy();
   charts = [];
   map = null;
@@ -409,6 +416,9 @@ function render(r) {
   $('results').hidden = false;
   plots[r.name](r, box);
   summary(r);
+  // Let the browser paint the plots before laying out the table.
+  await new Promise((resolve) => requestAnimationFrame(() => setTimeout(resolve, 0)));
+  tablePage = 0;
   rowsTable(r);
   $('params-json').textContent = JSON.stringify(r.params, null, 2);
 }
@@ -426,6 +436,8 @@ function init() {
   $('cancel').addEventListener('click', cancel);
   document.addEventListener('keydown', (e) => { if (e.key === 'Escape') cancel(); });
   $('map-kind').addEventListener('change', drawMap);
+  $('rows-prev').addEventListener('click', () => { tablePage--; if (last) rowsTable(last); });
+  $('rows-next').addEventListener('click', () => { tablePage++; if (last) rowsTable(last); });
   $('map').addEventListener('mousemove', (e) => {
     if (!map) return;
     const rect = e.target.getBoundingClientRect();
