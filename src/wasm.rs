@@ -378,13 +378,15 @@ struct JobInfo {
     samples: usize, // N of the job's signal
 }
 
-/// A study made ready in a worker: its parameters and plan, and the last
-/// job prepared (consecutive ranges of one job reuse it).
+/// A study made ready in a worker: its parameters and plan, the last
+/// signal built and the last job prepared (consecutive tasks on one signal
+/// or one job reuse them).
 #[wasm_bindgen]
 pub struct Study {
     params: StudyParams,
     plan: crate::study::Plan,
     jobs: Vec<JobInfo>,
+    signal: Option<(usize, Signal)>,
     prepared: Option<(usize, Prepared)>,
 }
 
@@ -409,7 +411,7 @@ impl Study {
             .iter()
             .map(|j| JobInfo { runs: if j.noise.is_stochastic() { j.runs } else { 1 }, samples: lens[j.signal] })
             .collect();
-        Ok(Study { params, plan, jobs, prepared: None })
+        Ok(Study { params, plan, jobs, signal: None, prepared: None })
     }
 
     /// `{jobs: [{runs, samples}], run_steps}`: each job's runs and samples
@@ -436,9 +438,14 @@ impl Study {
             if self.prepared.as_ref().map(|p| p.0) != Some(job) {
                 self.prepared = None;
                 let j = &self.plan.jobs[job];
-                let signal = self.plan.signals[j.signal].build().map_err(err)?;
+                // jobs on one signal (mounting: all of them) build it once
+                if self.signal.as_ref().map(|s| s.0) != Some(j.signal) {
+                    self.signal = None;
+                    self.signal = Some((j.signal, self.plan.signals[j.signal].build().map_err(err)?));
+                }
+                let signal = &self.signal.as_ref().expect("built above").1;
                 // one curve point, as study::run_job
-                self.prepared = Some((job, Prepared::new(&signal, &j.noise, j.seed, 1).map_err(err)?));
+                self.prepared = Some((job, Prepared::new(signal, &j.noise, j.seed, 1).map_err(err)?));
             }
             let p = &self.prepared.as_ref().expect("prepared above").1;
             let n = p.samples() as u64;
@@ -632,7 +639,7 @@ mod tests {
     }
 
     fn study_js(study: &Study, tasks: &[(usize, u64, u64)]) -> JsValue {
-        let mut st = Study { params: study.params.clone(), plan: study.plan.clone(), jobs: study.jobs.iter().map(|j| JobInfo { runs: j.runs, samples: j.samples }).collect(), prepared: None };
+        let mut st = Study { params: study.params.clone(), plan: study.plan.clone(), jobs: study.jobs.iter().map(|j| JobInfo { runs: j.runs, samples: j.samples }).collect(), signal: None, prepared: None };
         let flat: Vec<f64> = tasks.iter().flat_map(|t| [t.0 as f64, t.1 as f64, t.2 as f64]).collect();
         let r = st.run(&flat, None).unwrap();
         js_sys::Reflect::set(&r, &"tasks".into(), &Float64Array::from(&flat[..]).into()).unwrap();

@@ -204,7 +204,7 @@ test('mounting on an uploaded CSV recording equals the CLI; best and worst are m
   });
 });
 
-test('progress moves, the page stays responsive, Cancel stops the workers within 200 ms and the next study runs', async () => {
+test('progress moves, the page stays responsive, Cancel stops the workers within 200 ms and the next study runs', async (t) => {
   await withPage('study=levels&runs=4000&workers=2', async (page) => {
     await page.getByTestId('run').click();
     await page.waitForFunction(() => document.querySelector('[data-testid=progress]').value > 0, null, { timeout: 30000 });
@@ -234,6 +234,7 @@ test('progress moves, the page stays responsive, Cancel stops the workers within
       });
       return performance.now() - t0;
     });
+    t.diagnostic(`cancel took ${ms.toFixed(1)} ms; worst timer delay during the run ${probe.worst.toFixed(1)} ms`);
     assert.ok(ms <= 200, `cancel took ${ms} ms`);
     assert.equal(await page.getByTestId('run').isDisabled(), false);
     assert.equal(await page.evaluate(() => window.gyrodriftStudy.result()), null);
