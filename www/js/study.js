@@ -350,7 +350,9 @@ const plots = {
       const b = el('div');
       b.style.cssText = `height: 1rem; background: ${colour}; width: ${(100 * v) / top}%`;
       td.append(b);
-      tr.append(td, el('td', `${fmt(v)} °`));
+      const val = el('td', `${fmt(v)} °`);
+      val.style.whiteSpace = 'nowrap';
+      tr.append(td, val);
       t.append(tr);
     };
     for (const row of r.table.rows) bar(row.part === 'combined' ? 'all combined' : kindName(row.part), row.rms_mean_deg, row.part === 'combined' ? '#c0392b' : '#1d4e89');
