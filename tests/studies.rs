@@ -109,3 +109,20 @@ fn residual_bias_sphere_matches_closed_forms() {
     // the paper's "about 8°" spread between ω ∥ b and ω ⊥ b
     assert!(rb.spread_deg > 7.0 && rb.spread_deg < 8.0, "spread {}", rb.spread_deg);
 }
+
+/// No runs is an error naming `runs`, in every study that has runs (it
+/// used to reach the summary and panic on an empty sample).
+#[test]
+fn zero_runs_is_an_error_naming_runs() {
+    use gyrodrift::study::{budget, levels, rate};
+    let errors = [
+        budget::plan(&budget::Params { runs: 0, ..Default::default() }).unwrap_err(),
+        levels::plan(&levels::Params { runs: 0, ..Default::default() }).unwrap_err(),
+        magnitude::plan(&magnitude::Params { runs: 0, ..Default::default() }).unwrap_err(),
+        rate::plan(&rate::Params { runs: 0, ..Default::default() }).unwrap_err(),
+        sphere::plan(&sphere::Params { runs: 0, ..Default::default() }).unwrap_err(),
+    ];
+    for e in errors {
+        assert!(e.to_string().contains("runs"), "{e}");
+    }
+}

@@ -95,7 +95,7 @@ pub fn plan(p: &Params) -> Result<Plan> {
         plan.jobs.push(Job { signal: 0, noise: m, runs: p.runs, seed: p.seed });
     }
     plan.jobs.push(Job { signal: 0, noise: p.noise.clone(), runs: p.runs, seed: p.seed });
-    Ok(plan)
+    plan.checked()
 }
 
 /// Parts, combined, RSS.

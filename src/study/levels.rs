@@ -136,7 +136,7 @@ pub fn plan(p: &Params) -> Result<Plan> {
             }
         }
     }
-    Ok(plan)
+    plan.checked()
 }
 
 /// Tables and fits from the job outputs (in plan order).

@@ -163,7 +163,7 @@ pub fn plan(p: &Params) -> Result<Plan> {
             plan.push(s, noise_at(kind, max_level(kind), p.bias_direction, p.bi), p.runs, p.seed);
         }
     }
-    Ok(plan)
+    plan.checked()
 }
 
 /// Rows and curve summaries.

@@ -117,6 +117,15 @@ impl Plan {
         i
     }
 
+    /// The plan, once every job asks for at least one run (each study's
+    /// `plan()` ends with this, so no front end reaches a run with no runs).
+    pub fn checked(self) -> Result<Plan> {
+        match self.jobs.iter().find(|j| j.runs == 0) {
+            Some(_) => Err(Error::param("runs", 0, "must be at least 1 (Monte Carlo runs per scenario)")),
+            None => Ok(self),
+        }
+    }
+
     /// Run-steps this plan costs (Σ simulated runs × samples), for sizing and progress.
     pub fn run_steps(&self) -> Result<u64> {
         let lens: Vec<u64> = self.signals.iter().map(|s| s.build().map(|s| s.len() as u64)).collect::<Result<_>>()?;

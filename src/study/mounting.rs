@@ -95,7 +95,7 @@ pub fn plan(p: &Params) -> Result<Plan> {
     for d in &dirs {
         plan.push(0, noise_at(NoiseKind::ResidualBias, p.bias_magnitude, d.v, BiReading::default()), 1, 1);
     }
-    Ok(plan)
+    plan.checked()
 }
 
 /// Rows, best, worst and spread.

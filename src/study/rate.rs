@@ -134,7 +134,7 @@ pub fn plan(p: &Params) -> Result<Plan> {
             plan.push(i, noise_at(kind, level(p, kind, fs), p.bias_direction, BiReading::RateRandomWalk), p.runs, p.seed);
         }
     }
-    Ok(plan)
+    plan.checked()
 }
 
 /// One row per job.

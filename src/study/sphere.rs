@@ -174,7 +174,7 @@ pub fn plan(p: &Params) -> Result<Plan> {
             plan.push(i, noise_at(kind, p.level(kind), p.bias_direction, p.bi), p.runs, p.seed);
         }
     }
-    Ok(plan)
+    plan.checked()
 }
 
 /// Rows and per-type extremes.
