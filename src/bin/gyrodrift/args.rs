@@ -1,4 +1,20 @@
-//! Value parsers shared by the subcommands: vectors `X,Y,Z`, pairs `A,B`.
+//! Arguments shared by the subcommands: the Monte Carlo options
+//! ([`RunArgs`], flattened into `simulate` and `study`) and value parsers
+//! for vectors `X,Y,Z` and pairs `A,B`.
+
+/// How many runs, from which seed, on how many threads.
+#[derive(clap::Args, Debug, Clone)]
+pub struct RunArgs {
+    /// Monte Carlo runs of the stochastic error types [default: 500; 1 when nothing is random].
+    #[arg(long, value_name = "N")]
+    pub runs: Option<u64>,
+    /// Seed of the random streams [default: 1].
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+    /// Worker threads (0 = one per core). Results do not depend on it.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub threads: usize,
+}
 
 /// Parses `X,Y,Z` (three numbers) or a single number (the same on every axis).
 pub fn per_axis(s: &str) -> Result<[f64; 3], String> {

@@ -71,15 +71,8 @@ pub struct SimulateArgs {
     /// Bias instability as first-order Gauss–Markov: σ_B (rad/s), τ (s).
     #[arg(long, value_name = "SIGMA,TAU", value_parser = pair, allow_hyphen_values = true)]
     bi_gm: Option<[f64; 2]>,
-    /// Monte Carlo runs [default: 500; 1 when nothing is random].
-    #[arg(long, value_name = "N")]
-    runs: Option<u64>,
-    /// Seed of the random streams [default: 1].
-    #[arg(long, value_name = "S")]
-    seed: Option<u64>,
-    /// Worker threads (0 = one per core). Results do not depend on it.
-    #[arg(long, value_name = "N", default_value_t = 0)]
-    threads: usize,
+    #[command(flatten)]
+    run: crate::args::RunArgs,
     /// Simulate each error type alone, then all combined.
     #[arg(long)]
     breakdown: bool,
@@ -150,10 +143,10 @@ fn scenario(a: &SimulateArgs) -> Result<Scenario, String> {
     if a.fs.is_some() && a.csv.is_none() {
         sc.fs = a.fs;
     }
-    if let Some(r) = a.runs {
+    if let Some(r) = a.run.runs {
         sc.runs = r;
     }
-    if let Some(s) = a.seed {
+    if let Some(s) = a.run.seed {
         sc.seed = s;
     }
     sc.validate().map_err(|e| e.to_string())?;
@@ -199,7 +192,7 @@ pub fn main(a: SimulateArgs) -> Result<(), String> {
         let mut parts = Vec::new();
         for (kind, part) in sc.breakdown().map_err(|e| e.to_string())? {
             let label = kind.map_or("combined", |k| k.code());
-            let summary = simulate(&part, a.threads, label)?;
+            let summary = simulate(&part, a.run.threads, label)?;
             parts.push((kind, part, summary));
         }
         if a.json {
@@ -212,7 +205,7 @@ pub fn main(a: SimulateArgs) -> Result<(), String> {
             }
         }
     } else {
-        let s = simulate(&sc, a.threads, "simulating")?;
+        let s = simulate(&sc, a.run.threads, "simulating")?;
         if a.json {
             println!("{}", output::summary_json(&sc, &s, !a.no_curve));
         } else {

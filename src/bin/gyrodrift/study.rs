@@ -88,15 +88,8 @@ pub struct StudyArgs {
     /// White-noise σ per sample for `budget`, rad/s (its other parts: --help of the library's budget::Params).
     #[arg(long, value_name = "SIGMA", value_parser = per_axis)]
     wn: Option<[f64; 3]>,
-    /// Monte Carlo runs of the stochastic types [default: 500].
-    #[arg(long, value_name = "N")]
-    runs: Option<u64>,
-    /// Study seed [default: 1].
-    #[arg(long, value_name = "S")]
-    seed: Option<u64>,
-    /// Worker threads (0 = one per core). Results do not depend on it.
-    #[arg(long, value_name = "N", default_value_t = 0)]
-    threads: usize,
+    #[command(flatten)]
+    run: crate::args::RunArgs,
     /// Print the whole table as JSON.
     #[arg(long, conflicts_with = "csv")]
     json: bool,
@@ -195,10 +188,10 @@ pub fn main(a: StudyArgs) -> Result<(), String> {
             set(&mut p.kinds, a.kinds.clone());
             set(&mut p.bias_direction, bias_dir);
             set(&mut p.bi, a.bi);
-            set(&mut p.runs, a.runs);
-            set(&mut p.seed, a.seed);
+            set(&mut p.runs, a.run.runs);
+            set(&mut p.seed, a.run.seed);
             let plan = study::levels::plan(&p).map_err(e)?;
-            let t = study::levels::reduce(&p, &plan, &run_with_progress(&plan, a.threads, "levels")?).map_err(e)?;
+            let t = study::levels::reduce(&p, &plan, &run_with_progress(&plan, a.run.threads, "levels")?).map_err(e)?;
             print(&a, &t, &t.rows, &t.fits)
         }
         Name::Sphere => {
@@ -211,10 +204,10 @@ pub fn main(a: StudyArgs) -> Result<(), String> {
             set(&mut p.duration, a.duration);
             set(&mut p.fs, a.fs);
             set(&mut p.bi, a.bi);
-            set(&mut p.runs, a.runs);
-            set(&mut p.seed, a.seed);
+            set(&mut p.runs, a.run.runs);
+            set(&mut p.seed, a.run.seed);
             let plan = study::sphere::plan(&p).map_err(e)?;
-            let t = study::sphere::reduce(&p, &plan, &run_with_progress(&plan, a.threads, "sphere")?).map_err(e)?;
+            let t = study::sphere::reduce(&p, &plan, &run_with_progress(&plan, a.run.threads, "sphere")?).map_err(e)?;
             print(&a, &t, &t.rows, &t.summary)
         }
         Name::Magnitude => {
@@ -226,10 +219,10 @@ pub fn main(a: StudyArgs) -> Result<(), String> {
             set(&mut p.duration, a.duration);
             set(&mut p.fs, a.fs);
             set(&mut p.bi, a.bi);
-            set(&mut p.runs, a.runs);
-            set(&mut p.seed, a.seed);
+            set(&mut p.runs, a.run.runs);
+            set(&mut p.seed, a.run.seed);
             let plan = study::magnitude::plan(&p).map_err(e)?;
-            let t = study::magnitude::reduce(&p, &plan, &run_with_progress(&plan, a.threads, "magnitude")?).map_err(e)?;
+            let t = study::magnitude::reduce(&p, &plan, &run_with_progress(&plan, a.run.threads, "magnitude")?).map_err(e)?;
             print(&a, &t, &t.rows, &t.summary)
         }
         Name::Mounting => {
@@ -239,7 +232,7 @@ pub fn main(a: StudyArgs) -> Result<(), String> {
             set(&mut p.ring_step_deg, a.ring_step);
             set(&mut p.equator_step_deg, a.equator_step);
             let plan = study::mounting::plan(&p).map_err(e)?;
-            let t = study::mounting::reduce(&p, &plan, &run_with_progress(&plan, a.threads, "mounting")?).map_err(e)?;
+            let t = study::mounting::reduce(&p, &plan, &run_with_progress(&plan, a.run.threads, "mounting")?).map_err(e)?;
             let summary = serde_json::json!({"signal": t.signal, "bias_magnitude": t.bias_magnitude, "best": t.best, "worst": t.worst, "spread_deg": t.spread_deg, "mean_deg": t.mean_deg});
             print(&a, &t, &t.rows, summary)
         }
@@ -249,10 +242,10 @@ pub fn main(a: StudyArgs) -> Result<(), String> {
             set(&mut p.kinds, a.kinds.clone());
             set(&mut p.bias_direction, bias_dir);
             set(&mut p.rates, a.rates.clone());
-            set(&mut p.runs, a.runs);
-            set(&mut p.seed, a.seed);
+            set(&mut p.runs, a.run.runs);
+            set(&mut p.seed, a.run.seed);
             let plan = study::rate::plan(&p).map_err(e)?;
-            let t = study::rate::reduce(&p, &plan, &run_with_progress(&plan, a.threads, "rate")?).map_err(e)?;
+            let t = study::rate::reduce(&p, &plan, &run_with_progress(&plan, a.run.threads, "rate")?).map_err(e)?;
             print(&a, &t, &t.rows, &t.rows)
         }
         Name::Budget => {
@@ -261,10 +254,10 @@ pub fn main(a: StudyArgs) -> Result<(), String> {
             if let Some(w) = a.wn {
                 p.noise.white_noise = Some(w.into());
             }
-            set(&mut p.runs, a.runs);
-            set(&mut p.seed, a.seed);
+            set(&mut p.runs, a.run.runs);
+            set(&mut p.seed, a.run.seed);
             let plan = study::budget::plan(&p).map_err(e)?;
-            let t = study::budget::reduce(&p, &plan, &run_with_progress(&plan, a.threads, "budget")?).map_err(e)?;
+            let t = study::budget::reduce(&p, &plan, &run_with_progress(&plan, a.run.threads, "budget")?).map_err(e)?;
             print(&a, &t, &t.rows, &t)
         }
     }
