@@ -89,8 +89,10 @@ pub fn main(a: InspectArgs) -> Result<(), String> {
         Ok(t) => {
             let s = &t.report;
             println!(
-                "strides:    {} on axis {} in {:?}{}, stride time {:.3} ± {:.3} s",
+                "strides:    {} steady of {} bounded ({} turning; initiation, termination and odd ones dropped) on axis {} in {:?}{}, stride time {:.3} ± {:.3} s",
                 s.strides,
+                s.strides_bounded,
+                s.turning_strides_dropped,
                 ["x", "y", "z"][s.axis],
                 s.walking,
                 if s.walking_detected { " (detected)" } else { "" },
