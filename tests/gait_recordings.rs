@@ -122,6 +122,11 @@ fn typical_stride_mean_magnitude_within_5_percent_of_the_trial() {
                 100.0 * (r.mean_magnitude / reference - 1.0)
             );
             assert!(rel(r.mean_magnitude, reference) < 0.05, "{name} {site}: {} vs {reference}", r.mean_magnitude);
+            // and with the walking parts detected (no options: what `inspect` and
+            // `--stride-average` do with a user's file)
+            let auto = gait::typical_stride(&s, &StrideOptions::default()).unwrap().report;
+            eprintln!("    detected {:?}: {} strides, mean |ω| {:.4} ({:+.2} %)", auto.walking, auto.strides, auto.mean_magnitude, 100.0 * (auto.mean_magnitude / reference - 1.0));
+            assert!(rel(auto.mean_magnitude, reference) < 0.05, "{name} {site} detected: {} vs {reference}", auto.mean_magnitude);
             // the segmentation bounds about the strides the events bound in the straight parts
             assert!(r.strides_bounded + 6 >= all && r.strides_bounded <= all + 3, "{name} {site}: {} strides bounded vs {all}", r.strides_bounded);
             // and keeps the steady ones (initiation and termination dropped) but 3 at most

@@ -27,8 +27,9 @@
 //! is, the H that comes closest). The report says which H was used;
 //! `harmonics: 15` gives the paper's method exactly.
 //!
-//! Walking detection (when no ranges are given): the longest stretch where
-//! the 1 s moving mean of |ω| exceeds 30 % of its 95th percentile. The
+//! Walking detection (when no ranges are given): the stretches where the
+//! 1 s moving mean of |ω| exceeds 30 % of its 95th percentile, each at
+//! least half as long as the longest (a walk and the walk back). The
 //! report carries the paper's Fig. 2 quantities: stride count, stride time
 //! mean and SD, mean |ω| and the direction centroid.
 //!
@@ -209,9 +210,15 @@ pub struct TypicalStride {
     pub report: StrideReport,
 }
 
-/// The longest stretch of walking: 1 s moving mean of |ω| above 30 % of its 95th percentile.
-pub fn detect_walking(s: &Signal) -> Option<[usize; 2]> {
+/// The walking parts: the stretches where the 1 s moving mean of |ω|
+/// exceeds 30 % of its 95th percentile, keeping each that lasts at least
+/// half as long as the longest (a walk, a U-turn that slows the walker, the
+/// walk back: both walks), in order.
+pub fn detect_walking(s: &Signal) -> Vec<[usize; 2]> {
     let n = s.len();
+    if n == 0 {
+        return vec![];
+    }
     let win = (s.fs.round() as usize).clamp(1, n);
     let mag: Vec<f64> = s.omega.iter().map(|w| w.norm()).collect();
     let mut pre = vec![0.0; n + 1];
@@ -228,22 +235,22 @@ pub fn detect_walking(s: &Signal) -> Option<[usize; 2]> {
     let mut sorted = smooth.clone();
     sorted.sort_by(f64::total_cmp);
     let thr = 0.3 * percentile_sorted(&sorted, 95.0);
-    let mut best: Option<[usize; 2]> = None;
+    let mut stretches: Vec<[usize; 2]> = Vec::new();
     let mut start = None;
     for k in 0..=n {
         let on = k < n && smooth[k] > thr;
         match (on, start) {
             (true, None) => start = Some(k),
             (false, Some(a)) => {
-                if best.map_or(true, |[x, y]| k - a > y - x) {
-                    best = Some([a, k]);
-                }
+                stretches.push([a, k]);
                 start = None;
             }
             _ => {}
         }
     }
-    best
+    let longest = stretches.iter().map(|[a, b]| b - a).max().unwrap_or(0);
+    stretches.retain(|[a, b]| 2 * (b - a) >= longest);
+    stretches
 }
 
 /// Autocorrelation (mean-removed, per overlapping pair) of x at `lag`.
@@ -494,9 +501,14 @@ pub fn typical_stride_pooled(recordings: &[(&Signal, Option<Vec<[usize; 2]>>)], 
             }
             None => {
                 detected = true;
-                let w = detect_walking(s).ok_or_else(|| Error::InvalidSignal("no walking found (|ω| never rises above its resting level)".into()))?;
-                parts.push((s, w));
-                part_recording.push(r);
+                let found = detect_walking(s);
+                if found.is_empty() {
+                    return Err(Error::InvalidSignal("no walking found (|ω| never rises above its resting level)".into()));
+                }
+                for w in found {
+                    parts.push((s, w));
+                    part_recording.push(r);
+                }
             }
         }
     }
