@@ -237,6 +237,53 @@ pub fn import_csv(bytes: &[u8], options: JsValue) -> Result<JsValue, JsError> {
     Ok(out.into())
 }
 
+// ---------------------------------------------------------------- datasheet specs and Allan deviation
+//
+// Thin JSON-string wrappers of the library's entry points (the CLI's
+// `gyrodrift spec --json`, `gyrodrift allan --json`), for the page's spec
+// form, device picker, "check my spec" and "estimate from a static recording".
+
+/// A spec (or preset, or preset with overrides) converted at a sampling
+/// rate: [`crate::noise::spec::convert_json`] — `{"device"?, "spec"?, "fs"}`
+/// in, `{"preset", "conversion": {model, lines, missing, notes}}` out.
+/// Errors name the field.
+#[wasm_bindgen(js_name = convertSpec)]
+pub fn convert_spec(request: &str) -> Result<String, JsError> {
+    crate::noise::spec::convert_json(request).map_err(err)
+}
+
+/// Overlapping Allan deviation and fitted N, B, K of each axis of a static
+/// recording: [`crate::allan::analyze_json`] — `{"fs", "samples": [[x, y, z], …] (rad/s), "confidence"?}`
+/// in, `AllanReport` out.
+#[wasm_bindgen(js_name = analyzeAllan)]
+pub fn analyze_allan(request: &str) -> Result<String, JsError> {
+    crate::allan::analyze_json(request).map_err(err)
+}
+
+/// "Check my spec": the Allan deviation of a spec's noise simulated at rest
+/// (run 0 of `seed`): [`crate::allan::check_spec_json`] — `{"device"?, "spec"?, "fs", "duration", "seed"}`
+/// in, `{"conversion", "report"}` out.
+#[wasm_bindgen(js_name = checkSpec)]
+pub fn check_spec(request: &str) -> Result<String, JsError> {
+    crate::allan::check_spec_json(request).map_err(err)
+}
+
+/// Every device preset as JSON: `[{id, name, source, revision, spec, notes, missing}]`
+/// (`missing`: the datasheet figures the preset leaves empty).
+#[wasm_bindgen]
+pub fn presets() -> String {
+    let list: Vec<serde_json::Value> = crate::noise::presets::all()
+        .into_iter()
+        .map(|p| {
+            let missing = p.missing();
+            let mut v = serde_json::to_value(&p).expect("a preset serialises");
+            v["missing"] = serde_json::json!(missing);
+            v
+        })
+        .collect();
+    serde_json::Value::Array(list).to_string()
+}
+
 fn partial_to_js(set: &RunSet) -> Result<JsValue, JsError> {
     let metrics: Vec<f64> = set.metrics.iter().flat_map(|m| [m.rms, m.last, m.max]).collect();
     let out = js_sys::Object::new();
@@ -717,6 +764,70 @@ mod tests {
         let parts = Array::new();
         parts.push(&study_js(&st, &tasks));
         assert!(msg(st.reduce(parts).err().unwrap()).contains("job 4"));
+    }
+
+    fn js_msg(e: JsError) -> String {
+        js_sys::Error::from(JsValue::from(e)).message().as_string().unwrap()
+    }
+
+    /// convertSpec is convert_json: the MPU-6050's ARW 0.30 °/√h (PRESETS.md,
+    /// two-sided) and σ = ND·√fs; a bad unit is an error naming the field.
+    #[wasm_bindgen_test]
+    fn convert_spec_through_wasm() {
+        let req = r#"{"device": "mpu-6050", "fs": 100}"#;
+        let out = convert_spec(req).unwrap();
+        assert_eq!(out, crate::noise::spec::convert_json(req).unwrap());
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let line = |name: &str| v["conversion"]["lines"].as_array().unwrap().iter().find(|l| l["name"] == name).unwrap()["value"].as_f64().unwrap();
+        assert!((line("angle random walk N") - 0.30).abs() < 1e-12);
+        assert!((line("white noise σ per sample") - 0.005f64.to_radians() * 10.0).abs() < 1e-15);
+        let e = js_msg(convert_spec(r#"{"spec": {"noise_density": "0.005 deg/s"}, "fs": 100}"#).err().unwrap());
+        assert!(e.contains("noise_density") && e.contains("expected a noise density"), "{e}");
+    }
+
+    /// analyzeAllan is analyze_json: a constant-plus-alternating rate
+    /// y_k = c + a·(−1)^k has σ(τ0)² = ½⟨(ȳ₂ − ȳ₁)²⟩ = 2a² exactly at m = 1
+    /// (and 0 for even m); a request with an unknown field names it.
+    #[wasm_bindgen_test]
+    fn analyze_allan_through_wasm() {
+        let a = 0.01;
+        let samples: Vec<[f64; 3]> = (0..64).map(|k| { let s = if k % 2 == 0 { a } else { -a }; [0.3 + s, s, -s] }).collect();
+        let req = serde_json::json!({"fs": 10.0, "samples": samples}).to_string();
+        let out = analyze_allan(&req).unwrap();
+        assert_eq!(out, crate::allan::analyze_json(&req).unwrap());
+        let r: crate::allan::AllanReport = serde_json::from_str(&out).unwrap();
+        let p = r.axes[0].adev.points[0];
+        assert_eq!((p.m, r.samples), (1, 64));
+        assert!((p.adev - 2f64.sqrt() * a).abs() < 1e-12 * a, "{}", p.adev); // the mean's rounding only
+        assert!(r.axes[0].adev.points[1].adev < 1e-12 * a);
+        assert!(js_msg(analyze_allan(r#"{"fs": 10, "samples": [], "extra": 1}"#).err().unwrap()).contains("extra"));
+    }
+
+    /// checkSpec is check_spec_json (the same simulated noise, seed 3), and
+    /// asks for a device or a spec when given neither.
+    #[wasm_bindgen_test]
+    fn check_spec_through_wasm() {
+        let req = r#"{"spec": {"noise_density": "0.01 deg/s/rtHz"}, "fs": 50, "duration": 60, "seed": 3}"#;
+        let out = check_spec(req).unwrap();
+        assert_eq!(out, crate::allan::check_spec_json(req).unwrap());
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(v["report"]["samples"], 3000);
+        assert!(js_msg(check_spec(r#"{"fs": 50, "duration": 60}"#).err().unwrap()).contains("device"));
+    }
+
+    /// presets() lists every preset with its source, revision and missing figures.
+    #[wasm_bindgen_test]
+    fn presets_through_wasm() {
+        let v: Vec<serde_json::Value> = serde_json::from_str(&presets()).unwrap();
+        let all = crate::noise::presets::all();
+        assert_eq!(v.len(), all.len());
+        for (got, p) in v.iter().zip(&all) {
+            assert_eq!(got["id"], p.id.as_str());
+            assert_eq!(got["revision"], p.revision.as_str());
+            assert_eq!(got["missing"], serde_json::json!(p.missing()));
+            let spec: crate::noise::spec::GyroSpec = serde_json::from_value(got["spec"].clone()).unwrap();
+            assert_eq!(spec, p.spec);
+        }
     }
 
     /// Partial results that do not tile the runs are refused.

@@ -1,6 +1,7 @@
 // The page: form state ⇄ scenario ⇄ share link, the worker pool, results.
 //
-//   form (datasheet units) ─ scenario() ─► Scenario JSON (simulation units, the CLI's input)
+//   form (datasheet units) ─ scenario() ─► Scenario JSON (simulation units, the CLI's input;
+//        in the datasheet-spec mode noise = {spec} | {device[, spec]}, see spec.js)
 //        ─► pool: plan → simulate ranges in workers → summarize each part ─► table, charts, downloads
 //
 // The form state (every named input) is what the share link carries in the
@@ -11,6 +12,7 @@ import * as U from './units.js';
 import { thetaChart, signalChart } from './charts.js';
 import * as csv from './csv.js';
 import * as F from './form.js';
+import * as spec from './spec.js';
 
 const form = document.getElementById('form');
 const $ = (id) => document.getElementById(id);
@@ -111,7 +113,7 @@ export function scenario() {
     sc.duration = num('duration', 'duration (s)', { positive: true });
     sc.fs = num('fs', 'sampling rate fs (Hz)', { positive: true });
   }
-  sc.noise = noise(s, signalFs(s));
+  sc.noise = s.noise_mode === 'spec' ? spec.noiseInput() : noise(s, signalFs(s));
   sc.runs = num('runs', 'Monte Carlo runs', { min: 1, integer: true });
   sc.seed = num('seed', 'seed', { min: 0, integer: true });
   return sc;
@@ -126,6 +128,7 @@ function workers() {
 
 function conversions() {
   const s = state();
+  if (s.noise_mode === 'spec') spec.convert();
   const fs = signalFs(s);
   const at = Number.isFinite(fs) && fs > 0 ? ` at fs = ${U.fmt(fs)} Hz` : '';
   const safe = (f) => { try { return f(); } catch (e) { return e instanceof InputError ? e.message : String(e); } };
@@ -342,6 +345,7 @@ async function init() {
   document.addEventListener('keydown', (e) => { if (e.key === 'Escape') cancel(); });
   $('curve-part').addEventListener('change', drawCharts);
   $('dl-json').addEventListener('click', () => lastResult && download('gyrodrift-results.json', 'application/json', JSON.stringify(breakdownJson(lastResult), null, 2)));
+  $('dl-scenario').addEventListener('click', () => lastResult && download('gyrodrift-scenario.json', 'application/json', JSON.stringify(lastResult.scenario, null, 2)));
   $('dl-csv').addEventListener('click', () => lastResult && download('gyrodrift-results.csv', 'text/csv', resultsCsv(lastResult)));
   $('share').addEventListener('click', async () => {
     const url = shareUrl();
@@ -354,6 +358,15 @@ async function init() {
   showGaits();
   showHide();
   conversions();
+  const device = form.elements.sp_device.value || (location.hash.length > 1 ? new URLSearchParams(location.hash.slice(1)).get('sp_device') : '');
+  const specReady = spec.wire(form, {
+    fs: () => signalFs(state()),
+    seed: () => form.elements.seed.valueAsNumber,
+    onSpecChange: onChange,
+  }).then(() => {
+    if (device) { form.elements.sp_device.value = device; spec.restoreDevice(); }
+    if (state().noise_mode === 'spec') spec.convert();
+  }).catch((e) => setError(`cannot load the device presets: ${e.message}`));
   wasmModule()
     .then(() => { // start the workers while the user reads the form
       if (!pool) pool = new Pool(workers());
@@ -361,7 +374,7 @@ async function init() {
     })
     .catch((e) => setError(`cannot load the WebAssembly module: ${e.message}`));
   if ('serviceWorker' in navigator) navigator.serviceWorker.register('sw.js').catch(() => {});
-  window.gyrodrift = { scenario, run, cancel, panic: (m) => (pool ||= new Pool(workers())).panic(m), result: () => lastResult };
+  window.gyrodrift = { scenario, run, cancel, spec: spec.debug, specReady, convert: spec.convert, panic: (m) => (pool ||= new Pool(workers())).panic(m), result: () => lastResult };
   document.documentElement.dataset.ready = '1';
 }
 

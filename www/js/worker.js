@@ -7,6 +7,10 @@
 //   {id, op: 'simulate',  key, part, start, end}        → partial runs (Float64Arrays, transferred)
 //   {id, op: 'summarize', key, part, partials}          → summary of one part (degrees)
 //   {id, op: 'import',    bytes, options}               → a CSV recording: {report, fs, omega (Float64Array)}
+//   {id, op: 'spec',      request}                      → convertSpec (JSON string → parsed): {preset, conversion}
+//   {id, op: 'presets'}                                 → every device preset [{id, name, source, revision, spec, notes, missing}]
+//   {id, op: 'checkSpec', request}                      → checkSpec: {conversion, report} (ADEV of the spec's simulated noise)
+//   {id, op: 'allan',     fs, omega (Float64Array x y z …, rad/s)} → analyzeAllan: AllanReport
 //   {id, op: 'panic',     message}                      → (tests) a deliberate Rust panic
 //   {id, op: 'studyLoad', key, name, params}            → builds the study's plan: {jobs: [{runs, samples}], run_steps}
 //   {id, op: 'studyRun',  key, tasks (Float64Array: job, start, end …)} → {metrics, curves} (transferred)
@@ -89,6 +93,18 @@ function handle(m) {
     }
     case 'studyReduce':
       return [loadedStudy(m.key).reduce(m.parts), []];
+    case 'spec':
+      return [JSON.parse(gd.convertSpec(m.request)), []];
+    case 'presets':
+      return [JSON.parse(gd.presets()), []];
+    case 'checkSpec':
+      return [JSON.parse(gd.checkSpec(m.request)), []];
+    case 'allan': {
+      const w = m.omega;
+      const samples = new Array(w.length / 3);
+      for (let k = 0; k < samples.length; k++) samples[k] = [w[3 * k], w[3 * k + 1], w[3 * k + 2]];
+      return [JSON.parse(gd.analyzeAllan(JSON.stringify({ fs: m.fs, samples }))), []];
+    }
     case 'panic':
       gd.debugPanic(m.message);
       return [null, []];

@@ -1,0 +1,434 @@
+// The datasheet-spec mode of the calculator: the spec form (one value and
+// unit per GyroSpec field, src/noise/spec.rs), the device picker, the live
+// conversions, "check my spec" and "estimate from a static recording".
+// Everything that converts or analyses runs in the library through a
+// worker of its own (one-worker Pool, so a running simulation neither
+// blocks the conversions nor cancels them):
+//
+//   form ─ specInput(s) ─► GyroSpec JSON ({value, unit} per figure)
+//        ─► worker 'spec' (convertSpec = noise::spec::convert_json at the signal's fs) ─► lines, notes, missing
+//   run:   scenario.noise = {device} | {device, spec: added figures} | {spec}   (gyrodrift simulate reads the same)
+//   check: worker 'checkSpec' (allan::check_spec_json) ─► ADEV of run 0's noise at rest, plotted with N, B, K lines
+//   file:  worker 'import' (importCsv, as the signal's CSV) ─► worker 'allan' (allan::analyze_json) ─► fit ─► "use this spec"
+import uPlot from '../vendor/uplot/uPlot.esm.js';
+import { Pool } from './pool.js';
+import { InputError } from './form.js';
+
+const $ = (id) => document.getElementById(id);
+const RAD_TO_DEG_H = (180 / Math.PI) * 3600; // rad/s → °/h
+
+/** GyroSpec fields taking one value with its unit, in the form's order. */
+export const QUANTITIES = ['noise_density', 'angle_random_walk', 'bias_instability', 'correlation_time', 'rate_random_walk',
+  'zero_rate_offset', 'sensitivity_tolerance', 'cross_axis', 'resolution', 'full_scale'];
+
+let form = null;
+let hooks = null; // {fs(): Hz, seed(): integer, onSpecChange()}
+let pool = null;
+let presets = [];
+let lastRec = null; // the static recording's AllanReport
+let charts = {};
+
+const work = (msg) => (pool ||= new Pool(1)).one(msg);
+
+/** The label of a spec field (for error messages). */
+function label(field) {
+  const el = form.querySelector(`[data-spec=${field}] label`);
+  return el ? el.firstChild.textContent.trim() : field.replace(/_/g, ' ');
+}
+
+/** A finite number typed in input `name`, '' when empty; throws naming `field`. */
+function value(name, field) {
+  const e = form.elements[name];
+  e.removeAttribute('aria-invalid');
+  if (e.value === '' && !e.validity.badInput) return '';
+  if (!Number.isFinite(e.valueAsNumber)) {
+    e.setAttribute('aria-invalid', 'true');
+    throw new InputError(`${label(field)} (${field}): enter a number`);
+  }
+  return e.valueAsNumber;
+}
+
+const quantity = (v, unit) => ({ value: v, unit: unit.trim() });
+
+/** The spec the form holds (GyroSpec JSON; empty figures left out). */
+export function specFromForm() {
+  const f = form.elements;
+  const spec = {};
+  for (const k of QUANTITIES) {
+    const v = value(`sp_${k}`, k);
+    if (v !== '') spec[k] = quantity(v, f[`sp_${k}_unit`].value);
+  }
+  if (f.sp_reading.value === 'one_sided') spec.density_reading = 'one_sided';
+  const mode = f.sp_bias.value;
+  if (mode === 'samples') {
+    const n = value('sp_cap_n', 'bias_capture');
+    if (n === '' || !Number.isSafeInteger(n) || n < 1) {
+      f.sp_cap_n.setAttribute('aria-invalid', 'true');
+      throw new InputError(`bias capture (bias_capture.samples): a whole number of samples ≥ 1 (got "${f.sp_cap_n.value}")`);
+    }
+    spec.bias_capture = { samples: n };
+  } else if (mode === 'duration') {
+    const s = value('sp_cap_s', 'bias_capture');
+    if (s === '') throw new InputError('bias capture (bias_capture.duration): enter the capture\'s duration');
+    spec.bias_capture = { duration: quantity(s, f.sp_cap_s_unit.value) };
+  } else if (mode === 'fixed') {
+    spec.residual_bias = ['sp_rbx', 'sp_rby', 'sp_rbz'].map((n, i) => {
+      const v = value(n, `residual_bias[${i}]`);
+      return quantity(v === '' ? 0 : v, f.sp_rb_unit.value);
+    });
+  }
+  return spec;
+}
+
+/** A preset's figure ("0.005 deg/s/rtHz", "3 %", "0.5") as {value, unit}. */
+function parseQuantity(text) {
+  const t = String(text).trim();
+  const i = t.indexOf(' ');
+  return i < 0 ? { value: Number(t), unit: '' } : { value: Number(t.slice(0, i)), unit: t.slice(i + 1).trim() };
+}
+
+const same = (a, b) => a.value === b.value && a.unit === b.unit;
+
+/**
+ * The scenario's `noise` for the spec mode: `{device}` when the form holds
+ * the preset's figures, `{device, spec}` when figures were only added or
+ * changed, `{spec}` when one of the preset's figures was cleared.
+ */
+export function noiseInput() {
+  const spec = specFromForm();
+  const id = form.elements.sp_device.value;
+  const p = presets.find((x) => x.id === id);
+  if (!p) return { spec };
+  const overrides = {};
+  for (const [k, v] of Object.entries(spec)) {
+    const pv = p.spec[k];
+    if (QUANTITIES.includes(k)) {
+      if (pv === undefined || !same(parseQuantity(pv), v)) overrides[k] = v;
+    } else if (JSON.stringify(pv) !== JSON.stringify(v)) overrides[k] = v;
+  }
+  for (const k of Object.keys(p.spec)) {
+    if (k === 'density_reading') {
+      if (p.spec[k] !== (spec[k] || 'two_sided')) return { spec };
+    } else if (!(k in spec)) return { spec }; // a preset figure was cleared
+  }
+  return Object.keys(overrides).length ? { device: id, spec: overrides } : { device: id };
+}
+
+// ---------------------------------------------------------------- device picker
+
+/** Clears the spec figures (units back to their defaults). */
+function clearForm() {
+  const f = form.elements;
+  for (const k of QUANTITIES) {
+    f[`sp_${k}`].value = '';
+    f[`sp_${k}_unit`].value = f[`sp_${k}_unit`].defaultValue;
+  }
+  f.sp_reading.value = 'two_sided';
+  f.sp_bias.value = 'none';
+}
+
+/** Fills the form with preset `id`'s figures; empty figures are marked "not on the datasheet". */
+function fillPreset(id) {
+  const p = presets.find((x) => x.id === id);
+  const f = form.elements;
+  for (const el of form.querySelectorAll('.specfield')) {
+    el.classList.remove('missing');
+    f[`sp_${el.dataset.spec}`].placeholder = '';
+  }
+  const info = $('sp-device-info');
+  if (!p) { info.replaceChildren(); return; }
+  clearForm();
+  for (const k of QUANTITIES) {
+    if (p.spec[k] === undefined) continue;
+    const q = parseQuantity(p.spec[k]);
+    f[`sp_${k}`].value = String(q.value);
+    f[`sp_${k}_unit`].value = q.unit;
+  }
+  f.sp_reading.value = p.spec.density_reading || 'two_sided';
+  for (const k of p.missing) {
+    const el = form.querySelector(`.specfield[data-spec=${k}]`);
+    if (!el) continue;
+    el.classList.add('missing');
+    f[`sp_${k}`].placeholder = 'not on the datasheet — enter it';
+  }
+  const b = (t) => { const e = document.createElement('b'); e.textContent = t; return e; };
+  const ul = document.createElement('ul');
+  for (const n of p.notes) { const li = document.createElement('li'); li.textContent = n; ul.append(li); }
+  const miss = p.missing.map(label).join(', ');
+  info.replaceChildren(b(p.name), ` — ${p.source}, ${p.revision}.`, document.createElement('br'),
+    `Not on the datasheet (left error-free unless you enter them): ${miss || 'none'}.`, ul);
+}
+
+// ---------------------------------------------------------------- live conversions
+
+const full = (x) => String(Number(x.toPrecision(12)));
+
+function fieldOf(message) {
+  const m = /\b(noise_density|angle_random_walk|bias_instability|correlation_time|rate_random_walk|bias_capture|residual_bias|zero_rate_offset|sensitivity_tolerance|cross_axis|resolution|full_scale)\b/.exec(message);
+  return m ? m[1] : null;
+}
+
+function showError(message) {
+  const box = $('sp-error');
+  for (const e of form.querySelectorAll('#spec [aria-invalid]')) e.removeAttribute('aria-invalid');
+  if (!message) { box.hidden = true; box.textContent = ''; return; }
+  const field = fieldOf(message);
+  if (field && QUANTITIES.includes(field)) {
+    form.elements[`sp_${field}`].setAttribute('aria-invalid', 'true');
+    form.elements[`sp_${field}_unit`].setAttribute('aria-invalid', 'true');
+  }
+  box.textContent = field && !message.startsWith(label(field)) ? `${label(field)}: ${message}` : message;
+  box.hidden = false;
+}
+
+let seq = 0;
+/** Converts the form's spec at the signal's fs and lists every step (what `gyrodrift spec --json` prints). */
+export async function convert() {
+  if (!hooks) return null; // not wired yet: wire() converts once the presets are in
+  const my = ++seq;
+  const fs = hooks.fs();
+  $('sp-fs').textContent = Number.isFinite(fs) ? `(fs = ${fs} Hz)` : '';
+  let noise;
+  try { noise = noiseInput(); } catch (e) { showError(e.message); return null; }
+  if (!(fs > 0)) { showError('sampling rate fs (Hz): must be > 0'); return null; }
+  let out;
+  try {
+    out = await work({ op: 'spec', request: JSON.stringify({ ...noise, fs }) });
+  } catch (e) {
+    if (my === seq) showError(e.message);
+    return null;
+  }
+  if (my !== seq) return null;
+  showError('');
+  const c = out.conversion;
+  const tbody = $('sp-lines').querySelector('tbody');
+  tbody.replaceChildren(...c.lines.map((l) => {
+    const tr = document.createElement('tr');
+    const th = document.createElement('th');
+    th.scope = 'row';
+    th.textContent = l.name;
+    const v = document.createElement('td');
+    v.textContent = full(l.value);
+    v.dataset.value = String(l.value);
+    const u = document.createElement('td');
+    u.textContent = l.unit;
+    const n = document.createElement('td');
+    n.textContent = l.note;
+    tr.append(th, v, u, n);
+    return tr;
+  }));
+  const notes = [...c.notes, ...(c.missing.length ? [`not given (no error of this kind): ${c.missing.map(label).join(', ')}`] : [])];
+  $('sp-notes').replaceChildren(...notes.map((t) => { const li = document.createElement('li'); li.textContent = t; return li; }));
+  lastConversion = out;
+  return out;
+}
+let lastConversion = null;
+
+// ---------------------------------------------------------------- Allan plots
+
+function chartWidth(el) {
+  return Math.max(320, Math.floor(el.clientWidth || el.parentElement.clientWidth || 800));
+}
+
+/**
+ * Log–log ADEV (°/h) of one axis with its confidence band, and datasheet
+ * lines N/√τ, 0.664·B and K·√(τ/3) (SI values; absent ones not drawn).
+ */
+function adevChart(el, adev, lines, title) {
+  el.replaceChildren();
+  const tau = adev.points.map((p) => p.tau);
+  const y = adev.points.map((p) => p.adev * RAD_TO_DEG_H);
+  const lo = adev.points.map((p) => p.ci_low * RAD_TO_DEG_H);
+  const hi = adev.points.map((p) => p.ci_high * RAD_TO_DEG_H);
+  const series = [
+    { label: 'τ, s' },
+    { label: `${title}, °/h`, stroke: '#1d4e89', width: 2, points: { show: true, size: 6 } },
+    { label: `${Math.round(adev.confidence * 100)} % interval low, °/h`, stroke: '#7aa6d6', width: 1, points: { show: false } },
+    { label: 'high, °/h', stroke: '#7aa6d6', width: 1, points: { show: false } },
+  ];
+  const data = [tau, y, lo, hi];
+  const line = (name, color, f) => {
+    series.push({ label: name, stroke: color, width: 1.5, dash: [6, 4], points: { show: false } });
+    data.push(tau.map((t) => f(t) * RAD_TO_DEG_H));
+  };
+  if (lines.n) line(`datasheet N/√τ (N = ${full(lines.n * 60 * 180 / Math.PI)} °/√h)`, '#c0392b', (t) => lines.n / Math.sqrt(t));
+  if (lines.floor) line(`datasheet floor 0.664·B (B = ${full(lines.b * RAD_TO_DEG_H)} °/h)`, '#27ae60', () => lines.floor);
+  if (lines.k) line(`datasheet K·√(τ/3) (K = ${full(lines.k * RAD_TO_DEG_H * 60)} °/h/√h)`, '#8e44ad', (t) => lines.k * Math.sqrt(t / 3));
+  const opts = {
+    width: chartWidth(el),
+    height: 320,
+    scales: { x: { time: false, distr: 3 }, y: { distr: 3 } },
+    axes: [
+      { label: 'averaging time τ, s', values: (u, t) => t.map((v) => (v == null ? '' : String(Number(v.toPrecision(3))))) },
+      { label: 'Allan deviation σ(τ), °/h', size: 70, values: (u, t) => t.map((v) => (v == null ? '' : String(Number(v.toPrecision(3))))) },
+    ],
+    series,
+    bands: [{ series: [3, 2], fill: 'rgba(29, 78, 137, 0.15)' }],
+  };
+  return new uPlot(opts, data, el);
+}
+
+/** The datasheet's lines from a conversion (SI): N (rad/√s), B and its floor (rad/s), K (rad/s/√s). */
+function datasheetLines(conversion) {
+  const get = (name) => conversion.lines.find((l) => l.name === name)?.value;
+  return { n: get('angle random walk N (SI)'), b: get('bias instability B (SI)'), floor: get('Allan floor 0.664·B'), k: get('rate random walk K (SI)') };
+}
+
+function fitTable(el, axes, reference) {
+  const row = (cells, th = false) => {
+    const tr = document.createElement('tr');
+    cells.forEach((c, i) => { const td = document.createElement(th || i === 0 ? 'th' : 'td'); if (!th && i === 0) td.scope = 'row'; td.textContent = c; tr.append(td); });
+    return tr;
+  };
+  const show = (c) => (c ? `${full(c.datasheet)} ${c.datasheet_unit} (τ ${Number(c.tau_range[0].toPrecision(3))}–${Number(c.tau_range[1].toPrecision(3))} s)` : 'not identified');
+  const head = ['fitted', ...axes.map((a) => `axis ${a.axis}`), ...(reference ? ['datasheet'] : [])];
+  const rows = [row(head, true)];
+  const names = { n: 'N, angle random walk (−½ line at τ = 1 s)', b: 'B, bias instability (floor / 0.664)', k: 'K, rate random walk (+½ line at τ = 3 s)' };
+  for (const k of ['n', 'b', 'k']) {
+    const tr = row([names[k], ...axes.map((a) => show(a.fit[k])), ...(reference ? [reference[k] || '—'] : [])]);
+    tr.dataset.testid = `fit-${k}`;
+    axes.forEach((a, i) => { if (a.fit[k]) tr.children[i + 1].dataset.value = String(a.fit[k].value); });
+    rows.push(tr);
+  }
+  el.replaceChildren(...rows);
+  el.hidden = false;
+}
+
+/** "Check my spec": simulate the spec's noise at rest, plot its ADEV against the datasheet's lines. */
+export async function check() {
+  const status = $('check-status');
+  let noise;
+  try { noise = noiseInput(); } catch (e) { showError(e.message); return; }
+  const fs = hooks.fs();
+  const duration = form.elements.sp_check_duration.valueAsNumber;
+  if (!(duration > 0)) { showError(`recording length (s): must be > 0 (got "${form.elements.sp_check_duration.value}")`); return; }
+  const request = { ...noise, fs, duration, seed: hooks.seed() };
+  $('check-spec').disabled = true;
+  status.textContent = 'simulating the noise and its Allan deviation…';
+  const t0 = performance.now();
+  try {
+    const out = await work({ op: 'checkSpec', request: JSON.stringify(request) });
+    const ax = out.report.axes[0];
+    if (charts.check) charts.check.destroy();
+    charts.check = adevChart($('chart-check'), ax.adev, datasheetLines(out.conversion), 'simulated noise, axis x');
+    const L = datasheetLines(out.conversion);
+    const ref = { n: L.n ? `${full(L.n * 60 * 180 / Math.PI)} °/√h` : null, b: L.b ? `${full(L.b * RAD_TO_DEG_H)} °/h` : null, k: L.k ? `${full(L.k * RAD_TO_DEG_H * 60)} °/h/√h` : null };
+    fitTable($('check-fit'), out.report.axes, ref);
+    lastCheck = { request, ...out };
+    showError('');
+    status.textContent = `${out.report.samples} samples at ${fs} Hz, seed ${request.seed}: done in ${((performance.now() - t0) / 1000).toFixed(2)} s`;
+  } catch (e) {
+    status.textContent = 'failed';
+    showError(e.message);
+  } finally {
+    $('check-spec').disabled = false;
+  }
+}
+let lastCheck = null;
+
+// ---------------------------------------------------------------- static recording → spec
+
+function recError(msg) {
+  const e = $('rec-error');
+  e.textContent = msg || '';
+  e.hidden = !msg;
+}
+
+async function analyzeRecording(name, bytes) {
+  recError('');
+  $('use-spec').disabled = true;
+  const status = $('rec-status');
+  status.textContent = `reading ${name}…`;
+  try {
+    const im = await work({ op: 'import', bytes, options: {} });
+    status.textContent = `${name}: ${im.report.samples} samples at ${im.fs} Hz (${im.report.units}, ${im.report.fs_from}); Allan deviation…`;
+    const report = await work({ op: 'allan', fs: im.fs, omega: im.omega });
+    lastRec = { name, report, importReport: im.report };
+    showRecording();
+    status.textContent = `${name}: ${report.samples} samples at ${report.fs} Hz (${(report.samples / report.fs).toFixed(1)} s), rates in ${im.report.units}`;
+    $('use-spec').disabled = false;
+  } catch (e) {
+    lastRec = null;
+    status.textContent = '';
+    recError(`${name}: ${e.message}`);
+  }
+}
+
+function showRecording() {
+  if (!lastRec) return;
+  const axis = Number(form.elements.sp_rec_axis.value);
+  const a = lastRec.report.axes[axis];
+  if (charts.rec) charts.rec.destroy();
+  const lines = { n: a.fit.n?.value, b: a.fit.b?.value, floor: a.fit.b ? a.fit.b.value * Math.sqrt(2 * Math.LN2 / Math.PI) : undefined, k: a.fit.k?.value };
+  charts.rec = adevChart($('chart-rec'), a.adev, lines, `${lastRec.name}, axis ${a.axis}`);
+  fitTable($('rec-fit'), lastRec.report.axes, null);
+  const t = $('rec-table');
+  const head = document.createElement('tr');
+  for (const h of ['τ, s', 'm', 'ADEV, °/h', 'interval, °/h', 'edf', 'α']) { const th = document.createElement('th'); th.textContent = h; head.append(th); }
+  t.replaceChildren(head, ...a.adev.points.map((p) => {
+    const tr = document.createElement('tr');
+    for (const v of [Number(p.tau.toPrecision(6)), p.m, full(p.adev * RAD_TO_DEG_H), `${full(p.ci_low * RAD_TO_DEG_H)} – ${full(p.ci_high * RAD_TO_DEG_H)}`, p.edf.toFixed(1), p.alpha]) {
+      const td = document.createElement('td'); td.textContent = String(v); tr.append(td);
+    }
+    return tr;
+  }));
+}
+
+/** Puts the chosen axis's fitted N, B, K into the spec form (own figures, everything else cleared). */
+function useSpec() {
+  if (!lastRec) return;
+  const a = lastRec.report.axes[Number(form.elements.sp_rec_axis.value)];
+  const f = form.elements;
+  f.sp_device.value = '';
+  fillPreset('');
+  clearForm();
+  const put = (k, c) => { if (c) { f[`sp_${k}`].value = String(c.datasheet); f[`sp_${k}_unit`].value = c.datasheet_unit.replace('√', 'rt'); } };
+  put('angle_random_walk', a.fit.n);
+  put('bias_instability', a.fit.b);
+  put('rate_random_walk', a.fit.k);
+  f.noise_mode.value = 'spec';
+  hooks.onSpecChange();
+}
+
+// ---------------------------------------------------------------- wiring
+
+/** Wires the spec section into `theForm`; `h` = {fs(), seed(), onSpecChange()}. */
+export async function wire(theForm, h) {
+  form = theForm;
+  hooks = h;
+  const sel = $('sp-device');
+  sel.addEventListener('change', () => { fillPreset(sel.value); hooks.onSpecChange(); });
+  $('check-spec').addEventListener('click', check);
+  $('use-spec').addEventListener('click', useSpec);
+  form.elements.sp_rec_axis.addEventListener('change', showRecording);
+  const input = form.elements.sp_rec_file;
+  input.addEventListener('change', async () => {
+    const file = input.files[0];
+    if (file) analyzeRecording(file.name, new Uint8Array(await file.arrayBuffer()));
+  });
+  presets = await work({ op: 'presets' });
+  const keep = sel.value;
+  sel.append(...presets.map((p) => new Option(`${p.name} — ${p.source}, ${p.revision}`, p.id)));
+  if (keep) sel.value = keep;
+}
+
+/** Fills the form from the device in the current selection (after a share link restored it). */
+export function restoreDevice() {
+  const id = form.elements.sp_device.value;
+  if (!id) return;
+  const f = form.elements;
+  const p = presets.find((x) => x.id === id);
+  if (!p) return;
+  // A link naming only the device: fill its figures. Otherwise the link
+  // carries the figures as typed; only mark the missing ones.
+  if (QUANTITIES.every((k) => f[`sp_${k}`].value === '')) { fillPreset(id); return; }
+  for (const k of p.missing) {
+    const el = form.querySelector(`.specfield[data-spec=${k}]`);
+    if (el) { el.classList.add('missing'); f[`sp_${k}`].placeholder = 'not on the datasheet — enter it'; }
+  }
+}
+
+/** For tests: the last conversion, check and recording analysis, and the plotted data. */
+export function debug() {
+  return { conversion: lastConversion, check: lastCheck, recording: lastRec, checkData: charts.check?.data, recData: charts.rec?.data };
+}
