@@ -210,5 +210,11 @@ test('bad figures: a unit the field does not take and a negative value name the 
     await page.getByTestId('run').click();
     await page.waitForFunction(() => !document.querySelector('[data-testid=error]').hidden);
     assert.match(await page.getByTestId('error').textContent(), /noise_density/);
+    // A static recording with a bad cell: the importer's error names its line and column.
+    const csv = `time_s,gyro_x_dps,gyro_y_dps,gyro_z_dps\n${Array.from({ length: 20 }, (_, k) => `${(k / 100).toFixed(2)},0.1,${k === 5 ? 'x' : '0'},0`).join('\n')}\n`;
+    await page.getByTestId('rec-input').setInputFiles({ name: 'bad.csv', mimeType: 'text/csv', buffer: Buffer.from(csv) });
+    await page.waitForFunction(() => !document.querySelector('[data-testid=rec-error]').hidden);
+    assert.match(await page.getByTestId('rec-error').textContent(), /bad\.csv: .*line 7.*column 3/);
+    assert.equal(await page.getByTestId('use-spec').isDisabled(), true);
   });
 });
