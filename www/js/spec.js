@@ -302,7 +302,9 @@ export async function check() {
   const fs = hooks.fs();
   const duration = form.elements.sp_check_duration.valueAsNumber;
   if (!(duration > 0)) { showError(`recording length (s): must be > 0 (got "${form.elements.sp_check_duration.value}")`); return; }
-  const request = { ...noise, fs, duration, seed: hooks.seed() };
+  const seed = hooks.seed();
+  if (!Number.isSafeInteger(seed) || seed < 0) { showError(`seed (Settings): a whole number ≥ 0 (got "${form.elements.seed.value}")`); return; }
+  const request = { ...noise, fs, duration, seed };
   $('check-spec').disabled = true;
   status.textContent = 'simulating the noise and its Allan deviation…';
   const t0 = performance.now();
