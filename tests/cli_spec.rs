@@ -46,6 +46,25 @@ fn allan_reads_a_text_recording() {
     assert!(!ok && err.contains("--fs"), "{err}");
 }
 
+/// Recordings in any layout the CSV importer reads: the rate from the
+/// preamble, the gyro columns by name; bad cells named by line and column,
+/// as `inspect` and `simulate --csv` name them.
+#[test]
+fn allan_reads_recordings_through_the_csv_importer() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/csv/");
+    let (ok, out, err) = gyrodrift(&["allan", &format!("{dir}ipol_xsens.txt"), "--json"]);
+    assert!(ok, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!((v["fs"].as_f64(), v["samples"].as_u64(), v["axes"].as_array().unwrap().len()), (Some(100.0), Some(400), 3));
+    // the same samples through the library's importer and ADEV
+    let im = gyrodrift::signal::import::import_file(std::path::Path::new(&format!("{dir}ipol_xsens.txt")), &Default::default()).unwrap();
+    let s: Vec<[f64; 3]> = im.signal.omega.iter().map(|w| [w.x, w.y, w.z]).collect();
+    let r = gyrodrift::allan::analyze(&s, 100.0, gyrodrift::allan::DEFAULT_CONFIDENCE).unwrap();
+    assert_eq!(v["axes"][2]["adev"]["points"][0]["adev"].as_f64(), Some(r.axes[2].adev.points[0].adev));
+    let (ok, _, err) = gyrodrift(&["allan", &format!("{dir}bad_non_numeric.csv")]);
+    assert!(!ok && err.contains("line 12, column 3"), "{err}");
+}
+
 #[test]
 fn scenario_with_a_device_preset_simulates() {
     let dir = std::env::temp_dir().join(format!("gyrodrift-cli-spec-{}", std::process::id()));

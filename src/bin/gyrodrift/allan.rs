@@ -1,30 +1,38 @@
 //! `gyrodrift allan`: the Allan deviation of a static recording (or of a
 //! spec's simulated noise) with fitted N, B, K.
 //!
-//! Reading FILE: a plain text file of gyro samples, one sample per line, 1 or 3
-//! numbers separated by commas, spaces or tabs (lines starting with `#` and a
-//! non-numeric first line are skipped), at `--fs`. This small reader stands in
-//! until the CSV importer (issue 3) lands in main.
+//! Reading FILE: the library's CSV importer (`signal::import`), as
+//! `simulate --csv` and the page read recordings: gyro columns found by
+//! name (or `--gyro-cols`), units from the header (or `--units`), the rate
+//! from a time column or rate line (or `--fs`); its warnings go to stderr.
+//!
+//! ```text
+//! FILE ─► import_file ─► Signal (rad/s, fs) ─► allan::analyze ─► AllanReport (ADEV table, N, B, K)
+//! --device NAME ─► preset GyroSpec ─► NoiseModel ─► static_output (simulated at rest) ─► allan::analyze
+//! ```
 
 use gyrodrift::allan::{analyze, AllanReport, DEFAULT_CONFIDENCE};
-use gyrodrift::noise::units::{Dimension, Quantity};
+use gyrodrift::signal::import::{import_file, ColumnRef, GyroUnit, ImportOptions};
 use gyrodrift::noise::{presets, spec::GyroSpec, static_output};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct AllanArgs {
-    /// Static recording: one sample per line, 1 or 3 columns (see --columns), at --fs.
+    /// Static recording (any layout the CSV importer reads: see `gyrodrift inspect FILE`).
     #[arg(value_name = "FILE", required_unless_present = "device")]
     file: Option<PathBuf>,
-    /// Sampling rate of FILE, Hz (and of the simulated noise).
+    /// Sampling rate, Hz: of FILE when it has neither a time column nor a rate line, and of the simulated noise.
     #[arg(long, value_name = "HZ")]
     fs: Option<f64>,
-    /// Unit of the samples in FILE, e.g. rad/s, dps, mdps.
-    #[arg(long, value_name = "UNIT", default_value = "rad/s")]
-    unit: String,
-    /// Columns holding x[,y,z] (1-based), e.g. 2,3,4 [default: all, when 1 or 3].
-    #[arg(long, value_name = "A,B,C", value_delimiter = ',')]
-    columns: Option<Vec<usize>>,
+    /// Gyro units of FILE (rad/s, deg/s, dps, mdps) when its header does not say.
+    #[arg(long, visible_alias = "unit", value_name = "UNIT", requires = "file")]
+    units: Option<GyroUnit>,
+    /// Gyro x, y, z columns of FILE by name or 1-based number, e.g. 2,3,4 [default: found by name].
+    #[arg(long, visible_alias = "columns", value_name = "A,B,C", value_parser = crate::args::gyro_cols, requires = "file")]
+    gyro_cols: Option<[ColumnRef; 3]>,
+    /// Sensor of FILE whose gyro columns to use, for files with several sensors.
+    #[arg(long, value_name = "NAME", requires = "file")]
+    sensor: Option<String>,
     /// Instead of FILE: simulate the noise of a device preset at rest.
     #[arg(long, value_name = "NAME", conflicts_with = "file")]
     device: Option<String>,
@@ -42,64 +50,20 @@ pub struct AllanArgs {
     json: bool,
 }
 
-/// Reads FILE's samples (rad/s after `scale`); errors name the line and column.
-fn read_samples(path: &PathBuf, columns: &Option<Vec<usize>>, unit: &str, scale: f64) -> Result<(Vec<[f64; 3]>, usize), String> {
+/// A single-axis recording: every line (but `#` comments and blanks) one
+/// number, in `units` (rad/s when not given). The importer wants x, y and
+/// z; Allan deviation is often taken of one axis. `None` for anything else.
+fn one_axis(path: &PathBuf, units: Option<GyroUnit>) -> Result<Option<Vec<[f64; 3]>>, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let scale = units.unwrap_or(GyroUnit::RadPerS).to_rad_per_s();
     let mut out = Vec::new();
-    let mut width = None;
-    let mut first = true;
-    for (i, line) in text.lines().enumerate() {
-        let t = line.trim();
-        if t.is_empty() || t.starts_with('#') {
-            continue;
+    for line in text.lines().map(str::trim).filter(|l| !l.is_empty() && !l.starts_with('#')) {
+        match line.parse::<f64>() {
+            Ok(v) if v.is_finite() => out.push([v * scale, 0.0, 0.0]),
+            _ => return Ok(None),
         }
-        let fields: Vec<&str> = t.split(|c: char| c == ',' || c.is_whitespace()).filter(|f| !f.is_empty()).collect();
-        let nums: Vec<Result<f64, usize>> =
-            fields.iter().enumerate().map(|(j, f)| f.parse::<f64>().map_err(|_| j + 1)).collect();
-        if first && nums.iter().all(|n| n.is_err()) {
-            first = false; // a header line
-            continue;
-        }
-        first = false;
-        let pick: Vec<usize> = match columns {
-            Some(c) => c.clone(),
-            None => match fields.len() {
-                1 => vec![1],
-                3 => vec![1, 2, 3],
-                n => {
-                    return Err(format!(
-                        "{} line {}: {n} columns; give --columns A,B,C (1-based) for the gyro's x, y, z (or one column)",
-                        path.display(),
-                        i + 1
-                    ))
-                }
-            },
-        };
-        if pick.len() != 1 && pick.len() != 3 {
-            return Err(format!("--columns: expected 1 or 3 column numbers, got {}", pick.len()));
-        }
-        if *width.get_or_insert(pick.len()) != pick.len() {
-            return Err(format!("{} line {}: column count changed", path.display(), i + 1));
-        }
-        let mut s = [0.0; 3];
-        for (k, c) in pick.iter().enumerate() {
-            let v = match nums.get(c.wrapping_sub(1)) {
-                Some(Ok(v)) if v.is_finite() => *v,
-                Some(_) => {
-                    return Err(format!(
-                        "{} line {}, column {c}: `{}` is not a finite number (expected a rate in {unit})",
-                        path.display(),
-                        i + 1,
-                        fields[c - 1],
-                    ))
-                }
-                None => return Err(format!("{} line {}: no column {c} (the line has {})", path.display(), i + 1, fields.len())),
-            };
-            s[k] = v * scale;
-        }
-        out.push(s);
     }
-    Ok((out, width.unwrap_or(0)))
+    Ok(if out.is_empty() { None } else { Some(out) })
 }
 
 fn print_report(r: &AllanReport, axes: usize, label: &str) {
@@ -137,12 +101,18 @@ fn print_report(r: &AllanReport, axes: usize, label: &str) {
 
 pub fn main(a: AllanArgs) -> Result<(), String> {
     let (samples, fs, axes, label) = match (&a.file, &a.device) {
-        (Some(path), _) => {
-            let fs = a.fs.ok_or("give --fs HZ, the sampling rate of FILE")?;
-            let scale = Quantity::new(1.0, &a.unit).si(&[Dimension::Rate]).map_err(|e| format!("--unit: {e}"))?.si;
-            let (s, width) = read_samples(path, &a.columns, &a.unit, scale)?;
-            (s, fs, width, path.display().to_string())
-        }
+        (Some(path), _) => match one_axis(path, a.units)? {
+            Some(s) => (s, a.fs.ok_or("give --fs HZ, the sampling rate of FILE (one number per line)")?, 1, path.display().to_string()),
+            None => {
+                let opts = ImportOptions { sensor: a.sensor.clone(), gyro_cols: a.gyro_cols.clone(), units: a.units, fs: a.fs, time_col: None };
+                let im = import_file(path, &opts).map_err(|e| e.to_string())?;
+                for w in &im.report.warnings {
+                    eprintln!("warning: {w}");
+                }
+                let s: Vec<[f64; 3]> = im.signal.omega.iter().map(|w| [w.x, w.y, w.z]).collect();
+                (s, im.signal.fs, 3, path.display().to_string())
+            }
+        },
         (None, Some(name)) => {
             let p = presets::get(name).map_err(|e| e.to_string())?;
             let fs = a.fs.unwrap_or(100.0);

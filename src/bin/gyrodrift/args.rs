@@ -58,3 +58,10 @@ fn numbers(s: &str) -> Result<Vec<f64>, String> {
         })
         .collect()
 }
+
+/// Parses gyro columns `A,B,C`: names or 1-based numbers.
+pub fn gyro_cols(s: &str) -> Result<[gyrodrift::signal::import::ColumnRef; 3], String> {
+    use gyrodrift::signal::import::ColumnRef;
+    let v: Vec<ColumnRef> = s.split(',').map(str::parse).collect::<Result<_, _>>()?;
+    v.try_into().map_err(|v: Vec<ColumnRef>| format!("expected three columns A,B,C, got {}", v.len()))
+}

@@ -37,7 +37,7 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "NAME", requires = "csv")]
     sensor: Option<String>,
     /// With --csv: gyro x, y, z columns by name or 1-based number.
-    #[arg(long, value_name = "A,B,C", value_parser = gyro_cols, requires = "csv")]
+    #[arg(long, value_name = "A,B,C", value_parser = crate::args::gyro_cols, requires = "csv")]
     gyro_cols: Option<[ColumnRef; 3]>,
     /// With --csv: gyro units of the file (rad/s, deg/s, mdps) when the header does not say.
     #[arg(long, value_name = "UNIT", requires = "csv")]
@@ -87,10 +87,6 @@ pub struct SimulateArgs {
     print_scenario: bool,
 }
 
-fn gyro_cols(s: &str) -> Result<[ColumnRef; 3], String> {
-    let v: Vec<ColumnRef> = s.split(',').map(str::parse).collect::<Result<_, _>>()?;
-    v.try_into().map_err(|v: Vec<ColumnRef>| format!("expected three columns A,B,C, got {}", v.len()))
-}
 
 /// The signal of the flags: --csv, --signal gait:NAME or --omega.
 fn signal_source(a: &SimulateArgs) -> Result<SignalSource, String> {
