@@ -40,6 +40,8 @@ test('default scenario: every RMS mean equals the CLI breakdown', async () => {
     // The page's own JSON is the scenario it ran.
     const pre = JSON.parse(await page.getByTestId('scenario-json').textContent());
     assert.deepEqual(pre, sc);
+    // The caption names the signal (it read a field that does not exist and said `built-in undefined`).
+    assert.match(await page.locator('#results-caption').textContent(), /^built-in typical stride gait:lower-back; 60 s at 128 Hz/);
     // The JSON download holds every statistic and the θ(t) curves: all equal the CLI's to 1e-9.
     // (Not bit for bit: rand_distr's StandardNormal calls std's exp/ln, which are the platform
     // libm natively and Rust's libm port in wasm; they differ by an ulp on rare draws, which shows

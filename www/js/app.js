@@ -279,7 +279,8 @@ function render(r) {
   });
   const sig = r.scenario.signal.constant
     ? `constant ω = (${r.scenario.signal.constant.omega.map(U.fmt).join(', ')}) rad/s`
-    : r.scenario.signal.samples ? `recording, ${r.preview.samples} samples` : `built-in ${r.scenario.signal.builtin}`;
+    : r.scenario.signal.samples ? `recording, ${r.preview.samples} samples`
+    : r.scenario.signal.gait ? `built-in typical stride gait:${r.scenario.signal.gait.model}` : 'signal';
   $('results-caption').textContent = `${sig}; ${U.fmt(r.plan.duration)} s at ${U.fmt(r.plan.fs)} Hz (${r.plan.samples} samples); seed ${r.scenario.seed}; ${r.seconds.toFixed(2)} s on ${r.workers} worker(s). RMS, final and max of θ: mean ± SD over the runs; p5–p95 of the RMS over the runs.`;
   $('scenario-json').textContent = JSON.stringify(r.scenario, null, 2);
   const sel = $('curve-part');
