@@ -198,11 +198,6 @@ function setBusy(b) {
   $('cancel').disabled = !b;
 }
 
-function eta(seconds) {
-  if (!Number.isFinite(seconds)) return '';
-  return seconds < 1 ? '< 1 s' : `${seconds.toFixed(seconds < 10 ? 1 : 0)} s`;
-}
-
 async function run() {
   if (busy) return;
   setError('');
@@ -210,35 +205,18 @@ async function run() {
   try { sc = scenario(); } catch (e) { setError(e.message); return; }
   const n = workers();
   if (!pool || pool.size !== n) { if (pool) pool.cancel('replaced'); pool = new Pool(n); }
-  setBusy(true);
-  const bar = $('progress');
-  bar.value = 0;
-  $('status').textContent = 'starting…';
-  const t0 = performance.now();
-  try {
+  const ui = { bar: $('progress'), status: $('status'), setBusy, setError };
+  const done = await F.withProgress(ui, async (progress) => {
     const plan = await pool.one({ op: 'plan', scenario: sc });
     const previewP = pool.one({ op: 'preview', scenario: sc, points: 2000 });
-    const summaries = await pool.run(sc, plan, (done, total) => {
-      bar.value = done / total;
-      const el = (performance.now() - t0) / 1000;
-      $('status').textContent = `${Math.round((100 * done) / total)} % · ${el.toFixed(1)} s · ETA ${eta(done > 0 ? (el * (total - done)) / done : NaN)}`;
-    });
-    const preview = await previewP;
-    const seconds = (performance.now() - t0) / 1000;
-    bar.value = 1;
-    $('status').textContent = `done in ${seconds.toFixed(2)} s on ${pool.size} worker${pool.size > 1 ? 's' : ''}`;
-    lastResult = { scenario: sc, plan, summaries, preview, seconds, workers: pool.size };
-    render(lastResult);
-  } catch (e) {
-    if (e.message === 'cancelled') {
-      $('status').textContent = 'cancelled';
-    } else {
-      $('status').textContent = 'failed';
-      setError(e.message);
-    }
-  } finally {
-    setBusy(false);
-  }
+    const summaries = await pool.run(sc, plan, (d, total) => progress(d, total));
+    return { plan, summaries, preview: await previewP };
+  });
+  if (!done) return;
+  const { out: { plan, summaries, preview }, seconds } = done;
+  $('status').textContent = `done in ${seconds.toFixed(2)} s on ${pool.size} worker${pool.size > 1 ? 's' : ''}`;
+  lastResult = { scenario: sc, plan, summaries, preview, seconds, workers: pool.size };
+  try { render(lastResult); } catch (e) { setError(e.message); }
 }
 
 function cancel() {

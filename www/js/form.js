@@ -1,7 +1,7 @@
 // Form helpers shared by the calculator (app.js) and the study page
 // (study.js): the state of every named input (what the share link in the
 // URL's fragment carries), reading a number with an error that names the
-// field, and downloads.
+// field, downloads, and a run with a progress bar, status line and ETA.
 //
 //   <form> ─ state(form) ─► {name: value}  (radios: the checked value; checkboxes: '1' / '0')
 //   {name: value} ─ applyState(form, s) ─► <form>
@@ -56,4 +56,38 @@ export function download(name, type, text) {
   a.download = name;
   a.click();
   setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+}
+
+/** Seconds as an ETA: '< 1 s', '4.2 s', '37 s'; '…' while unknown. */
+export const eta = (s) => (!Number.isFinite(s) ? '…' : s < 1 ? '< 1 s' : `${s.toFixed(s < 10 ? 1 : 0)} s`);
+
+/**
+ * Runs `work(progress)` with the page's progress bar and status line:
+ * `progress(done, total, detail)` shows "P % detail · elapsed · ETA"; a
+ * cancel (the pool rejects with 'cancelled') or a failure is shown, not
+ * thrown. Returns {out, seconds}, or null when cancelled or failed.
+ * `ui`: {bar, status, setBusy, setError, start} (start: the first status text).
+ */
+export async function withProgress(ui, work) {
+  ui.setError('');
+  ui.setBusy(true);
+  ui.bar.value = 0;
+  ui.status.textContent = ui.start || 'starting…';
+  const t0 = performance.now();
+  const progress = (done, total, detail = '') => {
+    ui.bar.value = total > 0 ? done / total : 0;
+    const el = (performance.now() - t0) / 1000;
+    ui.status.textContent = `${Math.round((100 * done) / total)} %${detail} · ${el.toFixed(1)} s · ETA ${eta(done > 0 ? (el * (total - done)) / done : NaN)}`;
+  };
+  try {
+    const out = await work(progress);
+    ui.bar.value = 1;
+    return { out, seconds: (performance.now() - t0) / 1000 };
+  } catch (e) {
+    if (e.message === 'cancelled') ui.status.textContent = 'cancelled';
+    else { ui.status.textContent = 'failed'; ui.setError(e.message); }
+    return null;
+  } finally {
+    ui.setBusy(false);
+  }
 }

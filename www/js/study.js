@@ -187,8 +187,6 @@ function setBusy(b) {
   $('cancel').disabled = !b;
 }
 
-const secs = (s) => (!Number.isFinite(s) ? '…' : s < 1 ? '< 1 s' : `${s.toFixed(s < 10 ? 1 : 0)} s`);
-
 async function run() {
   if (busy) return;
   setError('');
@@ -196,28 +194,14 @@ async function run() {
   try { p = params(); } catch (e) { setError(e.message); return; }
   const n = workers();
   if (!pool || pool.size !== n) { if (pool) pool.cancel('replaced'); pool = new Pool(n); }
-  setBusy(true);
-  const bar = $('progress');
-  bar.value = 0;
-  $('status').textContent = 'planning…';
-  const t0 = performance.now();
-  try {
-    const out = await pool.runStudy(p.name, p.params, (done, total, jobsDone, jobs) => {
-      bar.value = total > 0 ? done / total : 0;
-      const el = (performance.now() - t0) / 1000;
-      $('status').textContent = `${Math.round((100 * done) / total)} % · jobs ${jobsDone}/${jobs} · run-steps ${done.toExponential(2)}/${total.toExponential(2)} · ${el.toFixed(1)} s · ETA ${secs(done > 0 ? (el * (total - done)) / done : NaN)}`;
-    });
-    const seconds = (performance.now() - t0) / 1000;
-    bar.value = 1;
-    $('status').textContent = `done in ${seconds.toFixed(2)} s on ${pool.size} worker${pool.size > 1 ? 's' : ''} (${out.jobs.length} jobs, ${out.run_steps.toExponential(3)} run-steps)`;
-    last = { ...p, ...out, seconds, workers: pool.size };
-    await render(last);
-  } catch (e) {
-    if (e.message === 'cancelled') $('status').textContent = 'cancelled';
-    else { $('status').textContent = 'failed'; setError(e.message); }
-  } finally {
-    setBusy(false);
-  }
+  const ui = { bar: $('progress'), status: $('status'), setBusy, setError, start: 'planning…' };
+  const done = await F.withProgress(ui, (progress) => pool.runStudy(p.name, p.params, (d, total, jobsDone, jobs) =>
+    progress(d, total, ` · jobs ${jobsDone}/${jobs} · run-steps ${d.toExponential(2)}/${total.toExponential(2)}`)));
+  if (!done) return;
+  const { out, seconds } = done;
+  $('status').textContent = `done in ${seconds.toFixed(2)} s on ${pool.size} worker${pool.size > 1 ? 's' : ''} (${out.jobs.length} jobs, ${out.run_steps.toExponential(3)} run-steps)`;
+  last = { ...p, ...out, seconds, workers: pool.size };
+  try { await render(last); } catch (e) { setError(e.message); }
 }
 
 function cancel() {
