@@ -11,18 +11,53 @@
 //! ```
 
 use super::{NoiseModel, ResidualBias};
-use crate::rng::{stream, Generator, Source};
-use super::normal::{sample, tables, Tables};
+use crate::rng::{stream, streams, Generator, GeneratorLanes, Source};
+use super::normal::{sample, sample_lanes, sample_split, tables, Tables, LANE_DRAWS};
+
+/// Samples whose normals [`RunNoise::fill_runs`] draws ahead at a time (3 per sample).
+const CHUNK: usize = LANE_DRAWS / 3;
 
 /// Noise state of one run.
 #[derive(Debug, Clone)]
 pub struct RunNoise {
     /// Residual bias of this run, rad/s.
     bias: [f64; 3],
-    /// White noise: generator and per-sample σ (rad/s).
-    white: Option<(Generator, [f64; 3])>,
-    /// Bias instability: generator, (a, c) of b_{k+1} = a b_k + c n_k, state b_k (rad/s).
-    instability: Option<(Generator, [f64; 3], [f64; 3], [f64; 3])>,
+    /// White noise: per-sample σ (rad/s).
+    white: Option<(Draws, [f64; 3])>,
+    /// Bias instability: (a, c) of b_{k+1} = a b_k + c n_k, state b_k (rad/s).
+    instability: Option<(Draws, [f64; 3], [f64; 3], [f64; 3])>,
+}
+
+/// The normal draws of one source: one word of `main` per normal, the rare
+/// extra words from `aux` ([`sample_split`]).
+#[derive(Debug, Clone)]
+struct Draws {
+    main: Generator,
+    aux: Generator,
+}
+
+impl Draws {
+    fn new(seed: u64, run: u64, source: Source) -> Self {
+        let (main, aux) = streams(seed, run, source);
+        Draws { main, aux }
+    }
+    #[inline(always)]
+    fn normal3(&mut self, t: &Tables) -> [f64; 3] {
+        let Draws { main, aux } = self;
+        [sample_split(t, main, aux), sample_split(t, main, aux), sample_split(t, main, aux)]
+    }
+}
+
+/// The [`Draws`] of one source in `L` runs, main generators side by side.
+struct LaneDraws<const L: usize> {
+    main: GeneratorLanes<L>,
+    aux: [Generator; L],
+}
+
+impl<const L: usize> LaneDraws<L> {
+    fn gather(d: [&Draws; L]) -> Self {
+        LaneDraws { main: GeneratorLanes::gather(d.map(|d| &d.main)), aux: d.map(|d| d.aux.clone()) }
+    }
 }
 
 #[inline(always)]
@@ -52,10 +87,10 @@ impl RunNoise {
         let white = model
             .white_noise
             .filter(|s| !s.is_zero())
-            .map(|s| (stream(seed, run, Source::WhiteNoise), s.0.map(|s| s * scale)));
+            .map(|s| (Draws::new(seed, run, Source::WhiteNoise), s.0.map(|s| s * scale)));
         let instability = model.bias_instability.as_ref().map(|bi| {
             let (a, c) = bi.recursion(dt);
-            (stream(seed, run, Source::BiasInstability), a, c.map(|c| c * scale), [0.0; 3])
+            (Draws::new(seed, run, Source::BiasInstability), a, c.map(|c| c * scale), [0.0; 3])
         });
         RunNoise { bias, white, instability }
     }
@@ -81,26 +116,15 @@ impl RunNoise {
     #[inline(always)]
     pub fn fill_with(&mut self, len: usize, mut put: impl FnMut(usize, [f64; 3])) {
         let t = tables();
-        if let (Some((rng, s)), None) = (&mut self.white, &self.instability) {
+        if let (Some((draws, s)), None) = (&mut self.white, &self.instability) {
             // The common case, white noise alone: no per-sample branching.
             for k in 0..len {
-                let n = normal3(t, rng);
+                let n = draws.normal3(t);
                 put(k, [s[0] * n[0], s[1] * n[1], s[2] * n[2]]);
             }
         } else {
             for k in 0..len {
                 put(k, self.next_sample_with(t));
-            }
-        }
-    }
-
-    /// Fills several runs at once, sample-major (`put(run, k, a_k)`), so the
-    /// runs' independent generators overlap in the CPU.
-    #[inline(always)]
-    pub fn fill_runs<const L: usize>(runs: &mut [RunNoise; L], len: usize, mut put: impl FnMut(usize, usize, [f64; 3])) {
-        for k in 0..len {
-            for (l, r) in runs.iter_mut().enumerate() {
-                put(l, k, r.next_sample());
             }
         }
     }
@@ -114,22 +138,107 @@ impl RunNoise {
     #[inline(always)]
     fn next_sample_with(&mut self, t: &Tables) -> [f64; 3] {
         let mut a = match &mut self.white {
-            Some((rng, s)) => {
-                let n = normal3(t, rng);
+            Some((draws, s)) => {
+                let n = draws.normal3(t);
                 [s[0] * n[0], s[1] * n[1], s[2] * n[2]]
             }
             None => [0.0; 3],
         };
-        if let Some((rng, ar, c, b)) = &mut self.instability {
+        if let Some((draws, ar, c, b)) = &mut self.instability {
             for i in 0..3 {
                 a[i] += b[i];
             }
-            let n = normal3(t, rng);
+            let n = draws.normal3(t);
             for i in 0..3 {
                 b[i] = ar[i] * b[i] + c[i] * n[i];
             }
         }
         a
+    }
+}
+
+/// The noise state of `L` runs of one model side by side, for the kernel:
+/// the runs' generators step together in SIMD lanes and the normals of
+/// [`CHUNK`] samples are drawn ahead ([`sample_lanes`]). Each run gets
+/// exactly what its own [`RunNoise::fill`] would give.
+pub struct LaneNoise<const L: usize> {
+    /// Residual bias per run, rad/s (times the scale).
+    bias: [[f64; 3]; L],
+    /// White noise: draws and per-sample σ of each run (rad/s).
+    white: Option<(LaneDraws<L>, [[f64; L]; 3])>,
+    /// Bias instability: draws, (a, c) and state b_k of each run.
+    instability: Option<(LaneDraws<L>, [[f64; L]; 3], [[f64; L]; 3], [[f64; L]; 3])>,
+    /// Normals drawn ahead: row 3k + c holds component c of sample k.
+    n_white: [[f64; L]; LANE_DRAWS],
+    n_bi: [[f64; L]; LANE_DRAWS],
+}
+
+impl<const L: usize> LaneNoise<L> {
+    /// The runs `runs`, each as [`RunNoise::scaled`]`(model, dt, seed, run, scale)`.
+    pub fn scaled(model: &NoiseModel, dt: f64, seed: u64, runs: [u64; L], scale: f64) -> Self {
+        let r = runs.map(|run| RunNoise::scaled(model, dt, seed, run, scale));
+        let per_lane = |f: &dyn Fn(&RunNoise) -> [f64; 3]| -> [[f64; L]; 3] { std::array::from_fn(|c| std::array::from_fn(|l| f(&r[l])[c])) };
+        let white = model.white_noise.filter(|s| !s.is_zero()).map(|_| {
+            let w = r.each_ref().map(|r| r.white.as_ref().expect("same model"));
+            (LaneDraws::gather(w.map(|w| &w.0)), per_lane(&|r| r.white.as_ref().expect("same model").1))
+        });
+        let instability = model.bias_instability.as_ref().map(|_| {
+            let bi = |r: &RunNoise| r.instability.clone().expect("same model");
+            (
+                LaneDraws::gather(r.each_ref().map(|r| &r.instability.as_ref().expect("same model").0)),
+                per_lane(&|r| bi(r).1),
+                per_lane(&|r| bi(r).2),
+                per_lane(&|r| bi(r).3),
+            )
+        });
+        LaneNoise { bias: r.map(|r| r.bias), white, instability, n_white: [[0.0; L]; LANE_DRAWS], n_bi: [[0.0; L]; LANE_DRAWS] }
+    }
+
+    /// The residual bias of each run, rad/s (times the scale).
+    pub fn constant_bias(&self) -> [[f64; 3]; L] {
+        self.bias
+    }
+
+    /// True when [`fill`](Self::fill) produces anything but zeros.
+    pub fn varies(&self) -> bool {
+        self.white.is_some() || self.instability.is_some()
+    }
+
+    /// The time-varying additive noise (rad/s) of the next `len` samples:
+    /// `put(k, a)` with `a[c][l]` component c of run (lane) l at sample k.
+    #[inline(always)]
+    pub fn fill(&mut self, len: usize, mut put: impl FnMut(usize, [[f64; L]; 3])) {
+        let t = tables();
+        let mut start = 0;
+        while start < len {
+            let m = CHUNK.min(len - start);
+            if let Some((d, _)) = &mut self.white {
+                sample_lanes(t, &mut d.main, &mut d.aux, &mut self.n_white[..3 * m]);
+            }
+            if let Some((d, ..)) = &mut self.instability {
+                sample_lanes(t, &mut d.main, &mut d.aux, &mut self.n_bi[..3 * m]);
+            }
+            for k in 0..m {
+                let mut a = [[0.0; L]; 3];
+                if let Some((_, s)) = &self.white {
+                    for c in 0..3 {
+                        for l in 0..L {
+                            a[c][l] = s[c][l] * self.n_white[3 * k + c][l];
+                        }
+                    }
+                }
+                if let Some((_, ar, cr, b)) = &mut self.instability {
+                    for c in 0..3 {
+                        for l in 0..L {
+                            a[c][l] += b[c][l];
+                            b[c][l] = ar[c][l] * b[c][l] + cr[c][l] * self.n_bi[3 * k + c][l];
+                        }
+                    }
+                }
+                put(start + k, a);
+            }
+            start += m;
+        }
     }
 }
 
@@ -153,4 +262,40 @@ pub fn static_output(model: &NoiseModel, fs: f64, samples: usize, seed: u64, run
         };
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::noise::BiasInstability;
+
+    #[test]
+    fn runs_filled_together_get_what_each_gets_alone() {
+        let models = [
+            NoiseModel { white_noise: Some(0.05.into()), ..Default::default() },
+            NoiseModel { bias_instability: Some(BiasInstability::RandomWalk { step: 1e-3.into() }), ..Default::default() },
+            NoiseModel {
+                white_noise: Some([0.05, 0.01, 0.02].into()),
+                bias_instability: Some(BiasInstability::RandomWalk { step: 1e-3.into() }),
+                ..Default::default()
+            },
+        ];
+        for model in models {
+            let runs = [3, 0, 17, 5];
+            let mut together = LaneNoise::scaled(&model, 0.01, 8, runs, 0.5);
+            let mut alone = runs.map(|r| RunNoise::scaled(&model, 0.01, 8, r, 0.5));
+            // Blocks of uneven length, so chunks end mid-block.
+            for len in [1, 31, 32, 33, 128, 7, 500] {
+                let mut a = vec![[[0.0; 4]; 3]; len];
+                together.fill(len, |k, v| a[k] = v);
+                for (l, run) in alone.iter_mut().enumerate() {
+                    let mut b = vec![[0.0; 3]; len];
+                    run.fill(&mut b);
+                    for k in 0..len {
+                        assert_eq!([0, 1, 2].map(|c| a[k][c][l].to_bits()), b[k].map(f64::to_bits), "run {l}, sample {k} of {len}");
+                    }
+                }
+            }
+        }
+    }
 }

@@ -18,6 +18,7 @@
 //! assert!((s / n as f64).abs() < 0.02 && (s2 / n as f64 - 1.0).abs() < 0.02);
 //! ```
 
+use crate::rng::{Generator, GeneratorLanes};
 use rand_core::RngCore;
 use std::sync::OnceLock;
 
@@ -75,13 +76,48 @@ pub fn standard_normal<G: RngCore>(rng: &mut G) -> f64 {
 /// hoists [`tables`] out of its iterations).
 #[inline(always)]
 pub fn sample<G: RngCore>(t: &Tables, rng: &mut G) -> f64 {
+    let bits = rng.next_u64();
+    match layer_draw(t, bits) {
+        (x, true) => x,
+        _ => finish(t, rng, bits),
+    }
+}
+
+/// As [`sample`], but only the first word comes from `rng`; the rare
+/// further words (≈ 1 draw in 100: wedge, tail, new tries) come from `aux`.
+/// So every normal takes exactly one word of `rng`, and the words of many
+/// draws can be made ahead, together ([`sample_lanes`]).
+#[inline(always)]
+pub fn sample_split<G: RngCore, A: RngCore>(t: &Tables, rng: &mut G, aux: &mut A) -> f64 {
+    let bits = rng.next_u64();
+    match layer_draw(t, bits) {
+        (x, true) => x,
+        _ => finish(t, aux, bits),
+    }
+}
+
+/// The fast path from one 64-bit draw: x = u·x_i with layer i from the low
+/// 8 bits and u uniform in [−1, 1) from the high 52; `true` when x lies
+/// inside the layer's rectangle and is the draw (≈ 99 % of draws).
+#[inline(always)]
+fn layer_draw(t: &Tables, bits: u64) -> (f64, bool) {
+    let i = (bits & 0xff) as usize;
+    // 52 high bits → u uniform in [−1, 1).
+    let u = f64::from_bits((bits >> 12) | 0x4000_0000_0000_0000) - 3.0;
+    let x = u * t.x[i];
+    (x, x.abs() < t.x[i + 1])
+}
+
+/// The rest of a draw whose first word `bits` missed the rectangle: the
+/// tail or wedge test, drawing further from `rng`, and new tries.
+#[cold]
+#[inline(never)]
+fn finish<G: RngCore>(t: &Tables, rng: &mut G, mut bits: u64) -> f64 {
     loop {
-        let bits = rng.next_u64();
         let i = (bits & 0xff) as usize;
-        // 52 high bits → u uniform in [−1, 1).
         let u = f64::from_bits((bits >> 12) | 0x4000_0000_0000_0000) - 3.0;
-        let x = u * t.x[i];
-        if x.abs() < t.x[i + 1] {
+        let (x, inside) = layer_draw(t, bits);
+        if inside {
             return x;
         }
         if i == 0 {
@@ -97,6 +133,59 @@ pub fn sample<G: RngCore>(t: &Tables, rng: &mut G) -> f64 {
         // The wedge between layers i and i + 1.
         if t.f[i + 1] + (t.f[i] - t.f[i + 1]) * open01(rng) < pdf(x) {
             return x;
+        }
+        bits = rng.next_u64();
+    }
+}
+
+/// Most draws [`sample_lanes`] makes in one call.
+pub const LANE_DRAWS: usize = 96;
+
+/// `out.len()` (≤ [`LANE_DRAWS`]) N(0, 1) draws per lane of `g`: lane l's
+/// j-th value is exactly the j-th [`sample_split`] draw from lane l's
+/// generator with `aux[l]`. The generators first make all the words
+/// together (SIMD over lanes, kept in `out` as bit patterns), then the
+/// rectangle test runs over all of them; the draws that missed it keep
+/// their word and are finished one by one, in order.
+#[inline(always)]
+pub fn sample_lanes<const L: usize>(t: &Tables, g: &mut GeneratorLanes<L>, aux: &mut [Generator; L], out: &mut [[f64; L]]) {
+    assert!(out.len() <= LANE_DRAWS && L <= 8);
+    for o in out.iter_mut() {
+        *o = g.next_u64s().map(f64::from_bits);
+    }
+    // Bit l of missed[j]: draw j of lane l missed the rectangle.
+    let mut missed = [0u8; LANE_DRAWS];
+    let mut any = 0u8;
+    for (o, m) in out.iter_mut().zip(missed.iter_mut()) {
+        // layer_draw on every lane, written lane-parallel (no branches) so
+        // it becomes SIMD: the same IEEE operations on each lane.
+        let bits = o.map(f64::to_bits);
+        let xi: [f64; L] = std::array::from_fn(|l| t.x[(bits[l] & 0xff) as usize]);
+        let xo: [f64; L] = std::array::from_fn(|l| t.x[(bits[l] & 0xff) as usize + 1]);
+        for l in 0..L {
+            let u = f64::from_bits((bits[l] >> 12) | 0x4000_0000_0000_0000) - 3.0;
+            let x = u * xi[l];
+            let inside = x.abs() < xo[l];
+            o[l] = if inside { x } else { o[l] };
+            *m |= (!inside as u8) << l;
+        }
+        any |= *m;
+    }
+    if any != 0 {
+        finish_lanes(t, aux, out, &missed);
+    }
+}
+
+/// The draws that missed the rectangle (`missed`, see [`sample_lanes`]),
+/// finished from their words with each lane's auxiliary generator.
+#[cold]
+#[inline(never)]
+fn finish_lanes<const L: usize>(t: &Tables, aux: &mut [Generator; L], out: &mut [[f64; L]], missed: &[u8; LANE_DRAWS]) {
+    for (o, &m) in out.iter_mut().zip(missed).filter(|(_, &m)| m != 0) {
+        for (l, x) in o.iter_mut().enumerate() {
+            if m & (1 << l) != 0 {
+                *x = finish(t, &mut aux[l], x.to_bits());
+            }
         }
     }
 }
@@ -118,12 +207,65 @@ mod tests {
     }
 
     #[test]
+    fn lanes_draw_what_each_lane_would_draw_alone() {
+        use crate::rng::{streams, Source};
+        let t = tables();
+        let g: [(Generator, Generator); 4] = std::array::from_fn(|r| streams(9, r as u64, Source::WhiteNoise));
+        let mut lanes = GeneratorLanes::gather([&g[0].0, &g[1].0, &g[2].0, &g[3].0]);
+        let mut aux = g.clone().map(|g| g.1);
+        let mut alone = g.clone();
+        let mut slow = 0usize;
+        let mut out = [[0.0; 4]; LANE_DRAWS];
+        for n in (0..6_000).map(|k| k % LANE_DRAWS + 1) {
+            sample_lanes(t, &mut lanes, &mut aux, &mut out[..n]);
+            for x in &out[..n] {
+                for l in 0..4 {
+                    let (rng, aux) = &mut alone[l];
+                    let y = sample_split(t, rng, aux);
+                    assert_eq!(x[l].to_bits(), y.to_bits());
+                    slow += (y.abs() > R) as usize;
+                }
+            }
+        }
+        // The draws went through the tail path (≈ 300 expected) too.
+        assert!(slow > 150, "{slow}");
+    }
+
+    #[test]
     fn draws_have_the_moments_and_tails_of_a_standard_normal() {
         let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(12);
+        moments_and_tails(|| standard_normal(&mut rng));
+        // The split sampler the simulation uses (extra words from a second stream).
+        let (mut rng, mut aux) = crate::rng::streams(12, 0, crate::rng::Source::WhiteNoise);
+        moments_and_tails(|| sample_split(tables(), &mut rng, &mut aux));
+    }
+
+    #[test]
+    fn split_draws_pass_a_chi_square_test() {
+        // 10^6 draws of the split sampler in 50 bins equiprobable under N(0, 1)
+        // (edges from statrs' inverse normal cdf); X² has 49 degrees of
+        // freedom; reject at p = 1e-4 (statrs' chi-square quantile), seed 4.
+        use statrs::distribution::{ChiSquared, ContinuousCDF, Normal};
+        let (bins, n) = (50usize, 1_000_000usize);
+        let normal = Normal::new(0.0, 1.0).unwrap();
+        let edges: Vec<f64> = (1..bins).map(|b| normal.inverse_cdf(b as f64 / bins as f64)).collect();
+        let (mut rng, mut aux) = crate::rng::streams(4, 0, crate::rng::Source::WhiteNoise);
+        let mut count = vec![0usize; bins];
+        for _ in 0..n {
+            let x = sample_split(tables(), &mut rng, &mut aux);
+            count[edges.partition_point(|&e| e < x)] += 1;
+        }
+        let e = n as f64 / bins as f64;
+        let x2: f64 = count.iter().map(|&c| (c as f64 - e).powi(2) / e).sum();
+        let critical = ChiSquared::new((bins - 1) as f64).unwrap().inverse_cdf(1.0 - 1e-4);
+        assert!(x2 < critical, "X² = {x2} ≥ {critical}");
+    }
+
+    fn moments_and_tails(mut draw: impl FnMut() -> f64) {
         let n = 2_000_000usize;
         let (mut m1, mut m2, mut m4, mut tail3, mut tail4) = (0.0, 0.0, 0.0, 0usize, 0usize);
         for _ in 0..n {
-            let x = standard_normal(&mut rng);
+            let x = draw();
             m1 += x;
             m2 += x * x;
             m4 += x * x * x * x;

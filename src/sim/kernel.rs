@@ -7,7 +7,8 @@
 //!
 //! ```text
 //! for each block of BLOCK samples:
-//!     RunNoise::fill → additive noise a_k (rad/s), per run       (no allocation)
+//!     LaneNoise::fill → additive noise a_k (rad/s) of all runs      (no allocation;
+//!                       their generators step together in SIMD lanes)
 //!     for each sample k, all runs at once:
 //!         h  = (1+s)⊙ω_kΔt/2 + (b_rb + a_k)·Δt/2                 half-angle vector
 //!              (the second term is formed while drawing the block)
@@ -32,7 +33,7 @@
 
 use super::prepared::{Prepared, RunMetrics};
 use super::quat::{angle_from_parts, cos_sinc, SERIES_HALF_ANGLE, SERIES_TAN};
-use crate::noise::RunNoise;
+use crate::noise::LaneNoise;
 
 /// Runs integrated side by side.
 pub const LANES: usize = super::lanes::N;
@@ -76,10 +77,10 @@ fn lanes(f: impl FnMut(usize) -> f64) -> Lanes {
 fn run_group_generic<const MEASURED: bool>(p: &Prepared, runs: &[u64], metrics: &mut Vec<RunMetrics>, curves: &mut Vec<f64>) {
     debug_assert!(!runs.is_empty() && runs.len() <= LANES);
     // Unused lanes repeat the last run; their results are dropped.
-    let mut noise: [RunNoise; LANES] =
-        std::array::from_fn(|l| RunNoise::scaled(p.noise(), p.dt(), p.seed(), runs[l.min(runs.len() - 1)], 0.5 * p.dt()));
-    let bias: [Lanes; 3] = std::array::from_fn(|c| lanes(|l| noise[l].constant_bias()[c]));
-    let varies = noise[0].varies();
+    let mut noise =
+        LaneNoise::<LANES>::scaled(p.noise(), p.dt(), p.seed(), std::array::from_fn(|l| runs[l.min(runs.len() - 1)]), 0.5 * p.dt());
+    let bias: [Lanes; 3] = std::array::from_fn(|c| lanes(|l| noise.constant_bias()[l][c]));
+    let varies = noise.varies();
     let h_ideal = p.scaled_half_angles();
     let inv_ideal = p.inverse_increments();
     let curve_steps = p.curve_steps();
@@ -105,28 +106,25 @@ fn run_group_generic<const MEASURED: bool>(p: &Prepared, runs: &[u64], metrics: 
             // The measurement stage: add ← ω̃·Δt/2, the whole measured increment.
             let stage = p.measurement().expect("MEASURED runs have a measurement stage");
             let h_true = &p.half_angles()[start..start + len];
-            for (l, lane_noise) in noise.iter_mut().enumerate() {
-                let b = [bias[0][l], bias[1][l], bias[2][l]];
-                let mut put = |i: usize, a: [f64; 3]| {
-                    let m = stage.measure(h_true[i], [b[0] + a[0], b[1] + a[1], b[2] + a[2]]);
+            let mut put = |i: usize, a: [Lanes; 3]| {
+                for l in 0..LANES {
+                    let m = stage.measure(h_true[i], [bias[0][l] + a[0][l], bias[1][l] + a[1][l], bias[2][l] + a[2][l]]);
                     for c in 0..3 {
                         add[c][i][l] = m[c];
                     }
-                };
-                if varies {
-                    lane_noise.fill_with(len, put);
-                } else {
-                    (0..len).for_each(|i| put(i, [0.0; 3]));
                 }
+            };
+            if varies {
+                noise.fill(len, put);
+            } else {
+                (0..len).for_each(|i| put(i, [[0.0; LANES]; 3]));
             }
         } else if varies {
-            for (l, lane_noise) in noise.iter_mut().enumerate() {
-                lane_noise.fill_with(len, |i, a| {
-                    for c in 0..3 {
-                        add[c][i][l] = bias[c][l] + a[c];
-                    }
-                });
-            }
+            noise.fill(len, |i, a| {
+                for c in 0..3 {
+                    add[c][i] = (V(bias[c]) + V(a[c])).0;
+                }
+            });
         }
         for i in 0..len {
             let k = start + i;
