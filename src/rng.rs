@@ -109,6 +109,11 @@ impl<const L: usize> GeneratorLanes<L> {
             g.s = std::array::from_fn(|j| self.s[j][l]);
         }
     }
+    /// The state words, word j of lane l at `[j][l]`, for SIMD code that
+    /// steps the lanes itself (see `noise::normal`).
+    pub(crate) fn words_mut(&mut self) -> &mut [[u64; L]; 4] {
+        &mut self.s
+    }
     /// The next output of every lane.
     #[inline(always)]
     pub fn next_u64s(&mut self) -> [u64; L] {

@@ -150,11 +150,33 @@ pub const LANE_DRAWS: usize = 96;
 #[inline(always)]
 pub fn sample_lanes<const L: usize>(t: &Tables, g: &mut GeneratorLanes<L>, aux: &mut [Generator; L], out: &mut [[f64; L]]) {
     assert!(out.len() <= LANE_DRAWS && L <= 8);
+    // Bit l of missed[j]: draw j of lane l missed the rectangle.
+    let mut missed = [0u8; LANE_DRAWS];
+    #[cfg(target_arch = "x86_64")]
+    let any = {
+        use std::any::Any;
+        match ((g.words_mut() as &mut dyn Any).downcast_mut::<[[u64; 4]; 4]>(), std::arch::is_x86_feature_detected!("avx2")) {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            (Some(s), true) => unsafe { words_and_rectangles_avx2(t, s, out.as_flattened_mut(), &mut missed) },
+            _ => words_and_rectangles(t, g, out, &mut missed),
+        }
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let any = words_and_rectangles(t, g, out, &mut missed);
+    if any != 0 {
+        finish_lanes(t, aux, out, &missed);
+    }
+}
+
+/// The first part of [`sample_lanes`]: one word per lane and draw, and the
+/// rectangle test of each; a draw that passes holds its value, one that
+/// misses holds its word (as f64 bits) and is marked in `missed`. Returns
+/// the OR of all marks.
+#[inline(always)]
+fn words_and_rectangles<const L: usize>(t: &Tables, g: &mut GeneratorLanes<L>, out: &mut [[f64; L]], missed: &mut [u8; LANE_DRAWS]) -> u8 {
     for o in out.iter_mut() {
         *o = g.next_u64s().map(f64::from_bits);
     }
-    // Bit l of missed[j]: draw j of lane l missed the rectangle.
-    let mut missed = [0u8; LANE_DRAWS];
     let mut any = 0u8;
     for (o, m) in out.iter_mut().zip(missed.iter_mut()) {
         // layer_draw on every lane, written lane-parallel (no branches) so
@@ -171,9 +193,52 @@ pub fn sample_lanes<const L: usize>(t: &Tables, g: &mut GeneratorLanes<L>, aux: 
         }
         any |= *m;
     }
-    if any != 0 {
-        finish_lanes(t, aux, out, &missed);
+    any
+}
+
+/// [`words_and_rectangles`] for 4 lanes in AVX2 registers: the same
+/// Xoshiro256++ step and the same IEEE operations per lane (two table
+/// gathers, u·x_i, |x| < x_{i+1}), so the same bits. `out` holds 4 values
+/// per draw; `s` is the lanes' state (word j of lane l at `s[j][l]`).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn words_and_rectangles_avx2(t: &Tables, s: &mut [[u64; 4]; 4], out: &mut [f64], missed: &mut [u8; LANE_DRAWS]) -> u8 {
+    use std::arch::x86_64::*;
+    let load = |w: &[u64; 4]| _mm256_loadu_si256(w.as_ptr() as *const __m256i);
+    let (mut s0, mut s1, mut s2, mut s3) = (load(&s[0]), load(&s[1]), load(&s[2]), load(&s[3]));
+    let exponent = _mm256_set1_epi64x(0x4000_0000_0000_0000);
+    let layer = _mm256_set1_epi64x(0xff);
+    let three = _mm256_set1_pd(3.0);
+    let sign = _mm256_set1_pd(-0.0);
+    let mut any = 0u8;
+    for (o, m) in out.chunks_exact_mut(4).zip(missed.iter_mut()) {
+        // Xoshiro256++: out = rotl(s0 + s3, 23) + s0, then the state update.
+        let a = _mm256_add_epi64(s0, s3);
+        let bits = _mm256_add_epi64(_mm256_or_si256(_mm256_slli_epi64::<23>(a), _mm256_srli_epi64::<41>(a)), s0);
+        let t17 = _mm256_slli_epi64::<17>(s1);
+        s2 = _mm256_xor_si256(s2, s0);
+        s3 = _mm256_xor_si256(s3, s1);
+        s1 = _mm256_xor_si256(s1, s2);
+        s0 = _mm256_xor_si256(s0, s3);
+        s2 = _mm256_xor_si256(s2, t17);
+        s3 = _mm256_or_si256(_mm256_slli_epi64::<45>(s3), _mm256_srli_epi64::<19>(s3));
+        // The rectangle test.
+        let i = _mm256_and_si256(bits, layer);
+        let xi = _mm256_i64gather_pd::<8>(t.x.as_ptr(), i);
+        let xo = _mm256_i64gather_pd::<8>(t.x.as_ptr().add(1), i);
+        let u = _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(_mm256_srli_epi64::<12>(bits), exponent)), three);
+        let x = _mm256_mul_pd(u, xi);
+        let inside = _mm256_cmp_pd::<_CMP_LT_OQ>(_mm256_andnot_pd(sign, x), xo);
+        _mm256_storeu_pd(o.as_mut_ptr(), _mm256_blendv_pd(_mm256_castsi256_pd(bits), x, inside));
+        *m = (!_mm256_movemask_pd(inside) & 0xf) as u8;
+        any |= *m;
     }
+    let store = |w: &mut [u64; 4], v: __m256i| _mm256_storeu_si256(w.as_mut_ptr() as *mut __m256i, v);
+    store(&mut s[0], s0);
+    store(&mut s[1], s1);
+    store(&mut s[2], s2);
+    store(&mut s[3], s3);
+    any
 }
 
 /// The draws that missed the rectangle (`missed`, see [`sample_lanes`]),
@@ -238,6 +303,35 @@ mod tests {
         // The split sampler the simulation uses (extra words from a second stream).
         let (mut rng, mut aux) = crate::rng::streams(12, 0, crate::rng::Source::WhiteNoise);
         moments_and_tails(|| sample_split(tables(), &mut rng, &mut aux));
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx2_words_and_rectangles_are_the_portable_ones() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            println!("SKIP: this CPU has no AVX2");
+            return;
+        }
+        use crate::rng::{stream, Source};
+        let t = tables();
+        let g: [Generator; 4] = std::array::from_fn(|r| stream(2, r as u64, Source::WhiteNoise));
+        let mut a = GeneratorLanes::gather([&g[0], &g[1], &g[2], &g[3]]);
+        let mut b = a.clone();
+        let (mut oa, mut ob) = ([[0.0; 4]; LANE_DRAWS], [[0.0; 4]; LANE_DRAWS]);
+        let (mut ma, mut mb) = ([0u8; LANE_DRAWS], [0u8; LANE_DRAWS]);
+        let mut marks = 0usize;
+        for n in (0..3_000).map(|k| k % LANE_DRAWS + 1) {
+            let any_a = words_and_rectangles(t, &mut a, &mut oa[..n], &mut ma);
+            // SAFETY: AVX2 checked above.
+            let any_b = unsafe { words_and_rectangles_avx2(t, b.words_mut(), ob[..n].as_flattened_mut(), &mut mb) };
+            assert_eq!(any_a, any_b);
+            assert_eq!(ma[..n], mb[..n]);
+            assert_eq!(oa[..n].as_flattened().iter().map(|x| x.to_bits()).collect::<Vec<_>>(), ob[..n].as_flattened().iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+            marks += ma[..n].iter().map(|m| m.count_ones() as usize).sum::<usize>();
+            (ma, mb) = ([0; LANE_DRAWS], [0; LANE_DRAWS]);
+        }
+        assert_eq!(a.words_mut(), b.words_mut());
+        assert!(marks > 1000, "{marks}");
     }
 
     #[test]
