@@ -161,7 +161,15 @@ pub fn sample_lanes<const L: usize>(t: &Tables, g: &mut GeneratorLanes<L>, aux: 
             _ => words_and_rectangles(t, g, out, &mut missed),
         }
     };
-    #[cfg(not(target_arch = "x86_64"))]
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    let any = {
+        use std::any::Any;
+        match (g.words_mut() as &mut dyn Any).downcast_mut::<[[u64; 4]; 4]>() {
+            Some(s) => words_and_rectangles_simd128(t, s, out.as_flattened_mut(), &mut missed),
+            None => words_and_rectangles(t, g, out, &mut missed),
+        }
+    };
+    #[cfg(not(any(target_arch = "x86_64", all(target_arch = "wasm32", target_feature = "simd128"))))]
     let any = words_and_rectangles(t, g, out, &mut missed);
     if any != 0 {
         finish_lanes(t, aux, out, &missed);
@@ -238,6 +246,57 @@ unsafe fn words_and_rectangles_avx2(t: &Tables, s: &mut [[u64; 4]; 4], out: &mut
     store(&mut s[1], s1);
     store(&mut s[2], s2);
     store(&mut s[3], s3);
+    any
+}
+
+/// [`words_and_rectangles`] for 4 lanes in wasm32 simd128 registers (two
+/// lanes per register): the same Xoshiro256++ step and IEEE operations per
+/// lane as the portable code, so the same bits (the browser e2e tests
+/// compare with the CLI).
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+#[inline(always)]
+fn words_and_rectangles_simd128(t: &Tables, s: &mut [[u64; 4]; 4], out: &mut [f64], missed: &mut [u8; LANE_DRAWS]) -> u8 {
+    use std::arch::wasm32::*;
+    // Lanes 0–1 in h = 0, lanes 2–3 in h = 1.
+    let mut w: [[v128; 2]; 4] = std::array::from_fn(|j| std::array::from_fn(|h| u64x2(s[j][2 * h], s[j][2 * h + 1])));
+    let exponent = u64x2_splat(0x4000_0000_0000_0000);
+    let three = f64x2_splat(3.0);
+    let mut any = 0u8;
+    for (o, m) in out.chunks_exact_mut(4).zip(missed.iter_mut()) {
+        *m = 0;
+        for h in 0..2 {
+            let [s0, s1, s2, s3] = [w[0][h], w[1][h], w[2][h], w[3][h]];
+            // Xoshiro256++: out = rotl(s0 + s3, 23) + s0, then the state update.
+            let a = i64x2_add(s0, s3);
+            let bits = i64x2_add(v128_or(i64x2_shl(a, 23), u64x2_shr(a, 41)), s0);
+            let t17 = i64x2_shl(s1, 17);
+            let s2 = v128_xor(s2, s0);
+            let s3 = v128_xor(s3, s1);
+            let s1 = v128_xor(s1, s2);
+            let s0 = v128_xor(s0, s3);
+            let s2 = v128_xor(s2, t17);
+            let s3 = v128_or(i64x2_shl(s3, 45), u64x2_shr(s3, 19));
+            [w[0][h], w[1][h], w[2][h], w[3][h]] = [s0, s1, s2, s3];
+            // The rectangle test.
+            let (i0, i1) = ((u64x2_extract_lane::<0>(bits) & 0xff) as usize, (u64x2_extract_lane::<1>(bits) & 0xff) as usize);
+            let xi = f64x2(t.x[i0], t.x[i1]);
+            let xo = f64x2(t.x[i0 + 1], t.x[i1 + 1]);
+            let u = f64x2_sub(v128_or(u64x2_shr(bits, 12), exponent), three);
+            let x = f64x2_mul(u, xi);
+            let inside = f64x2_lt(f64x2_abs(x), xo);
+            let r = v128_bitselect(x, bits, inside);
+            o[2 * h] = f64x2_extract_lane::<0>(r);
+            o[2 * h + 1] = f64x2_extract_lane::<1>(r);
+            *m |= ((!i64x2_bitmask(inside)) as u8 & 0x3) << (2 * h);
+        }
+        any |= *m;
+    }
+    for j in 0..4 {
+        for h in 0..2 {
+            s[j][2 * h] = u64x2_extract_lane::<0>(w[j][h]);
+            s[j][2 * h + 1] = u64x2_extract_lane::<1>(w[j][h]);
+        }
+    }
     any
 }
 
