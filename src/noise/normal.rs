@@ -18,6 +18,7 @@
 //! assert!((s / n as f64).abs() < 0.02 && (s2 / n as f64 - 1.0).abs() < 0.02);
 //! ```
 
+use crate::rng::{Generator, GeneratorLanes};
 use rand_core::RngCore;
 use std::sync::OnceLock;
 
@@ -75,13 +76,48 @@ pub fn standard_normal<G: RngCore>(rng: &mut G) -> f64 {
 /// hoists [`tables`] out of its iterations).
 #[inline(always)]
 pub fn sample<G: RngCore>(t: &Tables, rng: &mut G) -> f64 {
+    let bits = rng.next_u64();
+    match layer_draw(t, bits) {
+        (x, true) => x,
+        _ => finish(t, rng, bits),
+    }
+}
+
+/// As [`sample`], but only the first word comes from `rng`; the rare
+/// further words (≈ 1 draw in 100: wedge, tail, new tries) come from `aux`.
+/// So every normal takes exactly one word of `rng`, and the words of many
+/// draws can be made ahead, together ([`sample_lanes`]).
+#[inline(always)]
+pub fn sample_split<G: RngCore, A: RngCore>(t: &Tables, rng: &mut G, aux: &mut A) -> f64 {
+    let bits = rng.next_u64();
+    match layer_draw(t, bits) {
+        (x, true) => x,
+        _ => finish(t, aux, bits),
+    }
+}
+
+/// The fast path from one 64-bit draw: x = u·x_i with layer i from the low
+/// 8 bits and u uniform in [−1, 1) from the high 52; `true` when x lies
+/// inside the layer's rectangle and is the draw (≈ 99 % of draws).
+#[inline(always)]
+fn layer_draw(t: &Tables, bits: u64) -> (f64, bool) {
+    let i = (bits & 0xff) as usize;
+    // 52 high bits → u uniform in [−1, 1).
+    let u = f64::from_bits((bits >> 12) | 0x4000_0000_0000_0000) - 3.0;
+    let x = u * t.x[i];
+    (x, x.abs() < t.x[i + 1])
+}
+
+/// The rest of a draw whose first word `bits` missed the rectangle: the
+/// tail or wedge test, drawing further from `rng`, and new tries.
+#[cold]
+#[inline(never)]
+fn finish<G: RngCore>(t: &Tables, rng: &mut G, mut bits: u64) -> f64 {
     loop {
-        let bits = rng.next_u64();
         let i = (bits & 0xff) as usize;
-        // 52 high bits → u uniform in [−1, 1).
         let u = f64::from_bits((bits >> 12) | 0x4000_0000_0000_0000) - 3.0;
-        let x = u * t.x[i];
-        if x.abs() < t.x[i + 1] {
+        let (x, inside) = layer_draw(t, bits);
+        if inside {
             return x;
         }
         if i == 0 {
@@ -97,6 +133,183 @@ pub fn sample<G: RngCore>(t: &Tables, rng: &mut G) -> f64 {
         // The wedge between layers i and i + 1.
         if t.f[i + 1] + (t.f[i] - t.f[i + 1]) * open01(rng) < pdf(x) {
             return x;
+        }
+        bits = rng.next_u64();
+    }
+}
+
+/// Most draws [`sample_lanes`] makes in one call.
+pub const LANE_DRAWS: usize = 96;
+
+/// `out.len()` (≤ [`LANE_DRAWS`]) N(0, 1) draws per lane of `g`: lane l's
+/// j-th value is exactly the j-th [`sample_split`] draw from lane l's
+/// generator with `aux[l]`. The generators first make all the words
+/// together (SIMD over lanes, kept in `out` as bit patterns), then the
+/// rectangle test runs over all of them; the draws that missed it keep
+/// their word and are finished one by one, in order.
+#[inline(always)]
+pub fn sample_lanes<const L: usize>(t: &Tables, g: &mut GeneratorLanes<L>, aux: &mut [Generator; L], out: &mut [[f64; L]]) {
+    assert!(out.len() <= LANE_DRAWS && L <= 8);
+    // Bit l of missed[j]: draw j of lane l missed the rectangle.
+    let mut missed = [0u8; LANE_DRAWS];
+    #[cfg(target_arch = "x86_64")]
+    let any = {
+        use std::any::Any;
+        match ((g.words_mut() as &mut dyn Any).downcast_mut::<[[u64; 4]; 4]>(), std::arch::is_x86_feature_detected!("avx2")) {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            (Some(s), true) => unsafe { words_and_rectangles_avx2(t, s, out.as_flattened_mut(), &mut missed) },
+            _ => words_and_rectangles(t, g, out, &mut missed),
+        }
+    };
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    let any = {
+        use std::any::Any;
+        match (g.words_mut() as &mut dyn Any).downcast_mut::<[[u64; 4]; 4]>() {
+            Some(s) => words_and_rectangles_simd128(t, s, out.as_flattened_mut(), &mut missed),
+            None => words_and_rectangles(t, g, out, &mut missed),
+        }
+    };
+    #[cfg(not(any(target_arch = "x86_64", all(target_arch = "wasm32", target_feature = "simd128"))))]
+    let any = words_and_rectangles(t, g, out, &mut missed);
+    if any != 0 {
+        finish_lanes(t, aux, out, &missed);
+    }
+}
+
+/// The first part of [`sample_lanes`]: one word per lane and draw, and the
+/// rectangle test of each; a draw that passes holds its value, one that
+/// misses holds its word (as f64 bits) and is marked in `missed`. Returns
+/// the OR of all marks.
+#[inline(always)]
+fn words_and_rectangles<const L: usize>(t: &Tables, g: &mut GeneratorLanes<L>, out: &mut [[f64; L]], missed: &mut [u8; LANE_DRAWS]) -> u8 {
+    for o in out.iter_mut() {
+        *o = g.next_u64s().map(f64::from_bits);
+    }
+    let mut any = 0u8;
+    for (o, m) in out.iter_mut().zip(missed.iter_mut()) {
+        // layer_draw on every lane, written lane-parallel (no branches) so
+        // it becomes SIMD: the same IEEE operations on each lane.
+        let bits = o.map(f64::to_bits);
+        let xi: [f64; L] = std::array::from_fn(|l| t.x[(bits[l] & 0xff) as usize]);
+        let xo: [f64; L] = std::array::from_fn(|l| t.x[(bits[l] & 0xff) as usize + 1]);
+        for l in 0..L {
+            let u = f64::from_bits((bits[l] >> 12) | 0x4000_0000_0000_0000) - 3.0;
+            let x = u * xi[l];
+            let inside = x.abs() < xo[l];
+            o[l] = if inside { x } else { o[l] };
+            *m |= (!inside as u8) << l;
+        }
+        any |= *m;
+    }
+    any
+}
+
+/// [`words_and_rectangles`] for 4 lanes in AVX2 registers: the same
+/// Xoshiro256++ step and the same IEEE operations per lane (two table
+/// gathers, u·x_i, |x| < x_{i+1}), so the same bits. `out` holds 4 values
+/// per draw; `s` is the lanes' state (word j of lane l at `s[j][l]`).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn words_and_rectangles_avx2(t: &Tables, s: &mut [[u64; 4]; 4], out: &mut [f64], missed: &mut [u8; LANE_DRAWS]) -> u8 {
+    use std::arch::x86_64::*;
+    let load = |w: &[u64; 4]| _mm256_loadu_si256(w.as_ptr() as *const __m256i);
+    let (mut s0, mut s1, mut s2, mut s3) = (load(&s[0]), load(&s[1]), load(&s[2]), load(&s[3]));
+    let exponent = _mm256_set1_epi64x(0x4000_0000_0000_0000);
+    let layer = _mm256_set1_epi64x(0xff);
+    let three = _mm256_set1_pd(3.0);
+    let sign = _mm256_set1_pd(-0.0);
+    let mut any = 0u8;
+    for (o, m) in out.chunks_exact_mut(4).zip(missed.iter_mut()) {
+        // Xoshiro256++: out = rotl(s0 + s3, 23) + s0, then the state update.
+        let a = _mm256_add_epi64(s0, s3);
+        let bits = _mm256_add_epi64(_mm256_or_si256(_mm256_slli_epi64::<23>(a), _mm256_srli_epi64::<41>(a)), s0);
+        let t17 = _mm256_slli_epi64::<17>(s1);
+        s2 = _mm256_xor_si256(s2, s0);
+        s3 = _mm256_xor_si256(s3, s1);
+        s1 = _mm256_xor_si256(s1, s2);
+        s0 = _mm256_xor_si256(s0, s3);
+        s2 = _mm256_xor_si256(s2, t17);
+        s3 = _mm256_or_si256(_mm256_slli_epi64::<45>(s3), _mm256_srli_epi64::<19>(s3));
+        // The rectangle test.
+        let i = _mm256_and_si256(bits, layer);
+        let xi = _mm256_i64gather_pd::<8>(t.x.as_ptr(), i);
+        let xo = _mm256_i64gather_pd::<8>(t.x.as_ptr().add(1), i);
+        let u = _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(_mm256_srli_epi64::<12>(bits), exponent)), three);
+        let x = _mm256_mul_pd(u, xi);
+        let inside = _mm256_cmp_pd::<_CMP_LT_OQ>(_mm256_andnot_pd(sign, x), xo);
+        _mm256_storeu_pd(o.as_mut_ptr(), _mm256_blendv_pd(_mm256_castsi256_pd(bits), x, inside));
+        *m = (!_mm256_movemask_pd(inside) & 0xf) as u8;
+        any |= *m;
+    }
+    let store = |w: &mut [u64; 4], v: __m256i| _mm256_storeu_si256(w.as_mut_ptr() as *mut __m256i, v);
+    store(&mut s[0], s0);
+    store(&mut s[1], s1);
+    store(&mut s[2], s2);
+    store(&mut s[3], s3);
+    any
+}
+
+/// [`words_and_rectangles`] for 4 lanes in wasm32 simd128 registers (two
+/// lanes per register): the same Xoshiro256++ step and IEEE operations per
+/// lane as the portable code, so the same bits (the browser e2e tests
+/// compare with the CLI).
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+#[inline(always)]
+fn words_and_rectangles_simd128(t: &Tables, s: &mut [[u64; 4]; 4], out: &mut [f64], missed: &mut [u8; LANE_DRAWS]) -> u8 {
+    use std::arch::wasm32::*;
+    // Lanes 0–1 in h = 0, lanes 2–3 in h = 1.
+    let mut w: [[v128; 2]; 4] = std::array::from_fn(|j| std::array::from_fn(|h| u64x2(s[j][2 * h], s[j][2 * h + 1])));
+    let exponent = u64x2_splat(0x4000_0000_0000_0000);
+    let three = f64x2_splat(3.0);
+    let mut any = 0u8;
+    for (o, m) in out.chunks_exact_mut(4).zip(missed.iter_mut()) {
+        *m = 0;
+        for h in 0..2 {
+            let [s0, s1, s2, s3] = [w[0][h], w[1][h], w[2][h], w[3][h]];
+            // Xoshiro256++: out = rotl(s0 + s3, 23) + s0, then the state update.
+            let a = i64x2_add(s0, s3);
+            let bits = i64x2_add(v128_or(i64x2_shl(a, 23), u64x2_shr(a, 41)), s0);
+            let t17 = i64x2_shl(s1, 17);
+            let s2 = v128_xor(s2, s0);
+            let s3 = v128_xor(s3, s1);
+            let s1 = v128_xor(s1, s2);
+            let s0 = v128_xor(s0, s3);
+            let s2 = v128_xor(s2, t17);
+            let s3 = v128_or(i64x2_shl(s3, 45), u64x2_shr(s3, 19));
+            [w[0][h], w[1][h], w[2][h], w[3][h]] = [s0, s1, s2, s3];
+            // The rectangle test.
+            let (i0, i1) = ((u64x2_extract_lane::<0>(bits) & 0xff) as usize, (u64x2_extract_lane::<1>(bits) & 0xff) as usize);
+            let xi = f64x2(t.x[i0], t.x[i1]);
+            let xo = f64x2(t.x[i0 + 1], t.x[i1 + 1]);
+            let u = f64x2_sub(v128_or(u64x2_shr(bits, 12), exponent), three);
+            let x = f64x2_mul(u, xi);
+            let inside = f64x2_lt(f64x2_abs(x), xo);
+            let r = v128_bitselect(x, bits, inside);
+            o[2 * h] = f64x2_extract_lane::<0>(r);
+            o[2 * h + 1] = f64x2_extract_lane::<1>(r);
+            *m |= ((!i64x2_bitmask(inside)) as u8 & 0x3) << (2 * h);
+        }
+        any |= *m;
+    }
+    for j in 0..4 {
+        for h in 0..2 {
+            s[j][2 * h] = u64x2_extract_lane::<0>(w[j][h]);
+            s[j][2 * h + 1] = u64x2_extract_lane::<1>(w[j][h]);
+        }
+    }
+    any
+}
+
+/// The draws that missed the rectangle (`missed`, see [`sample_lanes`]),
+/// finished from their words with each lane's auxiliary generator.
+#[cold]
+#[inline(never)]
+fn finish_lanes<const L: usize>(t: &Tables, aux: &mut [Generator; L], out: &mut [[f64; L]], missed: &[u8; LANE_DRAWS]) {
+    for (o, &m) in out.iter_mut().zip(missed).filter(|(_, &m)| m != 0) {
+        for (l, x) in o.iter_mut().enumerate() {
+            if m & (1 << l) != 0 {
+                *x = finish(t, &mut aux[l], x.to_bits());
+            }
         }
     }
 }
@@ -118,12 +331,94 @@ mod tests {
     }
 
     #[test]
+    fn lanes_draw_what_each_lane_would_draw_alone() {
+        use crate::rng::{streams, Source};
+        let t = tables();
+        let g: [(Generator, Generator); 4] = std::array::from_fn(|r| streams(9, r as u64, Source::WhiteNoise));
+        let mut lanes = GeneratorLanes::gather([&g[0].0, &g[1].0, &g[2].0, &g[3].0]);
+        let mut aux = g.clone().map(|g| g.1);
+        let mut alone = g.clone();
+        let mut slow = 0usize;
+        let mut out = [[0.0; 4]; LANE_DRAWS];
+        for n in (0..6_000).map(|k| k % LANE_DRAWS + 1) {
+            sample_lanes(t, &mut lanes, &mut aux, &mut out[..n]);
+            for x in &out[..n] {
+                for l in 0..4 {
+                    let (rng, aux) = &mut alone[l];
+                    let y = sample_split(t, rng, aux);
+                    assert_eq!(x[l].to_bits(), y.to_bits());
+                    slow += (y.abs() > R) as usize;
+                }
+            }
+        }
+        // The draws went through the tail path (≈ 300 expected) too.
+        assert!(slow > 150, "{slow}");
+    }
+
+    #[test]
     fn draws_have_the_moments_and_tails_of_a_standard_normal() {
         let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(12);
+        moments_and_tails(|| standard_normal(&mut rng));
+        // The split sampler the simulation uses (extra words from a second stream).
+        let (mut rng, mut aux) = crate::rng::streams(12, 0, crate::rng::Source::WhiteNoise);
+        moments_and_tails(|| sample_split(tables(), &mut rng, &mut aux));
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx2_words_and_rectangles_are_the_portable_ones() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            println!("SKIP: this CPU has no AVX2");
+            return;
+        }
+        use crate::rng::{stream, Source};
+        let t = tables();
+        let g: [Generator; 4] = std::array::from_fn(|r| stream(2, r as u64, Source::WhiteNoise));
+        let mut a = GeneratorLanes::gather([&g[0], &g[1], &g[2], &g[3]]);
+        let mut b = a.clone();
+        let (mut oa, mut ob) = ([[0.0; 4]; LANE_DRAWS], [[0.0; 4]; LANE_DRAWS]);
+        let (mut ma, mut mb) = ([0u8; LANE_DRAWS], [0u8; LANE_DRAWS]);
+        let mut marks = 0usize;
+        for n in (0..3_000).map(|k| k % LANE_DRAWS + 1) {
+            let any_a = words_and_rectangles(t, &mut a, &mut oa[..n], &mut ma);
+            // SAFETY: AVX2 checked above.
+            let any_b = unsafe { words_and_rectangles_avx2(t, b.words_mut(), ob[..n].as_flattened_mut(), &mut mb) };
+            assert_eq!(any_a, any_b);
+            assert_eq!(ma[..n], mb[..n]);
+            assert_eq!(oa[..n].as_flattened().iter().map(|x| x.to_bits()).collect::<Vec<_>>(), ob[..n].as_flattened().iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+            marks += ma[..n].iter().map(|m| m.count_ones() as usize).sum::<usize>();
+            (ma, mb) = ([0; LANE_DRAWS], [0; LANE_DRAWS]);
+        }
+        assert_eq!(a.words_mut(), b.words_mut());
+        assert!(marks > 1000, "{marks}");
+    }
+
+    #[test]
+    fn split_draws_pass_a_chi_square_test() {
+        // 10^6 draws of the split sampler in 50 bins equiprobable under N(0, 1)
+        // (edges from statrs' inverse normal cdf); X² has 49 degrees of
+        // freedom; reject at p = 1e-4 (statrs' chi-square quantile), seed 4.
+        use statrs::distribution::{ChiSquared, ContinuousCDF, Normal};
+        let (bins, n) = (50usize, 1_000_000usize);
+        let normal = Normal::new(0.0, 1.0).unwrap();
+        let edges: Vec<f64> = (1..bins).map(|b| normal.inverse_cdf(b as f64 / bins as f64)).collect();
+        let (mut rng, mut aux) = crate::rng::streams(4, 0, crate::rng::Source::WhiteNoise);
+        let mut count = vec![0usize; bins];
+        for _ in 0..n {
+            let x = sample_split(tables(), &mut rng, &mut aux);
+            count[edges.partition_point(|&e| e < x)] += 1;
+        }
+        let e = n as f64 / bins as f64;
+        let x2: f64 = count.iter().map(|&c| (c as f64 - e).powi(2) / e).sum();
+        let critical = ChiSquared::new((bins - 1) as f64).unwrap().inverse_cdf(1.0 - 1e-4);
+        assert!(x2 < critical, "X² = {x2} ≥ {critical}");
+    }
+
+    fn moments_and_tails(mut draw: impl FnMut() -> f64) {
         let n = 2_000_000usize;
         let (mut m1, mut m2, mut m4, mut tail3, mut tail4) = (0.0, 0.0, 0.0, 0usize, 0usize);
         for _ in 0..n {
-            let x = standard_normal(&mut rng);
+            let x = draw();
             m1 += x;
             m2 += x * x;
             m4 += x * x * x * x;
