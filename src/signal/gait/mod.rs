@@ -10,7 +10,7 @@
 //!           (with hysteresis) 0.6·T–1.6·T apart bound the strides; the first and the last stride of each part (gait
 //!           initiation and termination) are dropped from parts of 4 strides or more, and so are strides more than 15 % off
 //!           the median length, and strides whose mean |ω| is more than 25 % off the median stride's
-//!        ─► strides that turn (net rotation over the stride, integrated with exact quaternion steps, above 20°) are dropped:
+//!        ─► strides that turn (net rotation over the stride, integrated with exact quaternion steps, above 30°) are dropped:
 //!           a straight stride ends in the orientation it began with, a turn or a stop does not
 //!        ─► per stride and axis, DFT coefficients c_h = (1/L)·Σ_j ω_j e^{−2πi·h·j/L}, h = 0..H
 //!        ─► align the strides in time: c_h ← c_h·e^{i·h·θ}, θ maximising the correlation with the mean stride
@@ -152,8 +152,7 @@ impl HarmonicModel {
 
     /// Mean |ω| over a stride, rad/s.
     pub fn mean_magnitude(&self) -> f64 {
-        let s = self.one_stride(2000);
-        s.iter().map(|w| w.norm()).sum::<f64>() / s.len() as f64
+        mean_norm(&self.one_stride(2000))
     }
 
     /// Direction centroid over a stride: the mean of ω/|ω| (normalised) and
@@ -392,6 +391,11 @@ fn best_shift(r: &[Vec<(f64, f64)>; 3], c: &[Vec<(f64, f64)>; 3]) -> f64 {
         .map_or(0.0, |b| b.0)
 }
 
+/// Mean |ω| of samples, rad/s.
+fn mean_norm(seg: &[Vector3<f64>]) -> f64 {
+    seg.iter().map(|w| w.norm()).sum::<f64>() / seg.len() as f64
+}
+
 /// Keeps the strides whose `value` is within `fraction` of the strides' median value.
 fn retain_near_median(strides: &mut Vec<[usize; 2]>, value: impl Fn(&[usize; 2]) -> f64, fraction: f64) {
     if strides.is_empty() {
@@ -559,7 +563,7 @@ pub fn typical_stride_pooled(recordings: &[(&Signal, Option<Vec<[usize; 2]>>)], 
         own.retain(|[p, q]| net_rotation(&s.omega[*p..*q], s.fs) <= TURN_LIMIT_DEG.to_radians());
         turning += before - own.len();
         // strides of unusual intensity: mean |ω| more than 25 % off the median stride's
-        retain_near_median(&mut own, |[p, q]| s.omega[*p..*q].iter().map(|w| w.norm()).sum::<f64>() / (q - p) as f64, 0.25);
+        retain_near_median(&mut own, |[p, q]| mean_norm(&s.omega[*p..*q]), 0.25);
         strides.extend(own.into_iter().map(|r| (s, r)));
     }
     if strides.len() < 2 {
@@ -579,31 +583,29 @@ pub fn typical_stride_pooled(recordings: &[(&Signal, Option<Vec<[usize; 2]>>)], 
     let strides_mean = mag_sum / mag_n as f64;
     let st = Stats::of(&times);
     let segments: Vec<&[Vector3<f64>]> = strides.iter().map(|(s, [p, q])| &s.omega[*p..*q]).collect();
-    let (model, magnitude) = match opts.harmonics {
-        Some(h) => {
-            let m = average_strides(&segments, st.mean, h);
-            let mm = m.mean_magnitude();
-            (m, mm)
-        }
+    // the harmonic counts to try: the one given, or the paper's 15 up to
+    // MAX_HARMONICS and the strides' Nyquist limit (H < L/2 for the shortest)
+    let counts = match opts.harmonics {
+        Some(h) => h..=h,
         None => {
-            // the strides' Nyquist limit: H < L/2 for the shortest stride
             let shortest = segments.iter().map(|s| s.len()).min().unwrap_or(0);
-            let top = MAX_HARMONICS.min(shortest.saturating_sub(1) / 2).max(HARMONICS);
-            let mut best: Option<(HarmonicModel, f64)> = None;
-            for h in HARMONICS..=top {
-                let m = average_strides(&segments, st.mean, h);
-                let mm = m.mean_magnitude();
-                let off = (mm / strides_mean - 1.0).abs();
-                if best.as_ref().map_or(true, |(_, b)| off < (b / strides_mean - 1.0).abs()) {
-                    best = Some((m, mm));
-                }
-                if off <= MAGNITUDE_TOLERANCE {
-                    break;
-                }
-            }
-            best.expect("HARMONICS..=top is not empty")
+            HARMONICS..=MAX_HARMONICS.min(shortest.saturating_sub(1) / 2).max(HARMONICS)
         }
     };
+    // the first count that keeps the strides' mean |ω| within MAGNITUDE_TOLERANCE, else the closest
+    let mut best: Option<(HarmonicModel, f64, f64)> = None; // (model, mean |ω| rad/s, relative offset)
+    for h in counts {
+        let m = average_strides(&segments, st.mean, h);
+        let mm = m.mean_magnitude();
+        let off = (mm / strides_mean - 1.0).abs();
+        if best.as_ref().map_or(true, |b| off < b.2) {
+            best = Some((m, mm, off));
+        }
+        if off <= MAGNITUDE_TOLERANCE {
+            break;
+        }
+    }
+    let (model, magnitude, _) = best.expect("at least one harmonic count is tried");
     let hmax = model.axes[0].amplitude.len();
     let (centroid, concentration) = model.direction_centroid();
     let report = StrideReport {
