@@ -21,6 +21,7 @@ mod cli_spec;
 mod closed_forms;
 mod gait_recordings;
 mod identities;
+mod import_answers;
 mod import_formats;
 mod measurement;
 mod reproduce_cli;

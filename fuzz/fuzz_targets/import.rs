@@ -4,7 +4,7 @@
 #![no_main]
 
 use gyrodrift::signal::gait::{typical_stride, StrideOptions};
-use gyrodrift::signal::import::{import_bytes, ColumnRef, GyroUnit, ImportOptions};
+use gyrodrift::signal::import::{file_columns, import_bytes, ColumnRef, GyroUnit, ImportOptions};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
@@ -32,13 +32,26 @@ fuzz_target!(|data: &[u8]| {
     if flags & 16 != 0 {
         opts.time_col = Some(ColumnRef::Index(1));
     }
+    if flags & 64 != 0 {
+        opts.segment = Some(2);
+    }
+    if flags & 128 != 0 {
+        opts.sensor = None;
+        opts.gyro_cols = Some([
+            ColumnRef::Name("x".into()),
+            ColumnRef::Index(1),
+            ColumnRef::Name("gz".into()),
+        ]);
+    }
+    let _ = file_columns(body);
     if let Ok(im) = import_bytes(body, &opts) {
         assert!(im
             .signal
-            .omega
+            .samples()
             .iter()
             .all(|w| w.iter().all(|c| c.is_finite())));
-        assert!(im.signal.fs > 0.0 && im.signal.fs.is_finite());
+        assert!(im.signal.fs() > 0.0 && im.signal.fs().is_finite());
+        assert_eq!(im.report.samples, im.signal.len());
         if flags & 32 != 0 && im.signal.len() < 20_000 {
             let _ = typical_stride(&im.signal, &StrideOptions::default());
         }

@@ -62,12 +62,18 @@ pub enum SignalSource {
         #[serde(default)]
         stride_average: bool,
     },
-    /// Explicit samples at their own rate (the scenario's duration and fs are ignored).
+    /// Explicit samples at their own rate (the scenario's duration and fs
+    /// are ignored), or, with `stride_average`, their typical stride
+    /// resynthesised for the scenario's duration and fs (as `csv` does: the
+    /// page sends an upload's samples so).
     Samples {
         /// Sampling rate, Hz.
         fs: f64,
         /// ω_k, rad/s.
         omega: Vec<Vector3<f64>>,
+        /// Use the samples' typical stride instead of the samples.
+        #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+        stride_average: bool,
     },
 }
 
@@ -95,22 +101,18 @@ impl SignalSource {
                 stride_average,
             } => {
                 let rec = read_recording(path, import)?;
-                if *stride_average {
-                    typical_stride(&rec, &StrideOptions::default())?
-                        .model
-                        .synthesize(
-                            duration.unwrap_or(DEFAULT_DURATION),
-                            fs.unwrap_or(DEFAULT_FS),
-                        )
-                } else {
-                    Ok(rec)
-                }
+                stride_averaged(rec, *stride_average, duration, fs)
             }
-            SignalSource::Samples { fs: rate, omega } => {
+            SignalSource::Samples {
+                fs: rate,
+                omega,
+                stride_average,
+            } => {
                 if omega.is_empty() {
                     return Err(Error::signal("`samples.omega` is empty"));
                 }
-                Signal::from_samples(*rate, omega.clone())
+                let rec = Signal::from_samples(*rate, omega.clone())?;
+                stride_averaged(rec, *stride_average, duration, fs)
             }
         }
     }
@@ -121,7 +123,19 @@ impl SignalSource {
             SignalSource::Constant { omega } => {
                 format!("constant ω = ({}, {}, {}) rad/s", omega.x, omega.y, omega.z)
             }
-            SignalSource::Samples { fs, omega } => format!("{} samples at {fs} Hz", omega.len()),
+            SignalSource::Samples {
+                fs,
+                omega,
+                stride_average,
+            } => format!(
+                "{}{} samples at {fs} Hz",
+                if *stride_average {
+                    "typical stride of "
+                } else {
+                    ""
+                },
+                omega.len()
+            ),
             SignalSource::Gait { model } => format!("typical stride gait:{model}"),
             SignalSource::Harmonics(m) => format!(
                 "typical stride of {:.3} s given as harmonics",
@@ -139,6 +153,25 @@ impl SignalSource {
             } => format!("typical stride of recording {path}"),
         }
     }
+}
+
+/// A recording as it is, or (`average`) its typical stride resynthesised
+/// for `duration` (s, default 60) at `fs` (Hz, default 128).
+fn stride_averaged(
+    rec: Signal,
+    average: bool,
+    duration: Option<f64>,
+    fs: Option<f64>,
+) -> Result<Signal> {
+    if !average {
+        return Ok(rec);
+    }
+    typical_stride(&rec, &StrideOptions::default())?
+        .model
+        .synthesize(
+            duration.unwrap_or(DEFAULT_DURATION),
+            fs.unwrap_or(DEFAULT_FS),
+        )
 }
 
 #[cfg(not(target_arch = "wasm32"))]

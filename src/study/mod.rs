@@ -86,6 +86,7 @@ impl SignalSpec {
             source: SignalSource::Samples {
                 fs: signal.fs(),
                 omega: signal.samples().to_vec(),
+                stride_average: false,
             },
             duration: None,
             fs: None,

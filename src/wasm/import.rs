@@ -1,26 +1,47 @@
 //! Recordings read in a worker: the file's bytes through the core's
 //! importer (`signal::import::import_bytes`, as `gyrodrift inspect` and
-//! `simulate --csv` read files natively).
+//! `simulate --csv` read files natively), with the recording's typical
+//! stride (`signal::gait::typical_stride`) for the page's import panel;
+//! and the columns of a file that does not import yet, so the panel can
+//! offer them.
 
 use super::marshal::{from_js, to_js, Obj, OrJs};
-use crate::signal::import::{import_bytes, ImportOptions};
+use crate::signal::gait::{typical_stride, StrideOptions};
+use crate::signal::import::{file_columns, import_bytes, ImportOptions};
 use wasm_bindgen::prelude::*;
 
 /// Imports a CSV/TSV recording from the file's bytes; `options` are
-/// `ImportOptions` (`units`, `fs`, `gyro_cols`, `time_col`, `sensor`) or
-/// null. Returns `{report, fs (Hz), omega}` with ω as a Float64Array of x,
-/// y, z per sample, rad/s. Errors carry the line, column and the option
-/// (`field`) that would fix them.
+/// `ImportOptions` (`units`, `fs`, `gyro_cols`, `time_col`, `sensor`,
+/// `segment`) or null. Returns `{report, fs (Hz), omega, strides}` with ω
+/// as a Float64Array of x, y, z per sample, rad/s, and `strides` the
+/// typical stride's `{report, strides: [[start, end) samples]}`, or
+/// `{error}` (a message) when the recording has no steady strides. Errors
+/// carry the line, column and the option (`field`) that would fix them.
 #[wasm_bindgen(js_name = importCsv)]
 pub fn import_csv(bytes: &[u8], options: JsValue) -> Result<JsValue, JsValue> {
     let opts: ImportOptions = from_js(options, "invalid import options", true)?;
     let im = import_bytes(bytes, &opts).js()?;
     let omega: Vec<f64> = im.signal.iter().flat_map(|w| [w.x, w.y, w.z]).collect();
+    let strides = match typical_stride(&im.signal, &StrideOptions::default()) {
+        Ok(t) => Obj::new()
+            .set("report", to_js(&t.report)?)?
+            .set("strides", to_js(&t.strides)?)?,
+        Err(e) => Obj::new().set("error", e.to_string())?,
+    };
     Ok(Obj::new()
         .set("report", to_js(&im.report)?)?
         .num("fs", im.signal.fs())?
         .f64s("omega", &omega)?
+        .set("strides", strides.done())?
         .done())
+}
+
+/// The columns of a recording as the importer sees them, before it
+/// imports: `{columns, sensors (those with gyro x, y, z columns),
+/// blank_columns (1-based)}`.
+#[wasm_bindgen(js_name = csvColumns)]
+pub fn csv_columns(bytes: &[u8]) -> Result<JsValue, JsValue> {
+    to_js(&file_columns(bytes).js()?)
 }
 
 #[cfg(test)]
@@ -56,5 +77,25 @@ mod tests {
         assert_eq!((prop("line"), prop("column")), (Some(5.0), Some(3.0)));
         let msg = js_sys::Error::from(e).message().as_string().unwrap();
         assert!(msg.contains("line 5") && msg.contains("column 3"), "{msg}");
+        // no steady strides in a ramp: said, not thrown
+        let strides = js_sys::Reflect::get(&r, &"strides".into()).unwrap();
+        let why = js_sys::Reflect::get(&strides, &"error".into()).unwrap();
+        assert!(why.as_string().unwrap().contains("walking"), "{why:?}");
+    }
+
+    /// A file of two sensors without a rate: the columns and the sensors
+    /// that have gyro columns, for the page to ask which.
+    #[wasm_bindgen_test]
+    fn columns_of_a_file_that_needs_answers() {
+        let text =
+            "left,,,right,,\ngyro_x,gyro_y,gyro_z,gyro_x,gyro_y,gyro_z\n1,2,3,4,5,6\n1,2,3,4,5,6\n";
+        let c = csv_columns(text.as_bytes()).unwrap();
+        let sensors: Vec<String> =
+            serde_wasm_bindgen::from_value(js_sys::Reflect::get(&c, &"sensors".into()).unwrap())
+                .unwrap();
+        assert_eq!(sensors, ["left", "right"]);
+        let e = import_csv(text.as_bytes(), JsValue::NULL).err().unwrap();
+        let field = js_sys::Reflect::get(&e, &"field".into()).unwrap();
+        assert_eq!(field.as_string().as_deref(), Some("sensor"));
     }
 }

@@ -135,9 +135,9 @@ pub fn main(a: AllanArgs) -> Result<()> {
                     gyro_cols: a.gyro_cols.clone(),
                     units: a.units,
                     fs: a.fs,
-                    time_col: None,
+                    ..Default::default()
                 };
-                let im = import_file(path, &opts)?;
+                let im = import_file(path, &opts).map_err(crate::args::flag_hint)?;
                 for w in &im.report.warnings {
                     eprintln!("warning: {w}");
                 }

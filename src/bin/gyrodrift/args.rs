@@ -1,6 +1,7 @@
 //! Arguments shared by the subcommands: the Monte Carlo options
-//! ([`RunArgs`], flattened into `simulate` and `study`) and value parsers
-//! for vectors `X,Y,Z` and pairs `A,B`.
+//! ([`RunArgs`], flattened into `simulate` and `study`), value parsers
+//! for vectors `X,Y,Z` and pairs `A,B`, and the flag that answers an
+//! import error ([`flag_hint`]).
 
 /// How many runs, from which seed, on how many threads.
 #[derive(clap::Args, Debug, Clone)]
@@ -67,4 +68,26 @@ pub fn gyro_cols(s: &str) -> Result<[gyrodrift::signal::import::ColumnRef; 3], S
     let v: Vec<ColumnRef> = s.split(',').map(str::parse).collect::<Result<_, _>>()?;
     v.try_into()
         .map_err(|v: Vec<ColumnRef>| format!("expected three columns A,B,C, got {}", v.len()))
+}
+
+/// The flag that gives the import option an error's `field` names.
+fn import_flag(field: &str) -> Option<&'static str> {
+    Some(match field {
+        "fs" => "--fs HZ",
+        "sensor" => "--sensor NAME",
+        "gyro_cols" => "--gyro-cols A,B,C",
+        "units" => "--units UNIT",
+        "segment" => "--segment N",
+        _ => return None,
+    })
+}
+
+/// An import error with the flag that would answer it after its message
+/// (`…; give fs (--fs HZ)`): the core's messages name the import options
+/// as words, the command line names them as flags.
+pub fn flag_hint(mut e: gyrodrift::Error) -> anyhow::Error {
+    if let Some(flag) = e.field.as_deref().and_then(import_flag) {
+        e.message = format!("{} ({flag})", e.message);
+    }
+    e.into()
 }

@@ -1,12 +1,15 @@
 //! `gyrodrift inspect FILE`: what the importer finds in a recording —
-//! columns, units (and whether guessed), sampling rate and how it was
-//! found, duration, samples, regularity, warnings — and its strides
-//! (typical-stride report). Exits non-zero when the file cannot be imported.
+//! what the preamble says, columns (and the ignored ones), units (and
+//! whether guessed), sampling rate and how it was found, duration, samples,
+//! regularity, segments, warnings — and its strides (typical-stride
+//! report). Exits non-zero when the file cannot be imported; the error
+//! names the flag that answers it. [`notes`] are the lines `simulate --csv`
+//! prints too.
 
 use anyhow::Result;
 use gyrodrift::signal::gait::{typical_stride, StrideOptions, StrideReport};
 use gyrodrift::signal::import::{
-    import_file, ColumnRef, GyroUnit, ImportOptions, ImportReport, Imported,
+    import_file, timing, ColumnRef, GyroUnit, ImportOptions, ImportReport, Imported,
 };
 use serde_json::json;
 use std::path::PathBuf;
@@ -27,6 +30,9 @@ pub struct InspectArgs {
     /// The file's sampling rate, Hz.
     #[arg(long, value_name = "HZ")]
     fs: Option<f64>,
+    /// The segment to use (1-based) when gaps longer than 0.1 s split the recording [default: the longest].
+    #[arg(long, value_name = "N")]
+    segment: Option<usize>,
     /// Print one JSON object {import, strides}.
     #[arg(long)]
     json: bool,
@@ -38,9 +44,10 @@ pub fn main(a: InspectArgs) -> Result<()> {
         gyro_cols: a.gyro_cols,
         units: a.units,
         fs: a.fs,
+        segment: a.segment,
         time_col: None,
     };
-    let im = import_file(&a.file, &opts)?;
+    let im = import_file(&a.file, &opts).map_err(crate::args::flag_hint)?;
     let strides = typical_stride(&im.signal, &StrideOptions::default());
     if a.json {
         let s = match &strides {
@@ -59,10 +66,65 @@ pub fn main(a: InspectArgs) -> Result<()> {
         Ok(t) => print_strides(&t.report),
         Err(e) => println!("strides:    none ({e})"),
     }
-    for w in &im.report.warnings {
-        println!("warning:    {w}");
+    for line in notes(&im.report) {
+        println!("{line}");
     }
     Ok(())
+}
+
+/// What to check in an import: the ignored columns, the timing problems,
+/// the segments and the warnings, one line each (`inspect` and
+/// `simulate --csv` print them alike).
+pub fn notes(r: &ImportReport) -> Vec<String> {
+    let mut out: Vec<String> = r
+        .ignored_columns
+        .iter()
+        .map(|c| format!("ignored:    {} (column {}): {}", c.name, c.index, c.reason))
+        .collect();
+    if let Some(t) = &r.timing {
+        out.push(format!(
+            "timing:     {}median step {:.6} s, jitter {:.3} %, {} gap(s) ({} longer than {} s), \
+             longest step {:.4} s{}",
+            if t.from_counter {
+                "from the packet counter: "
+            } else {
+                ""
+            },
+            t.median_dt,
+            100.0 * t.jitter,
+            t.gaps,
+            t.long_gaps,
+            timing::LONG_GAP,
+            t.largest_step,
+            if t.resampled { ", RESAMPLED" } else { "" }
+        ));
+        if let Some(used) = t.segment {
+            let list: Vec<String> = t
+                .segments
+                .iter()
+                .enumerate()
+                .map(|(i, s)| {
+                    let mark = if i + 1 == used { " (used)" } else { "" };
+                    format!(
+                        "{}: {:.3} s from {:.3} s, {} samples{mark}",
+                        i + 1,
+                        s.duration,
+                        s.start,
+                        s.samples
+                    )
+                })
+                .collect();
+            out.push(format!("segments:   {}", list.join("; ")));
+        }
+    }
+    if let (Some(c), Some(n)) = (&r.counter_column, r.dropped_packets) {
+        out.push(format!(
+            "counter:    {} (column {}), {n} dropped packet(s)",
+            c.name, c.index
+        ));
+    }
+    out.extend(r.warnings.iter().map(|w| format!("warning:    {w}")));
+    out
 }
 
 /// Delimiter, decimal mark, BOM, line ends, where the header and data are.
@@ -85,6 +147,14 @@ fn print_layout(r: &ImportReport) {
         d.header_line.map_or("-".into(), |l| l.to_string()),
         d.data_line
     );
+    if !d.facts.is_empty() {
+        let f: Vec<String> = d
+            .facts
+            .iter()
+            .map(|f| format!("{} {}", f.key, f.value))
+            .collect();
+        println!("recording:  {}", f.join("; "));
+    }
 }
 
 /// The columns, sensors, gyro columns and their units, the time column.
@@ -111,8 +181,18 @@ fn print_columns(r: &ImportReport) {
     );
     match &r.time_column {
         Some(c) => println!(
-            "time:       {} (column {}), unit {:?}",
-            c.name, c.index, r.time_unit
+            "time:       {} (column {}), unit {}{}{}",
+            c.name,
+            c.index,
+            r.time_unit.map_or("?", |u| u.label()),
+            if r.time_unit_guessed {
+                " (GUESSED)"
+            } else {
+                ""
+            },
+            r.time_epoch_start.map_or(String::new(), |t| format!(
+                ", since the epoch (first {t:.3} s)"
+            ))
         ),
         None => println!("time:       no time column"),
     }
@@ -122,16 +202,6 @@ fn print_columns(r: &ImportReport) {
 fn print_timing(im: &Imported) {
     let r = &im.report;
     println!("rate:       {} Hz ({:?})", r.fs, r.fs_from);
-    if let Some(t) = &r.timing {
-        println!(
-            "timing:     median step {:.6} s, jitter {:.3} %, {} gap(s), longest step {:.4} s{}",
-            t.median_dt,
-            100.0 * t.jitter,
-            t.gaps,
-            t.largest_step,
-            if t.resampled { ", RESAMPLED" } else { "" }
-        );
-    }
     println!(
         "samples:    {} ({} rows), duration {:.3} s, mean |ω| {:.4} rad/s, largest component \
          {:.4} rad/s",

@@ -5,7 +5,7 @@ use crate::args::{pair, per_axis, vector3};
 use crate::output;
 use anyhow::{Context, Result};
 use gyrodrift::noise::{BiasInstability, NoiseModel, ResidualBias};
-use gyrodrift::signal::import::{ColumnRef, GyroUnit, ImportOptions};
+use gyrodrift::signal::import::{import_file, ColumnRef, GyroUnit, ImportOptions};
 use gyrodrift::signal::SignalSource;
 use gyrodrift::sim::{parallel, Summary};
 use gyrodrift::Scenario;
@@ -45,6 +45,10 @@ pub struct SimulateArgs {
     /// With --csv: gyro units of the file (rad/s, deg/s, mdps) when the header does not say.
     #[arg(long, value_name = "UNIT", requires = "csv")]
     units: Option<GyroUnit>,
+    /// With --csv: the segment to use (1-based) when gaps longer than 0.1 s split the recording
+    /// [default: the longest].
+    #[arg(long, value_name = "N", requires = "csv")]
+    segment: Option<usize>,
     /// With --csv: use the recording's typical stride (15 harmonics or more averaged over the steady strides),
     /// resynthesised for --duration (60 s) at 128 Hz, instead of the samples.
     #[arg(long, requires = "csv")]
@@ -98,6 +102,7 @@ fn signal_source(a: &SimulateArgs) -> Result<SignalSource> {
             gyro_cols: a.gyro_cols.clone(),
             units: a.units,
             fs: a.fs,
+            segment: a.segment,
             time_col: None,
         };
         return Ok(SignalSource::Csv {
@@ -219,6 +224,20 @@ pub fn simulate(sc: &Scenario, threads: usize, label: &str) -> Result<Summary> {
 
 pub fn main(a: SimulateArgs) -> Result<()> {
     let sc = scenario(&a)?;
+    if let SignalSource::Csv { path, import, .. } = &sc.signal {
+        // the import's notes on stderr (stdout stays the table or the JSON); an
+        // error names the flag that answers it when the flags gave the import
+        let im = import_file(std::path::Path::new(path), import).map_err(|e| {
+            if a.csv.is_some() {
+                crate::args::flag_hint(e)
+            } else {
+                e.into()
+            }
+        })?;
+        for line in crate::inspect::notes(&im.report) {
+            eprintln!("{line}");
+        }
+    }
     if a.print_scenario {
         println!("{}", sc.to_json());
         return Ok(());

@@ -223,6 +223,10 @@ pub struct TypicalStride {
     pub model: HarmonicModel,
     /// What was found.
     pub report: StrideReport,
+    /// The steady strides averaged, [start, end) samples (of each pooled
+    /// recording, in order), e.g. to mark them on a plot.
+    #[serde(default)]
+    pub strides: Vec<[usize; 2]>,
 }
 
 /// The walking parts: the stretches where the 1 s moving mean of |ω|
@@ -593,7 +597,11 @@ pub fn typical_stride_pooled(
         strides_bounded: found.bounded,
         turning_strides_dropped: found.turning,
     };
-    Ok(TypicalStride { model, report })
+    Ok(TypicalStride {
+        model,
+        report,
+        strides: strides.iter().map(|(_, r)| *r).collect(),
+    })
 }
 
 fn check_options(opts: &StrideOptions) -> Result<()> {

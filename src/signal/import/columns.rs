@@ -11,7 +11,10 @@
 //! and `SI-000824/Gyroscope X` all match. Columns named only `x`, `y`, `z`
 //! (Android "Sensor Logger" files) are used when nothing else matches, with
 //! a warning. Time columns: `SampleTimeFine` (µs), `seconds_elapsed` (s),
-//! names starting with `time`/`timestamp`, or `t`.
+//! names starting with `time`/`timestamp`, `t`, and names whose last word
+//! is `time`/`timestamp` (`attr_time`, `EventTime`, `sensor time (ms)`).
+//! Packet counters: `PacketCounter`, `SampleCounter`, `packet`, `frame`,
+//! `sample_number` and other names containing `counter`.
 //!
 //! ```
 //! use gyrodrift::signal::import::{gyro_axis, GyroUnit};
@@ -107,6 +110,16 @@ impl TimeUnit {
             TimeUnit::Ms => 1e-3,
             TimeUnit::Us => 1e-6,
             TimeUnit::Ns => 1e-9,
+        }
+    }
+
+    /// The unit as written in reports.
+    pub fn label(self) -> &'static str {
+        match self {
+            TimeUnit::S => "s",
+            TimeUnit::Ms => "ms",
+            TimeUnit::Us => "µs",
+            TimeUnit::Ns => "ns",
         }
     }
 
@@ -221,7 +234,8 @@ pub(crate) fn name_unit(name: &str) -> Option<GyroUnit> {
 }
 
 /// A time column name, read: (preference, unit stated or implied).
-/// Lower preference wins.
+/// Lower preference wins: `SampleTimeFine`, then names that state their
+/// unit, then `time…`, then `…_time` without a unit.
 pub(crate) fn time_column(name: &str) -> Option<(u8, Option<TimeUnit>)> {
     let (base, unit) = base_and_unit(name);
     let unit = unit.as_deref().and_then(TimeUnit::parse);
@@ -231,17 +245,70 @@ pub(crate) fn time_column(name: &str) -> Option<(u8, Option<TimeUnit>)> {
     if base == "secondselapsed" || base == "elapsedtime" || base == "elapsed" {
         return Some((1, unit.or(Some(TimeUnit::S))));
     }
-    let time_like = base == "t" || base.starts_with("time") || base.starts_with("timestamp");
-    if !time_like || base.starts_with("timezone") || base.contains("utc") {
+    if base.starts_with("timezone") || base.contains("utc") {
         return None;
     }
-    // `time_ms`, `timestamp_us`: unit glued to the name
-    let glued = ["time", "timestamp", "timestamps"]
-        .iter()
-        .find_map(|p| base.strip_prefix(p))
-        .and_then(TimeUnit::parse);
-    let unit = unit.or(glued);
-    Some((if unit.is_some() { 1 } else { 2 }, unit))
+    if base == "t" || base.starts_with("time") || base.starts_with("timestamp") {
+        // `time_ms`, `timestamp_us`: unit glued to the name
+        let glued = ["time", "timestamp", "timestamps"]
+            .iter()
+            .find_map(|p| base.strip_prefix(p))
+            .and_then(TimeUnit::parse);
+        let unit = unit.or(glued);
+        return Some((if unit.is_some() { 1 } else { 2 }, unit));
+    }
+    let w = words(name);
+    let last = w.iter().rposition(|x| TimeUnit::parse(x).is_none())?;
+    let trailing = w[last + 1..].first().and_then(|u| TimeUnit::parse(u));
+    let unit = unit.or(trailing);
+    ["time", "timestamp", "timestamps"]
+        .contains(&w[last].as_str())
+        .then_some((if unit.is_some() { 1 } else { 3 }, unit))
+}
+
+/// The words of a name, lower-cased: split at every non-alphanumeric
+/// character and where lower case turns upper (`EventTime` → event, time);
+/// a `(…)`/`[…]` unit is dropped.
+fn words(name: &str) -> Vec<String> {
+    let bare = match (name.find(['(', '[']), name.rfind([')', ']'])) {
+        (Some(a), Some(b)) if a < b => format!("{} {}", &name[..a], &name[b + 1..]),
+        _ => name.to_string(),
+    };
+    let mut out: Vec<String> = Vec::new();
+    let mut prev_lower = false;
+    for c in bare.chars() {
+        if !c.is_alphanumeric() {
+            prev_lower = false;
+            out.push(String::new());
+            continue;
+        }
+        if c.is_uppercase() && prev_lower || out.is_empty() {
+            out.push(String::new());
+        }
+        prev_lower = c.is_lowercase();
+        out.last_mut().expect("pushed").extend(c.to_lowercase());
+    }
+    out.retain(|w| !w.is_empty());
+    out
+}
+
+/// A packet or sample counter column (`PacketCounter`, `SampleCounter`,
+/// `frame`, `sample_number`): whole numbers that count up by one per sample.
+pub(crate) fn counter_column(name: &str) -> bool {
+    let (base, _) = base_and_unit(name);
+    base.contains("counter")
+        || [
+            "packet",
+            "packetnumber",
+            "packetno",
+            "packetnr",
+            "frame",
+            "framenumber",
+            "samplenumber",
+            "sampleno",
+            "sampleindex",
+        ]
+        .contains(&base.as_str())
 }
 
 #[cfg(test)]
@@ -303,5 +370,27 @@ mod tests {
         assert_eq!(time_column("seconds_elapsed"), Some((1, Some(TimeUnit::S))));
         assert_eq!(time_column("PacketCounter"), None);
         assert_eq!(time_column("UTC_Time"), None);
+        assert_eq!(time_column("attr_time"), Some((3, None)));
+        assert_eq!(time_column("EventTime"), Some((3, None)));
+        assert_eq!(time_column("sensor_time_ms"), Some((1, Some(TimeUnit::Ms))));
+        assert_eq!(time_column("time (ms)"), Some((1, Some(TimeUnit::Ms))));
+        assert_eq!(time_column("Lifetime"), None);
+        assert_eq!(time_column("attr_x"), None);
+    }
+
+    #[test]
+    fn counter_names() {
+        for n in [
+            "PacketCounter",
+            "SampleCounter",
+            "packet_counter",
+            "Frame",
+            "sample_number",
+        ] {
+            assert!(counter_column(n), "{n}");
+        }
+        for n in ["id", "time", "Gyr_X", "SampleTimeFine"] {
+            assert!(!counter_column(n), "{n}");
+        }
     }
 }

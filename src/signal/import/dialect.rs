@@ -11,7 +11,11 @@
 //! before the data; a non-numeric line with as many fields just above it is
 //! a sensor row (two-row header: sensor, then axis). Everything above is
 //! the preamble, searched for a sampling rate (`Acquisition frequency:
-//! 100 Hz`, `// Update Rate: 100.0Hz`, `Sample rate,128`).
+//! 100 Hz`, `// Update Rate: 100.0Hz`, `Sample rate,128`) and read for its
+//! `key: value` lines ([`Fact`]s: an MT Manager export's device id, filter
+//! profile and coordinate system). A column whose cells are all empty in
+//! the examined data lines is blank (an MT Manager export's
+//! `SampleTimeFine` when the device does not send it).
 //!
 //! ```
 //! use gyrodrift::signal::import::sniff_dialect;
@@ -20,6 +24,9 @@
 //! assert!(d.decimal_comma);
 //! assert_eq!(d.header_line, Some(2));
 //! assert_eq!(d.preamble_fs, Some(100.0));
+//! let mt = sniff_dialect(b"//  DeviceId: 00B47795\nPacketCounter\tSampleTimeFine\tGyr_X\n1\t\t0.1\n2\t\t0.2\n").unwrap();
+//! assert_eq!(mt.blank_columns, [2]); // SampleTimeFine, 1-based
+//! assert_eq!((mt.facts[0].key.as_str(), mt.facts[0].value.as_str()), ("DeviceId", "00B47795"));
 //! ```
 
 use crate::error::{Error, Result};
@@ -53,9 +60,71 @@ pub struct Dialect {
     pub preamble: Vec<String>,
     /// Sampling rate stated in the preamble, Hz.
     pub preamble_fs: Option<f64>,
+    /// The preamble's `key: value` lines, in order.
+    #[serde(default)]
+    pub facts: Vec<Fact>,
+    /// Columns (1-based) whose cells are all empty in the examined data lines.
+    #[serde(default)]
+    pub blank_columns: Vec<usize>,
     /// Byte offset of the first data line (after the BOM).
     #[serde(skip)]
     pub data_offset: usize,
+}
+
+/// A `key: value` line of the preamble (`DeviceId: 00B47795`,
+/// `Filter Profile: human(46.1)`, `Coordinate system: ENU`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Fact {
+    /// The text before the colon.
+    pub key: String,
+    /// The text after it.
+    pub value: String,
+}
+
+/// Most facts kept from a preamble.
+const MAX_FACTS: usize = 40;
+
+/// The facts of preamble lines: `key: value` (or `key = value`, or
+/// `key<delimiter>value` when that makes exactly two fields), comment marks
+/// and surrounding delimiters trimmed; lines without a value are headings.
+fn facts(preamble: &[String], delim: char) -> Vec<Fact> {
+    let trim = |t: &str| {
+        t.trim_matches(|c: char| c.is_whitespace() || c == delim || c == '"')
+            .to_string()
+    };
+    preamble
+        .iter()
+        .filter_map(|l| {
+            let l = l.trim_start_matches(['#', '/', '%']).trim();
+            let (k, v) = l
+                .split_once(':')
+                .or_else(|| l.split_once('='))
+                .or_else(|| {
+                    let f = split(l, delim);
+                    (f.len() == 2).then(|| l.split_once(delim)).flatten()
+                })?;
+            let (key, value) = (trim(k), trim(v));
+            (!key.is_empty() && !value.is_empty() && key.chars().count() <= 60)
+                .then_some(Fact { key, value })
+        })
+        .take(MAX_FACTS)
+        .collect()
+}
+
+/// The columns (1-based) of `width` whose cells are empty in every data
+/// line from `lines[data]` on (never with spaces as the delimiter: runs of
+/// spaces leave no empty cell).
+fn blank_columns(lines: &[Line], data: usize, width: usize, delim: char) -> Vec<usize> {
+    if delim == ' ' {
+        return Vec::new();
+    }
+    let mut filled = vec![false; width];
+    for l in lines[data..].iter().filter(|l| usable(l)) {
+        for (j, f) in split(l.text, delim).iter().enumerate().take(width) {
+            filled[j] |= !f.is_empty();
+        }
+    }
+    (1..=width).filter(|&j| !filled[j - 1]).collect()
 }
 
 #[derive(Clone, Copy)]
@@ -225,6 +294,7 @@ fn dialect_with(lines: &[Line], delim: char) -> Option<Dialect> {
         .filter(|t| !t.is_empty())
         .collect();
     let preamble_fs = preamble.iter().find_map(|l| rate_in(l));
+    let facts = facts(&preamble, delim);
     let header_idx = header.as_ref().map(|h| h.0);
     let names = match header {
         Some((_, n)) => n,
@@ -242,6 +312,8 @@ fn dialect_with(lines: &[Line], delim: char) -> Option<Dialect> {
         sensors,
         preamble,
         preamble_fs,
+        facts,
+        blank_columns: blank_columns(lines, data, width, delim),
         data_offset: lines[data].start,
     })
 }
@@ -315,7 +387,10 @@ fn sensor_row(
         return (None, Vec::new());
     };
     let s = usable_idx[hp - 1];
-    let f = split(lines[s].text, delim);
+    let mut f = split(lines[s].text, delim);
+    if f.len() + 1 == width && lines[s].text.trim_end().ends_with(delim) {
+        f.push(""); // `left,,,right,,`: the last sensor's empty cells end the line
+    }
     if f.len() != width
         || is_numeric_row(lines[s].text, delim, dc)
         || f.iter().all(|x| x.is_empty())
@@ -366,6 +441,45 @@ mod tests {
         assert_eq!(rate_in("Sampling rate = 1.5 kHz"), Some(1500.0));
         assert_eq!(rate_in("DeviceTag: 3"), None);
         assert_eq!(rate_in("Baud rate: 921600"), None);
+    }
+
+    #[test]
+    fn preamble_facts() {
+        let pre: Vec<String> = [
+            "// General information:",
+            "//  DeviceId: 00B47795",
+            "// Coordinate system: ENU",
+            "Sample Rate:,128",
+            "Test Name,Walk",
+            "just text",
+        ]
+        .map(String::from)
+        .to_vec();
+        let f = facts(&pre, ',');
+        let kv: Vec<(&str, &str)> = f
+            .iter()
+            .map(|f| (f.key.as_str(), f.value.as_str()))
+            .collect();
+        assert_eq!(
+            kv,
+            [
+                ("DeviceId", "00B47795"),
+                ("Coordinate system", "ENU"),
+                ("Sample Rate", "128"),
+                ("Test Name", "Walk")
+            ]
+        );
+    }
+
+    #[test]
+    fn sensor_row_with_trailing_empty_cells() {
+        let d = sniff_dialect(b"left,,,right,,\ngx,gy,gz,gx,gy,gz\n1,2,3,4,5,6\n1,2,3,4,5,6\n")
+            .unwrap();
+        assert_eq!(d.sensor_line, Some(1));
+        assert_eq!(
+            d.sensors,
+            ["left", "left", "left", "right", "right", "right"]
+        );
     }
 
     #[test]

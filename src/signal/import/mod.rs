@@ -8,13 +8,22 @@
 //! and how each was found. Data flow:
 //!
 //! ```text
-//! bytes ─► dialect::sniff_dialect (BOM, delimiter, decimal comma, preamble, header rows)
-//!       ─► columns (gyro x, y, z of one sensor; time; units in names)
-//!       ─► rows::read: csv::Reader over the data rows (only the used cells are parsed)
-//!          = Table (file units)                                           read_table
+//! bytes ─► dialect::sniff_dialect (BOM, delimiter, decimal comma, preamble facts, header rows,
+//!          blank columns)
+//!       ─► columns (gyro x, y, z of one sensor; time candidates; packet counter; units in names)
+//!       ─► clock::read_rows: rows::read, a csv::Reader over the data rows (only the used cells
+//!          are parsed), with the first usable time column = Table (file units)  read_table
 //!       ─► units (header | explicit | heuristic), rate (explicit | preamble | time column)
-//!       ─► timing (jitter, gaps ─► resample) ─► Signal + ImportReport     into_signal
+//!       ─► time axis (time column, or counter at a given rate) ─► segments (long gaps)
+//!       ─► the segment on a uniform grid (short gaps, jitter ─► resample)
+//!       ─► Signal + ImportReport                                            into_signal
 //! ```
+//!
+//! Nothing unusable is fatal when something else answers: a blank column
+//! is ignored (and listed), an unusable time column gives way to the next
+//! candidate or to a given or stated rate, a gap longer than 0.1 s splits
+//! the recording into segments (the longest used unless one is chosen)
+//! instead of being interpolated across.
 //!
 //! Units heuristic (when neither the header nor the options say it; the
 //! report flags it and warns): if any |component| exceeds
@@ -26,7 +35,10 @@
 //! (`Display` puts them before the message: ``line 12, column 3 (`gy`): …``).
 //! Where an import option would fix it, `field` names that option as
 //! [`ImportOptions`] serialises it (`fs`, `sensor`, `gyro_cols`,
-//! `time_col`). No input makes the importer panic (see `fuzz/`).
+//! `time_col`, `units`, `segment`), and the message names it as a word
+//! (`give fs`, `choose one with sensor`), never as a command-line flag:
+//! the page names its controls so, the CLI adds its flags when it prints.
+//! No input makes the importer panic (see `fuzz/`).
 //!
 //! ```
 //! use gyrodrift::signal::import::{import_bytes, ImportOptions, GyroUnit};
@@ -39,14 +51,15 @@
 //! assert_eq!(im.report.gyro_columns[0].name, "gx");
 //! ```
 
+mod clock;
 mod columns;
 mod dialect;
 mod rows;
 pub mod timing;
 
 pub use columns::{gyro_axis, GyroName, GyroUnit, TimeUnit};
-pub use dialect::{sniff_dialect, Dialect};
-pub use timing::Timing;
+pub use dialect::{sniff_dialect, Dialect, Fact};
+pub use timing::{Segment, Timing};
 
 use super::Signal;
 use crate::error::{Error, Result};
@@ -110,6 +123,9 @@ pub struct ImportOptions {
     /// Sampling rate of the file, Hz.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub fs: Option<f64>,
+    /// The segment to use (1-based) when long gaps split the recording.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub segment: Option<usize>,
 }
 
 /// How a value was found.
@@ -137,6 +153,17 @@ pub struct ColumnInfo {
     pub name: String,
 }
 
+/// A column the importer did not use, and why.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct IgnoredColumn {
+    /// 1-based column number.
+    pub index: usize,
+    /// Name (`sensor/axis` for two-row headers).
+    pub name: String,
+    /// Why: `empty`, or what made it unusable.
+    pub reason: String,
+}
+
 /// Everything the importer detected, chose or guessed.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ImportReport {
@@ -154,6 +181,21 @@ pub struct ImportReport {
     pub time_column: Option<ColumnInfo>,
     /// Unit of the time column.
     pub time_unit: Option<TimeUnit>,
+    /// That unit was read off the step size (see the warnings).
+    #[serde(default)]
+    pub time_unit_guessed: bool,
+    /// When the time column counts from 1970-01-01 UTC: its first value, s since then.
+    #[serde(default)]
+    pub time_epoch_start: Option<f64>,
+    /// The packet counter read, if any (the time axis at a given rate; dropped packets).
+    #[serde(default)]
+    pub counter_column: Option<ColumnInfo>,
+    /// Packets missing by the counter, count.
+    #[serde(default)]
+    pub dropped_packets: Option<usize>,
+    /// Columns not used: blank ones, time columns that could not be read.
+    #[serde(default)]
+    pub ignored_columns: Vec<IgnoredColumn>,
     /// Gyro units of the file (converted to rad/s).
     pub units: GyroUnit,
     /// How the units were found.
@@ -170,7 +212,7 @@ pub struct ImportReport {
     pub samples: usize,
     /// Duration N/fs, s.
     pub duration: f64,
-    /// Regularity of the time column, if any.
+    /// Regularity of the time axis (time column or counter), its segments, if any.
     pub timing: Option<Timing>,
     /// Largest |ω| component, rad/s.
     pub max_abs: f64,
@@ -189,7 +231,7 @@ pub struct Imported {
 
 /// Resolves a user-given column against the names (1-based); errors are
 /// about the import option `field`.
-fn resolve(
+pub(crate) fn resolve(
     c: &ColumnRef,
     names: &[String],
     what: &str,
@@ -277,6 +319,15 @@ fn choose_gyro(
         for (k, c) in given.iter().enumerate() {
             let what = ["gyro x", "gyro y", "gyro z"][k];
             cols[k] = resolve(c, names, what, "gyro_cols", header_line)?;
+            if d.blank_columns.contains(&cols[k]) {
+                return Err(Error::input(format!(
+                    "the {what} column {} (`{}`) is empty; expected angular rates in it",
+                    cols[k],
+                    names[cols[k] - 1]
+                ))
+                .at_line(header_line)
+                .with_field("gyro_cols"));
+            }
         }
         return Ok(choice(cols, vec![], None));
     }
@@ -314,7 +365,9 @@ fn choose_gyro(
 fn sensor_groups(d: &Dialect) -> Vec<(String, [usize; 3])> {
     let mut groups: Vec<(String, [Option<usize>; 3])> = Vec::new();
     for (i, n) in d.names.iter().enumerate() {
-        let Some(g) = gyro_axis(n) else { continue };
+        let Some(g) = gyro_axis(n).filter(|_| !d.blank_columns.contains(&(i + 1))) else {
+            continue;
+        };
         let sensor = match d.sensors.get(i) {
             Some(s) if !s.is_empty() => s.clone(),
             _ => g.prefix.clone(),
@@ -379,7 +432,7 @@ fn bare_axes(
 ) -> Result<[usize; 3]> {
     let mut c = [None; 3];
     for (i, n) in d.names.iter().enumerate() {
-        if let Some(a) = columns::bare_axis(n) {
+        if let Some(a) = columns::bare_axis(n).filter(|_| !d.blank_columns.contains(&(i + 1))) {
             c[a].get_or_insert(i + 1);
         }
     }
@@ -391,53 +444,22 @@ fn bare_axes(
     }
     Err(Error::input(format!(
         "no gyro columns found among {}; expected names like Gyr_X, gyro_x, gx, wx, \
-         `Gyroscope x (rad/s)`, rotationRate.x, `Angular velocity X` (or choose them with gyro_cols)",
+         `Gyroscope x (rad/s)`, rotationRate.x, `Angular velocity X` (or choose the gyro columns)",
         list(names)
     ))
     .at_line(header_line)
     .with_field("gyro_cols"))
 }
 
-/// The time column (1-based) and the unit its name states: given in the
-/// options, else the best-named column that is not a gyro column, if any.
-fn choose_time(
-    d: &Dialect,
-    names: &[String],
-    opts: &ImportOptions,
-    gyro: &[usize; 3],
-    header_line: usize,
-) -> Result<(Option<usize>, Option<TimeUnit>)> {
-    if let Some(c) = &opts.time_col {
-        let i = resolve(c, names, "time", "time_col", header_line)?;
-        return Ok((
-            Some(i),
-            columns::time_column(&d.names[i - 1]).and_then(|t| t.1),
-        ));
-    }
-    let best = d
-        .names
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| !gyro.contains(&(i + 1)))
-        .filter_map(|(i, n)| columns::time_column(n).map(|(p, u)| (p, i, u)))
-        .min_by_key(|(p, i, _)| (*p, *i));
-    Ok(match best {
-        Some((_, i, u)) => (Some(i + 1), u),
-        None => (None, None),
-    })
-}
-
 /// A recording as read: its dialect, the columns chosen and the used
-/// cells of its rows, in the file's units.
+/// cells of its rows, in the file's units (time in s).
 struct Table {
     dialect: Dialect,
-    names: Vec<String>,          // every column, `sensor/axis` for two-row headers
-    gyro: GyroChoice,            // the gyro columns
-    time_col: Option<usize>,     // time column, 1-based
-    time_unit: Option<TimeUnit>, // its unit, as its name states it
-    header_line: usize,          // line of the header (of the first row without one)
-    rows: rows::Rows,            // the used cells, file units
-    warnings: Vec<String>,       // things to check, so far
+    names: Vec<String>,    // every column, `sensor/axis` for two-row headers
+    gyro: GyroChoice,      // the gyro columns
+    read: clock::Read,     // the rows, the time column used, the counter
+    header_line: usize,    // line of the header (of the first row without one)
+    warnings: Vec<String>, // things to check, so far
 }
 
 /// Imports a recording from its bytes. See the module documentation.
@@ -445,7 +467,22 @@ pub fn import_bytes(bytes: &[u8], opts: &ImportOptions) -> Result<Imported> {
     if let Some(fs) = opts.fs {
         crate::error::positive("fs", fs)?;
     }
+    if opts.segment == Some(0) {
+        return Err(Error::param("segment", 0, "segments count from 1"));
+    }
     into_signal(read_table(bytes, opts)?, opts)
+}
+
+/// Every column's name: `sensor/axis` under a sensor row.
+fn full_names(d: &Dialect) -> Vec<String> {
+    d.names
+        .iter()
+        .enumerate()
+        .map(|(i, n)| match d.sensors.get(i) {
+            Some(s) if !s.is_empty() => format!("{s}/{n}"),
+            _ => n.clone(),
+        })
+        .collect()
 }
 
 /// The dialect, the columns and the data rows of `bytes`.
@@ -453,41 +490,30 @@ fn read_table(bytes: &[u8], opts: &ImportOptions) -> Result<Table> {
     let d = sniff_dialect(bytes)?;
     let mut warnings = Vec::new();
     let header_line = d.header_line.unwrap_or(d.data_line);
-    let names: Vec<String> = d
-        .names
-        .iter()
-        .enumerate()
-        .map(|(i, n)| match d.sensors.get(i) {
-            Some(s) if !s.is_empty() => format!("{s}/{n}"),
-            _ => n.clone(),
-        })
-        .collect();
+    let names = full_names(&d);
     let gyro = choose_gyro(&d, &names, opts, header_line, &mut warnings)?;
-    let (time_col, time_unit) = choose_time(&d, &names, opts, &gyro.cols, header_line)?;
-    let layout = rows::Layout {
+    let ask = clock::Ask {
+        d: &d,
         names: &names,
         gyro: gyro.cols,
-        time: time_col,
-        wraps: time_col.is_some_and(|c| d.names[c - 1].eq_ignore_ascii_case("SampleTimeFine")),
+        opts,
         header_line,
     };
-    let rows = rows::read(bytes, &d, &layout)?;
-    if rows.omega.len() < MIN_SAMPLES {
+    let read = clock::read_rows(bytes, &ask, &mut warnings)?;
+    if read.rows.omega.len() < MIN_SAMPLES {
         return Err(Error::input(format!(
             "only {} data row(s) (from line {}); too little data, expected at least {MIN_SAMPLES} samples",
-            rows.omega.len(),
+            read.rows.omega.len(),
             d.data_line
         ))
-        .at_line(rows.last_line));
+        .at_line(read.rows.last_line));
     }
     Ok(Table {
         dialect: d,
         names,
         gyro,
-        time_col,
-        time_unit,
+        read,
         header_line,
-        rows,
         warnings,
     })
 }
@@ -495,54 +521,67 @@ fn read_table(bytes: &[u8], opts: &ImportOptions) -> Result<Table> {
 /// The table's signal (rad/s, uniform at fs) and the report.
 fn into_signal(table: Table, opts: &ImportOptions) -> Result<Imported> {
     let (d, names, mut warnings) = (table.dialect, table.names, table.warnings);
+    let clock::Read {
+        rows,
+        time: axis,
+        counter,
+        skipped,
+    } = table.read;
     let rows::Rows {
         mut omega,
-        mut time,
+        time,
+        counter: counts,
         ..
-    } = table.rows;
+    } = rows;
     let rows_read = omega.len();
     let (units, units_from) = choose_units(opts.units, table.gyro.unit, &omega, &mut warnings);
     let k = units.to_rad_per_s();
     if k != 1.0 {
         omega.iter_mut().for_each(|w| *w *= k);
     }
-    let (mut timing, time_unit) = match table.time_col {
-        Some(tc) => {
-            let (a, u) = time_axis(
-                &mut time,
-                table.time_unit,
-                &names[tc - 1],
-                tc,
-                &d,
-                &mut warnings,
-            )?;
-            (Some(a), Some(u))
-        }
-        None => (None, table.time_unit),
-    };
-    let (fs, fs_from) = choose_rate(opts.fs, d.preamble_fs, timing.as_ref(), table.header_line)?;
-    if let Some(t) = timing.as_mut() {
-        omega = on_uniform_grid(t, &time, omega, fs, fs_from, &mut warnings);
-    }
-    drop(time);
+    let ignored = ignored_columns(&d, &names, skipped);
+    let rate = clock::choose_rate(
+        opts.fs,
+        d.preamble_fs,
+        axis.as_ref().map(|a| &a.timing),
+        table.header_line,
+        &ignored,
+    )?;
+    let counter = counter.map(|c| (c, counts));
+    let Grid {
+        omega,
+        timing,
+        dropped,
+    } = time_grid(
+        axis.as_ref(),
+        time,
+        counter.as_ref(),
+        omega,
+        rate,
+        opts,
+        &mut warnings,
+    )?;
+    drop(counter);
     let max_abs = omega.iter().map(|w| w.amax()).fold(0.0, f64::max);
-    let signal = Signal::from_samples(fs, omega)?;
-    let column = |i: usize| ColumnInfo {
-        index: i,
-        name: names[i - 1].clone(),
-    };
+    let signal = Signal::from_samples(rate.0, omega)?;
+    let column = |i: usize| clock::column(&names, i);
     let report = ImportReport {
         gyro_columns: table.gyro.cols.iter().map(|&i| column(i)).collect(),
-        time_column: table.time_col.map(column),
+        time_column: axis.as_ref().map(|a| column(a.col)),
+        time_unit: axis.as_ref().map(|a| a.unit),
+        time_unit_guessed: axis.as_ref().is_some_and(|a| a.unit_guessed),
+        time_epoch_start: axis.as_ref().and_then(|a| a.epoch_start),
+        counter_column: dropped.map(|(c, _)| column(c)),
+        dropped_packets: dropped.map(|(_, n)| n),
+        ignored_columns: ignored,
         columns: names.clone(),
         sensors: table.gyro.sensors,
         sensor: table.gyro.sensor,
-        time_unit,
         units,
         units_from,
         units_guessed: units_from == Found::Heuristic,
-        fs,
-        fs_from,
+        fs: rate.0,
+        fs_from: rate.1,
         rows: rows_read,
         samples: signal.len(),
         duration: signal.duration(),
@@ -552,6 +591,74 @@ fn into_signal(table: Table, opts: &ImportOptions) -> Result<Imported> {
         dialect: d,
     };
     Ok(Imported { signal, report })
+}
+
+/// The blank columns, then the time columns `skipped`.
+fn ignored_columns(
+    d: &Dialect,
+    names: &[String],
+    skipped: Vec<IgnoredColumn>,
+) -> Vec<IgnoredColumn> {
+    let blank = d.blank_columns.iter().map(|&i| IgnoredColumn {
+        index: i,
+        name: names[i - 1].clone(),
+        reason: "empty".into(),
+    });
+    blank.chain(skipped).collect()
+}
+
+/// The samples on a uniform grid.
+struct Grid {
+    omega: Vec<Vector3<f64>>,        // rad/s, uniform at the rate
+    timing: Option<Timing>,          // of the time axis, if any
+    dropped: Option<(usize, usize)>, // the counter read (1-based) and the packets it misses
+}
+
+/// The samples on a uniform grid at the rate: on the time column's axis,
+/// else on the counter's at a given rate, else the rows one per sample.
+fn time_grid(
+    axis: Option<&clock::TimeAxis>,
+    time: Vec<f64>,
+    counter: Option<&(usize, Vec<f64>)>,
+    omega: Vec<Vector3<f64>>,
+    rate: (f64, Found),
+    opts: &ImportOptions,
+    warnings: &mut Vec<String>,
+) -> Result<Grid> {
+    let grid = |omega, timing, dropped| Grid {
+        omega,
+        timing,
+        dropped,
+    };
+    if let Some(a) = axis {
+        let mut t = a.timing.clone();
+        let omega = clock::on_uniform_grid(&mut t, &time, omega, rate, opts.segment, warnings)?;
+        return Ok(grid(omega, Some(t), None));
+    }
+    let Some((col, counts)) = counter else {
+        clock::one_segment(opts.segment)?;
+        return Ok(grid(omega, None, None));
+    };
+    let lost = clock::dropped(counts);
+    if rate.1 != Found::Explicit {
+        clock::one_segment(opts.segment)?;
+        if lost > 0 {
+            warnings.push(format!(
+                "the packet counter shows {lost} dropped packet(s); the rows are used one per sample at {} Hz ({:?}): give fs to place them by the counter",
+                rate.0, rate.1
+            ));
+        }
+        return Ok(grid(omega, None, Some((*col, lost))));
+    }
+    let (time, mut t, _) = clock::counter_axis(counts, rate.0);
+    if lost > 0 {
+        warnings.push(format!(
+            "the packet counter places the samples at the given {} Hz: {lost} dropped packet(s) in {} gap(s)",
+            rate.0, t.gaps
+        ));
+    }
+    let omega = clock::on_uniform_grid(&mut t, &time, omega, rate, opts.segment, warnings)?;
+    Ok(grid(omega, Some(t), Some((*col, lost))))
 }
 
 /// The gyro units: given (with a warning when the header says otherwise),
@@ -593,104 +700,31 @@ fn choose_units(
     }
 }
 
-/// Converts the time column `time` to seconds from its first row (its
-/// unit guessed from the median step when its name does not state it, with
-/// a warning) and analyses its regularity.
-fn time_axis(
-    time: &mut [f64],
-    unit: Option<TimeUnit>,
-    name: &str,
-    tc: usize,
-    d: &Dialect,
-    warnings: &mut Vec<String>,
-) -> Result<(Timing, TimeUnit)> {
-    let at_column = |e: Error| e.at_cell(d.data_line, tc, name).with_field("time_col");
-    let unit = match unit {
-        Some(u) => u,
-        None => guess_time_unit(time, name, warnings).map_err(at_column)?,
-    };
-    let s = unit.to_s();
-    let t0 = time[0];
-    time.iter_mut().for_each(|t| *t = (*t - t0) * s);
-    let a = timing::analyse(time);
-    if !(a.median_dt > 0.0 && 1.0 / a.median_dt <= 1e6) {
-        return Err(at_column(Error::input(format!(
-            "median time step {} s is not a usable sampling interval; expected a rate ≤ 1 MHz",
-            a.median_dt
-        ))));
-    }
-    Ok((a, unit))
+/// What a page needs to ask the user before a file imports: every column,
+/// the sensors that have gyro x, y, z columns, the blank columns.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FileColumns {
+    /// Every column (`sensor/axis` for two-row headers).
+    pub columns: Vec<String>,
+    /// Sensors that have gyro x, y, z columns.
+    pub sensors: Vec<String>,
+    /// Blank columns, 1-based.
+    pub blank_columns: Vec<usize>,
 }
 
-/// The unit of the time column `name` from its median step, with a warning.
-fn guess_time_unit(time: &[f64], name: &str, warnings: &mut Vec<String>) -> Result<TimeUnit> {
-    let med = {
-        let mut dd: Vec<f64> = time.windows(2).map(|w| w[1] - w[0]).collect();
-        dd.sort_by(f64::total_cmp);
-        crate::stats::percentile_sorted(&dd, 50.0)
-    };
-    let Some(u) = timing::guess_unit(med) else {
-        return Err(Error::input(format!(
-            "median time step {med} is too long for any unit; expected s, ms, µs or ns"
-        )));
-    };
-    warnings.push(format!(
-        "time unit of `{name}` guessed: {:?} (median step {med} → {:.6} Hz)",
-        u,
-        1.0 / (med * u.to_s())
-    ));
-    Ok(u)
-}
-
-/// The sampling rate: given, else stated in the preamble, else read off
-/// the time column; an error without any.
-fn choose_rate(
-    given: Option<f64>,
-    preamble: Option<f64>,
-    timing: Option<&Timing>,
-    header_line: usize,
-) -> Result<(f64, Found)> {
-    match (given, preamble, timing) {
-        (Some(f), _, _) => Ok((f, Found::Explicit)),
-        (None, Some(f), _) => Ok((f, Found::Preamble)),
-        (None, None, Some(t)) => Ok((timing::rate_of(t), Found::TimeColumn)),
-        (None, None, None) => Err(Error::input(
-            "no sampling rate: no time column (looked for SampleTimeFine, time…, timestamp, \
-             seconds_elapsed, t) and no rate in the lines above the header; give fs",
-        )
-        .at_line(header_line)
-        .with_field("fs")),
-    }
-}
-
-/// `omega` on a uniform grid at `fs`: as read when the time column `time`
-/// (s) is regular, else resampled by linear interpolation (with a warning).
-/// Warns too when the time column's rate differs from `fs`.
-fn on_uniform_grid(
-    t: &mut Timing,
-    time: &[f64],
-    omega: Vec<Vector3<f64>>,
-    fs: f64,
-    fs_from: Found,
-    warnings: &mut Vec<String>,
-) -> Vec<Vector3<f64>> {
-    let from_time = 1.0 / t.median_dt;
-    if fs_from != Found::TimeColumn && ((from_time - fs) / fs).abs() > 0.02 {
-        warnings.push(format!(
-            "the time column says {from_time:.4} Hz, using {fs} Hz ({fs_from:?})"
-        ));
-    }
-    if !t.irregular() {
-        return omega;
-    }
-    warnings.push(format!(
-        "irregular sampling (jitter {:.2} %, {} gap(s), longest step {:.4} s): resampled to a uniform {fs} Hz grid by linear interpolation",
-        100.0 * t.jitter,
-        t.gaps,
-        t.largest_step
-    ));
-    t.resampled = true;
-    timing::resample(time, &omega, fs)
+/// The columns of `bytes` as the importer sees them (the dialect only: no
+/// row is read past the first lines).
+pub fn file_columns(bytes: &[u8]) -> Result<FileColumns> {
+    let d = sniff_dialect(bytes)?;
+    Ok(FileColumns {
+        columns: full_names(&d),
+        sensors: sensor_groups(&d)
+            .into_iter()
+            .map(|(s, _)| s)
+            .filter(|s| !s.is_empty())
+            .collect(),
+        blank_columns: d.blank_columns,
+    })
 }
 
 /// Reads and imports a file (native only).

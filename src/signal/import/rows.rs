@@ -1,11 +1,12 @@
 //! The data rows of a recording: a `csv` reader over the bytes from the
-//! first data line, and of each row only the used cells (gyro x, y, z and
-//! the time column) parsed, as numbers in the file's units.
+//! first data line, and of each row only the used cells (gyro x, y, z, the
+//! time column, the packet counter) parsed, as numbers in the file's units.
 //!
 //! ```text
 //! bytes[data_offset..] ─► csv::Reader (delimiter, `#` comments, trimmed)
 //!   ─► per row: its fields (a trailing delimiter or runs of spaces dropped), width checked
-//!   ─► cells ─► ω (file units), time (file units, SampleTimeFine unwrapped, increasing)
+//!   ─► cells ─► ω (file units), time (file units, SampleTimeFine unwrapped, increasing),
+//!               counter (whole numbers, unwrapped where they wrap to 0, increasing)
 //! ```
 //!
 //! Errors carry the line of the row and, for a cell, its column and name.
@@ -20,6 +21,7 @@ pub(super) struct Layout<'a> {
     pub gyro: [usize; 3],    // gyro x, y, z columns
     pub time: Option<usize>, // time column
     pub wraps: bool,         // the time column is SampleTimeFine (µs, wraps at 2³²)
+    pub counter: Option<usize>, // packet counter column
     pub header_line: usize,  // line of the header (or of the first row without one)
 }
 
@@ -27,6 +29,7 @@ pub(super) struct Layout<'a> {
 pub(super) struct Rows {
     pub omega: Vec<Vector3<f64>>, // gyro x, y, z per row, file units
     pub time: Vec<f64>,           // time per row, file units (empty without a time column)
+    pub counter: Vec<f64>,        // packet count per row, unwrapped (empty without a counter)
     pub last_line: usize,         // line of the last row read
 }
 
@@ -45,11 +48,12 @@ pub(super) fn read(bytes: &[u8], d: &Dialect, layout: &Layout) -> Result<Rows> {
     let width = layout.names.len();
     let mut rec = csv::ByteRecord::new();
     let mut fields: Vec<usize> = Vec::with_capacity(width + 1);
-    let mut rows = Rows::with_capacity(bytes.len(), width, layout.time.is_some());
+    let mut rows = Rows::with_capacity(bytes.len(), width, layout);
     let mut clock = Clock {
         wraps: layout.wraps,
         offset: 0.0,
     };
+    let mut count = Counter { offset: 0.0 };
     rows.last_line = line0 + 1;
     while next_record(&mut rdr, &mut rec, line0, rows.last_line)? {
         let line = line0 + rec.position().map_or(1, |p| p.line() as usize);
@@ -77,6 +81,12 @@ pub(super) fn read(bytes: &[u8], d: &Dialect, layout: &Layout) -> Result<Rows> {
                 .map_err(|e| e.at_cell(line, tc, &layout.names[tc - 1]))?;
             rows.time.push(t);
         }
+        if let Some(cc) = layout.counter {
+            let c = count
+                .next(get(cc)?, rows.counter.last().copied())
+                .map_err(|e| e.at_cell(line, cc, &layout.names[cc - 1]))?;
+            rows.counter.push(c);
+        }
         rows.omega.push(w);
     }
     Ok(rows)
@@ -85,14 +95,15 @@ pub(super) fn read(bytes: &[u8], d: &Dialect, layout: &Layout) -> Result<Rows> {
 impl Rows {
     /// Room for the rows a file of `bytes` with `width` columns may hold
     /// (a guess from at least 4 bytes per cell), up to the signal's limit.
-    fn with_capacity(bytes: usize, width: usize, timed: bool) -> Rows {
+    fn with_capacity(bytes: usize, width: usize, layout: &Layout) -> Rows {
         let rows_hint = bytes / (width * 4 + 1).max(8);
         let omega: Vec<Vector3<f64>> =
             Vec::with_capacity(rows_hint.min(crate::signal::MAX_SAMPLES));
-        let time = Vec::with_capacity(if timed { omega.capacity() } else { 0 });
+        let room = |used: bool| Vec::with_capacity(if used { omega.capacity() } else { 0 });
         Rows {
+            time: room(layout.time.is_some()),
+            counter: room(layout.counter.is_some()),
             omega,
-            time,
             last_line: 0,
         }
     }
@@ -225,5 +236,36 @@ impl Clock {
             )));
         }
         Ok(t)
+    }
+}
+
+/// The packet counter, row by row: whole numbers, unwrapped where they
+/// fall back (a 16-bit counter wraps from 65535 to 0: the period is the
+/// power of two above the previous count), increasing.
+struct Counter {
+    offset: f64, // wraps so far × their periods, counts
+}
+
+impl Counter {
+    /// The unwrapped count of a row whose cell reads `raw`, after `prev`
+    /// (the previous row's unwrapped count).
+    fn next(&mut self, raw: f64, prev: Option<f64>) -> Result<f64> {
+        if raw < 0.0 || raw.fract() != 0.0 || raw > 9.0e15 {
+            return Err(Error::input(format!(
+                "packet count {raw} is not a whole number ≥ 0; expected a counter"
+            )));
+        }
+        let Some(prev) = prev else { return Ok(raw) };
+        let before = prev - self.offset; // the previous row's cell
+        if raw < before {
+            self.offset += ((before as u64) + 1).next_power_of_two().max(256) as f64;
+        }
+        let c = raw + self.offset;
+        if c <= prev {
+            return Err(Error::input(format!(
+                "packet count {raw} repeats the previous row's {before}; expected increasing counts"
+            )));
+        }
+        Ok(c)
     }
 }
