@@ -12,28 +12,31 @@ use wasm_bindgen::prelude::*;
 
 /// Imports a CSV/TSV recording from the file's bytes; `options` are
 /// `ImportOptions` (`units`, `fs`, `gyro_cols`, `time_col`, `sensor`,
-/// `segment`) or null. Returns `{report, fs (Hz), omega, strides}` with ω
-/// as a Float64Array of x, y, z per sample, rad/s, and `strides` the
-/// typical stride's `{report, strides: [[start, end) samples]}`, or
-/// `{error}` (a message) when the recording has no steady strides. Errors
-/// carry the line, column and the option (`field`) that would fix them.
+/// `segment`) or null. Returns `{report, fs (Hz), omega}` with ω as a
+/// Float64Array of x, y, z per sample, rad/s; with `strides` also
+/// `strides`: the typical stride's `{report, strides: [[start, end)
+/// samples]}`, or `{error}` (a message) when the recording has no steady
+/// strides. Errors carry the line, column and the option (`field`) that
+/// would fix them.
 #[wasm_bindgen(js_name = importCsv)]
-pub fn import_csv(bytes: &[u8], options: JsValue) -> Result<JsValue, JsValue> {
+pub fn import_csv(bytes: &[u8], options: JsValue, strides: bool) -> Result<JsValue, JsValue> {
     let opts: ImportOptions = from_js(options, "invalid import options", true)?;
     let im = import_bytes(bytes, &opts).js()?;
     let omega: Vec<f64> = im.signal.iter().flat_map(|w| [w.x, w.y, w.z]).collect();
-    let strides = match typical_stride(&im.signal, &StrideOptions::default()) {
+    let out = Obj::new()
+        .set("report", to_js(&im.report)?)?
+        .num("fs", im.signal.fs())?
+        .f64s("omega", &omega)?;
+    if !strides {
+        return Ok(out.done());
+    }
+    let found = match typical_stride(&im.signal, &StrideOptions::default()) {
         Ok(t) => Obj::new()
             .set("report", to_js(&t.report)?)?
             .set("strides", to_js(&t.strides)?)?,
         Err(e) => Obj::new().set("error", e.to_string())?,
     };
-    Ok(Obj::new()
-        .set("report", to_js(&im.report)?)?
-        .num("fs", im.signal.fs())?
-        .f64s("omega", &omega)?
-        .set("strides", strides.done())?
-        .done())
+    Ok(out.set("strides", found.done())?.done())
 }
 
 /// The columns of a recording as the importer sees them, before it
@@ -59,7 +62,7 @@ mod tests {
         for k in 0..20 {
             text += &format!("{:.2},{},0,-90\n", k as f64 / 50.0, k);
         }
-        let r = import_csv(text.as_bytes(), JsValue::NULL).unwrap();
+        let r = import_csv(text.as_bytes(), JsValue::NULL, true).unwrap();
         let fs = js_sys::Reflect::get(&r, &"fs".into())
             .unwrap()
             .as_f64()
@@ -72,7 +75,7 @@ mod tests {
                 && (w[3 * 7 + 2] + std::f64::consts::FRAC_PI_2).abs() < 1e-15
         );
         let bad = text.replacen("3,0,-90", "3,x,-90", 1);
-        let e = import_csv(bad.as_bytes(), JsValue::NULL).err().unwrap();
+        let e = import_csv(bad.as_bytes(), JsValue::NULL, false).err().unwrap();
         let prop = |k: &str| js_sys::Reflect::get(&e, &k.into()).unwrap().as_f64();
         assert_eq!((prop("line"), prop("column")), (Some(5.0), Some(3.0)));
         let msg = js_sys::Error::from(e).message().as_string().unwrap();
@@ -94,7 +97,7 @@ mod tests {
             serde_wasm_bindgen::from_value(js_sys::Reflect::get(&c, &"sensors".into()).unwrap())
                 .unwrap();
         assert_eq!(sensors, ["left", "right"]);
-        let e = import_csv(text.as_bytes(), JsValue::NULL).err().unwrap();
+        let e = import_csv(text.as_bytes(), JsValue::NULL, false).err().unwrap();
         let field = js_sys::Reflect::get(&e, &"field".into()).unwrap();
         assert_eq!(field.as_string().as_deref(), Some("sensor"));
     }

@@ -204,7 +204,7 @@ export function cli(scenario, { curve = false } = {}) {
     const out = execFileSync(
       path.join(root, 'target/release/gyrodrift'),
       ['simulate', '--scenario', f, '--breakdown', '--json', ...(curve ? [] : ['--no-curve'])],
-      { encoding: 'utf8' },
+      { encoding: 'utf8', maxBuffer: 1 << 28 }, // the output repeats a recording's samples
     );
     return JSON.parse(out);
   } finally {

@@ -48,8 +48,7 @@ test('a CSV recording: detected columns, units and rate; the run equals the CLI 
     );
   }
   // Override the rate: the file is imported again at 50 Hz (twice as long).
-  await page.locator('input[name=csv_fs]').fill('50');
-  await page.locator('input[name=csv_fs]').dispatchEvent('change');
+  await page.getByTestId('csv-fs').fill('50');
   await preview.getByText('50 Hz (as you set it)').waitFor();
   const sc50 = await page.evaluate(() => window.gyrodrift.scenario());
   assert.equal(sc50.signal.samples.fs, 50);
@@ -60,8 +59,9 @@ test('a CSV recording: detected columns, units and rate; the run equals the CLI 
 test('a malformed CSV shows an error naming the line and the column', async () => {
   const { page, problems } = await open(env.browser.context, env.server.url);
   await page.getByTestId('csv-input').setInputFiles(fixture('bad_cell.csv'));
-  await page.getByTestId('error').waitFor({ state: 'visible' });
-  const msg = await page.getByTestId('error').textContent();
+  // in the import panel, beside the drop zone (tests/e2e/import.test.js checks where)
+  await page.getByTestId('csv-error').waitFor({ state: 'visible' });
+  const msg = await page.getByTestId('csv-error').textContent();
   assert.match(msg, /bad_cell\.csv/);
   assert.match(msg, /line 7/);
   assert.match(msg, /column 3/);

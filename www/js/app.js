@@ -76,7 +76,7 @@ const num = (name, what, limits) => F.num(form, name, what, limits);
 /** The signal's sampling rate, Hz, as the simulation will see it. @param {State} s */
 function signalFs(s) {
   const c = csv.current();
-  if (s.sig_kind === 'csv' && c) return c.fs;
+  if (s.sig_kind === 'csv' && c && !csv.strideAverage()) return c.fs;
   return fields.fs.valueAsNumber;
 }
 
@@ -131,7 +131,8 @@ function omega(s) {
 function signal(s) {
   if (s.sig_kind === 'csv') {
     const c = csv.current();
-    if (!c) throw new InputError('Recording: choose or drop a CSV file first');
+    if (!c)
+      throw new InputError(`Recording: choose or drop a CSV file first ${csv.pending()}`.trim());
     return csv.source(c);
   }
   if (s.sig_kind === 'gait') return { gait: { model: s.gait } };
@@ -220,7 +221,8 @@ export function scenario() {
   const s = state();
   /** @type {Record<string, any>} */
   const sc = { signal: signal(s) };
-  if (s.sig_kind !== 'csv') {
+  // a recording keeps its rate and length; its typical stride is resynthesised at Settings'
+  if (s.sig_kind !== 'csv' || csv.strideAverage()) {
     sc.duration = num('duration', 'duration (s)', { positive: true });
     sc.fs = num('fs', 'sampling rate fs (Hz)', { positive: true });
   }
@@ -386,7 +388,9 @@ function render(r) {
   const sig = r.scenario.signal.constant
     ? `constant ω = (${r.scenario.signal.constant.omega.map((/** @type {number} */ w) => fmt(w)).join(', ')}) rad/s`
     : r.scenario.signal.samples
-      ? `recording, ${r.preview.samples} samples`
+      ? r.scenario.signal.samples.stride_average
+        ? `typical stride of a recording of ${r.scenario.signal.samples.omega.length} samples`
+        : `recording, ${r.preview.samples} samples`
       : r.scenario.signal.gait
         ? `built-in typical stride gait:${r.scenario.signal.gait.model}`
         : 'signal';

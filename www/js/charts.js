@@ -1,6 +1,7 @@
 // @ts-check
 // Charts drawn with uPlot (vendored in www/vendor/uplot, MIT): θ(t) with its
-// 5–95 % band, and the reference signal's |ω| and components.
+// 5–95 % band, the reference signal's |ω| and components, and an imported
+// recording's |ω| with its walking parts and strides marked.
 import uPlot from '../vendor/uplot/uPlot.esm.js';
 
 /** @param {HTMLElement} el */
@@ -55,6 +56,43 @@ export function signalChart(el, p) {
     ],
   };
   return new uPlot(opts, [p.t, p.norm, p.x, p.y, p.z], el);
+}
+
+/**
+ * An imported recording's |ω| (rad/s) over t (s), its walking parts shaded
+ * and the start of each steady stride marked (times in s).
+ * @param {HTMLElement} el
+ * @param {{t: Float64Array, norm: Float64Array, walking: number[][], strides: number[]}} p
+ */
+export function importChart(el, p) {
+  el.replaceChildren();
+  /** @param {uPlot} u */
+  const marks = (u) => {
+    const { ctx, bbox } = u;
+    const x = (/** @type {number} */ t) => u.valToPos(t, 'x', true);
+    ctx.save();
+    ctx.fillStyle = 'rgba(39, 174, 96, 0.12)';
+    for (const [a, b] of p.walking) ctx.fillRect(x(a), bbox.top, x(b) - x(a), bbox.height);
+    ctx.strokeStyle = 'rgba(192, 57, 43, 0.7)';
+    ctx.lineWidth = 1;
+    ctx.beginPath();
+    for (const t of p.strides) {
+      ctx.moveTo(Math.round(x(t)) + 0.5, bbox.top);
+      ctx.lineTo(Math.round(x(t)) + 0.5, bbox.top + bbox.height);
+    }
+    ctx.stroke();
+    ctx.restore();
+  };
+  /** @type {uPlot.Options} */
+  const opts = {
+    width: width(el),
+    height: 180,
+    scales: { x: { time: false } },
+    axes: [{ label: 't, s' }, { label: '|ω|, rad/s' }],
+    series: [{ label: 't, s' }, { label: '|ω|, rad/s', stroke: '#222', width: 1 }],
+    hooks: { drawAxes: [marks] },
+  };
+  return new uPlot(opts, [p.t, p.norm], el);
 }
 
 const PALETTE = [

@@ -388,7 +388,7 @@ export class RunControls {
  * Wires what both pages do alike: restores the share link's state into
  * `form`, calls `onChange` on every edit and `run` on submit (Run, Enter),
  * `onResize` once the window's size settles, wires the CSV recording input
- * (csv.js) on `pool()`, starts the workers (the crate version goes into
+ * and its import panel (csv.js) on `pool()`, starts the workers (the crate version goes into
  * #version) and registers the service worker (offline use). Returns the
  * share link's state (null without one).
  * @param {HTMLFormElement} form
@@ -415,7 +415,6 @@ export function wirePage(form, { onChange, run, onResize, pool, controls }) {
       fields(form).sig_kind.value = 'csv';
       onChange();
     },
-    onError: (m) => controls.setError(m),
     pool: () => pool(),
   });
   // Start the workers while the user reads the form.

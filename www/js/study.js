@@ -170,8 +170,16 @@ function signalSpec(s) {
   const fs = num('fs', 'sampling rate fs (Hz)', { positive: true });
   if (s.sig_kind === 'csv') {
     const c = csv.current();
-    if (!c) throw new InputError('Recording: choose or drop a CSV file first');
-    return { name: c.name, source: csv.source(c), duration: null, fs: null };
+    if (!c)
+      throw new InputError(`Recording: choose or drop a CSV file first ${csv.pending()}`.trim());
+    // a recording keeps its rate and length; its typical stride is resynthesised at duration and fs
+    const avg = csv.strideAverage();
+    return {
+      name: c.name,
+      source: csv.source(c),
+      duration: avg ? duration : null,
+      fs: avg ? fs : null,
+    };
   }
   if (s.sig_kind === 'gait')
     return { name: `gait:${s.gait}`, source: { gait: { model: s.gait } }, duration, fs };

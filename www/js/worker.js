@@ -7,7 +7,8 @@
 //   {id, op: 'load',      key, scenario}                → keeps the scenario under `key`
 //   {id, op: 'simulate',  key, part, start, end}        → partial runs (Float64Arrays, transferred)
 //   {id, op: 'summarize', key, part, partials}          → summary of one part (degrees)
-//   {id, op: 'import',    bytes, options}               → a CSV recording: {report, fs, omega (Float64Array)}
+//   {id, op: 'import',    bytes, options, strides}      → a CSV recording: {report, fs, omega (Float64Array)[, strides]}
+//   {id, op: 'columns',   bytes}                        → csvColumns: {columns, sensors, blank_columns} of a file
 //   {id, op: 'spec',      request}                      → convertSpec (JSON string → parsed): {preset, conversion}
 //   {id, op: 'checkSpec', request}                      → checkSpec: {conversion, report} (ADEV of the spec's simulated noise)
 //   {id, op: 'allan',     fs, omega (Float64Array x y z …, rad/s)} → analyzeAllan: AllanReport
@@ -92,9 +93,11 @@ function handle(m) {
       if (loaded.key !== m.key) throw new Error(`scenario ${m.key} was not loaded`);
       return [gd.summarize(loaded.scenario, m.part, m.partials), []];
     case 'import': {
-      const r = gd.importCsv(m.bytes, m.options);
+      const r = gd.importCsv(m.bytes, m.options, m.strides === true);
       return [r, [r.omega.buffer]];
     }
+    case 'columns':
+      return [gd.csvColumns(m.bytes), []];
     case 'studyLoad': {
       if (study.study) study.study.free();
       study = { key: null, study: null };
