@@ -90,6 +90,7 @@ export function importChart(el, p) {
     scales: { x: { time: false } },
     axes: [{ label: 't, s' }, { label: '|ω|, rad/s' }],
     series: [{ label: 't, s' }, { label: '|ω|, rad/s', stroke: '#222', width: 1 }],
+    legend: { show: false },
     hooks: { drawAxes: [marks] },
   };
   return new uPlot(opts, [p.t, p.norm], el);

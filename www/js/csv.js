@@ -275,9 +275,16 @@ const how = {
   heuristic: 'guessed — check it',
 };
 
-/** `x` rounded for reading, exact in `data-value`. @param {number} x @param {string} unit */
-function num(x, unit = '') {
-  const s = h('span', { 'data-value': String(x) }, String(Number(x.toPrecision(6))));
+/**
+ * `x` rounded for reading (6 significant digits, or `digits` decimals),
+ * exact in `data-value`.
+ * @param {number} x
+ * @param {string} unit
+ * @param {number} [digits]
+ */
+function num(x, unit = '', digits) {
+  const text = digits === undefined ? String(Number(x.toPrecision(6))) : x.toFixed(digits);
+  const s = h('span', { 'data-value': String(x) }, text);
   return unit ? [s, ` ${unit}`] : [s];
 }
 
@@ -402,9 +409,9 @@ function fillStride() {
   const rep = st.report;
   out.replaceChildren(
     `— ${rep.strides} steady strides, stride time `,
-    ...num(rep.stride_time_mean),
+    ...num(rep.stride_time_mean, '', 3),
     ' ± ',
-    ...num(rep.stride_time_sd, 's'),
+    ...num(rep.stride_time_sd, 's', 3),
     '; resynthesised for ',
     ...num(f.duration.valueAsNumber, 's'),
     ' at ',
@@ -498,15 +505,15 @@ function timing(r) {
     'median step ',
     ...num(1000 * t.median_dt, 'ms'),
     ', jitter ',
-    ...num(100 * t.jitter, '%'),
+    ...num(100 * t.jitter, '%', 2),
     ', ',
     ...num(t.gaps),
     ' gap(s), ',
     ...num(t.long_gaps),
     ' longer than 0.1 s, longest step ',
-    ...num(t.largest_step, 's'),
+    ...num(t.largest_step, 's', 3),
   ];
-  if (r.dropped_packets) out.push(', ', ...num(r.dropped_packets), ' dropped packet(s)');
+  if (r.dropped_packets != null) out.push(', ', ...num(r.dropped_packets), ' dropped packet(s)');
   if (t.segments.length) out.push(`; ${t.segments.length} segments, using segment ${t.segment}`);
   if (t.resampled) out.push('; resampled to a uniform grid');
   return out;
@@ -515,6 +522,7 @@ function timing(r) {
 /** |ω| of the recording with its walking parts and steady strides. */
 function drawPlot() {
   const el = $('csv-plot');
+  el.hidden = !loaded;
   if (!loaded) {
     el.replaceChildren();
     return;
