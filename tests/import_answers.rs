@@ -281,6 +281,23 @@ fn an_unusable_time_column_gives_way_to_the_next_or_to_a_rate() {
     });
     let e = import_bytes(stuck.as_bytes(), &named).unwrap_err();
     assert_eq!((e.line, e.column), (Some(4), Some(1)), "{e}");
+    assert_eq!(e.field.as_deref(), Some("time_col"));
+}
+
+/// Found by the fuzz target: a named time column over one row is too
+/// little data (an error), not a median of no steps (a panic).
+#[test]
+fn a_named_time_column_over_one_row_is_too_little_data() {
+    let o = opts(|o| {
+        o.time_col = Some(ColumnRef::Index(1));
+        o.gyro_cols = Some([2, 3, 4].map(ColumnRef::Index));
+    });
+    let e = import_bytes(
+        b"ime,gx,gy0.97355,0.02680\n0.01, .14567,1.22966979,-0.02502548\n",
+        &o,
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("too little data"), "{e}");
 }
 
 #[test]

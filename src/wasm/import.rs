@@ -75,7 +75,9 @@ mod tests {
                 && (w[3 * 7 + 2] + std::f64::consts::FRAC_PI_2).abs() < 1e-15
         );
         let bad = text.replacen("3,0,-90", "3,x,-90", 1);
-        let e = import_csv(bad.as_bytes(), JsValue::NULL, false).err().unwrap();
+        let e = import_csv(bad.as_bytes(), JsValue::NULL, false)
+            .err()
+            .unwrap();
         let prop = |k: &str| js_sys::Reflect::get(&e, &k.into()).unwrap().as_f64();
         assert_eq!((prop("line"), prop("column")), (Some(5.0), Some(3.0)));
         let msg = js_sys::Error::from(e).message().as_string().unwrap();
@@ -97,7 +99,9 @@ mod tests {
             serde_wasm_bindgen::from_value(js_sys::Reflect::get(&c, &"sensors".into()).unwrap())
                 .unwrap();
         assert_eq!(sensors, ["left", "right"]);
-        let e = import_csv(text.as_bytes(), JsValue::NULL, false).err().unwrap();
+        let e = import_csv(text.as_bytes(), JsValue::NULL, false)
+            .err()
+            .unwrap();
         let field = js_sys::Reflect::get(&e, &"field".into()).unwrap();
         assert_eq!(field.as_string().as_deref(), Some("sensor"));
     }

@@ -67,6 +67,9 @@ pub(super) fn read_rows(bytes: &[u8], a: &Ask, warnings: &mut Vec<String>) -> Re
         };
         let mut notes = Vec::new();
         let attempt = rows::read(bytes, a.d, &layout).and_then(|mut rows| {
+            if rows.omega.len() < MIN_SAMPLES {
+                return Ok((rows, None)); // too little data: read_table says so
+            }
             let axis = match time {
                 Some((tc, unit)) => Some(time_axis(&mut rows.time, unit, tc, a, &mut notes)?),
                 None => None,
@@ -81,7 +84,10 @@ pub(super) fn read_rows(bytes: &[u8], a: &Ask, warnings: &mut Vec<String>) -> Re
             Err(e) => e,
         };
         match (time, layout.counter) {
-            (Some((tc, _)), _) if !explicit && e.column == Some(tc) => {
+            (Some((tc, _)), _) if explicit && e.column == Some(tc) => {
+                return Err(e.with_field("time_col"))
+            }
+            (Some((tc, _)), _) if e.column == Some(tc) => {
                 let reason = format!("unusable as time: {e}");
                 skipped.push((ignored(a, tc, reason), e));
                 cands.remove(0);
