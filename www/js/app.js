@@ -221,7 +221,7 @@ export function scenario() {
   const s = state();
   /** @type {Record<string, any>} */
   const sc = { signal: signal(s) };
-  // a recording keeps its rate and length; its typical stride is resynthesised at Settings'
+  // a recording keeps its rate and length; its typical stride takes Settings' duration and fs
   if (s.sig_kind !== 'csv' || csv.strideAverage()) {
     sc.duration = num('duration', 'duration (s)', { positive: true });
     sc.fs = num('fs', 'sampling rate fs (Hz)', { positive: true });
