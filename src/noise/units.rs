@@ -395,6 +395,9 @@ fn parse_unit(unit: &str) -> Result<Unit, String> {
 }
 
 /// Splits `"0.005 deg/s/rtHz"` (or `"0.005dps/rtHz"`, `"±3 %"`) into the number and the unit text.
+/// A decimal comma reads as a decimal point (`"0,005"` is 0.005); a number
+/// that could also be read with a thousands separator (`"1,000"`), or mixes
+/// commas and points, is refused with a message saying how to write it.
 pub fn split(text: &str) -> Result<(f64, &str), String> {
     let t = text.trim();
     let t = t
@@ -407,7 +410,7 @@ pub fn split(text: &str) -> Result<(f64, &str), String> {
     if j < b.len() && (b[j] == b'+' || b[j] == b'-') {
         j += 1;
     }
-    while j < b.len() && (b[j].is_ascii_digit() || b[j] == b'.') {
+    while j < b.len() && (b[j].is_ascii_digit() || b[j] == b'.' || b[j] == b',') {
         j += 1;
     }
     // An exponent only when e/E is followed by a digit or a signed digit.
@@ -424,7 +427,7 @@ pub fn split(text: &str) -> Result<(f64, &str), String> {
             }
         }
     }
-    let num = &t[..j];
+    let num = decimal_point(text, &t[..j])?;
     let value: f64 = num.parse().map_err(|_| {
         format!("`{text}` does not start with a number (expected e.g. `0.005 deg/s/rtHz`)")
     })?;
@@ -432,6 +435,95 @@ pub fn split(text: &str) -> Result<(f64, &str), String> {
         return Err(format!("`{text}`: the number is not finite"));
     }
     Ok((value, t[j..].trim()))
+}
+
+/// The number `num` (the start of `text`) with a decimal comma made a
+/// point; refuses the forms a reader could take two ways.
+fn decimal_point(text: &str, num: &str) -> Result<String, String> {
+    let commas = num.matches(',').count();
+    if commas == 0 {
+        return Ok(num.to_string());
+    }
+    let how = "write the number with a decimal point and no thousands separator";
+    if commas > 1 || num.contains('.') {
+        return Err(format!(
+            "`{text}`: the number has a thousands separator or several decimal marks; {how} (e.g. `1000.5`)"
+        ));
+    }
+    let mantissa = num.split(['e', 'E']).next().unwrap_or(num);
+    let (int, frac) = mantissa.split_once(',').expect("one comma");
+    let digits = int.trim_start_matches(['+', '-']);
+    if frac.len() == 3 && !digits.is_empty() && digits != "0" {
+        return Err(format!(
+            "`{text}`: `{mantissa}` may be {digits}.{frac} (a decimal comma) or {digits}{frac} (a thousands separator); {how}"
+        ));
+    }
+    Ok(num.replacen(',', ".", 1))
+}
+
+/// A value read from a form's value box `text` with the unit chosen
+/// beside it (`unit_box`): see [`read`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reading {
+    /// The figure as it goes into a spec: the number and the unit it is in
+    /// (the typed one, or the unit box's).
+    pub quantity: Quantity,
+    /// The value in SI and its dimension.
+    pub parsed: Parsed,
+    /// Whether the unit was typed in the value box.
+    pub typed_unit: bool,
+}
+
+/// Reads a value box: a bare number is in `unit_box`; a number typed with
+/// its unit (`"5 mdps/rtHz"`) is in that unit, which must be of the unit
+/// box's kind (when the unit box holds a unit of one of `expected`) and of
+/// one of `expected`. Decimal commas as [`split`].
+///
+/// ```
+/// use gyrodrift::noise::units::{read, Dimension};
+/// let nd = [Dimension::NoiseDensity];
+/// let r = read("5 mdps/rtHz", "deg/s/rtHz", &nd).unwrap();
+/// assert_eq!((r.quantity.value, r.quantity.unit.as_str()), (5.0, "mdps/rtHz"));
+/// assert!((r.parsed.si - 0.005f64.to_radians()).abs() < 1e-18);
+/// assert_eq!(read("0,005", "deg/s/rtHz", &nd).unwrap().quantity.value, 0.005);
+/// let e = read("5 mdps/rtHz", "deg/h", &[Dimension::NoiseDensity, Dimension::Rate]).unwrap_err();
+/// assert!(e.contains("unit box"), "{e}");
+/// ```
+pub fn read(text: &str, unit_box: &str, expected: &[Dimension]) -> Result<Reading, String> {
+    let (value, typed) = split(text)?;
+    let unit_box = unit_box.trim();
+    if typed.is_empty() {
+        let parsed = convert(value, unit_box, expected)?;
+        return Ok(Reading {
+            quantity: Quantity::new(value, unit_box),
+            parsed,
+            typed_unit: false,
+        });
+    }
+    let parsed = convert(value, typed, expected)?;
+    let boxed = parse_unit(unit_box)
+        .ok()
+        .filter(|_| !unit_box.is_empty())
+        .and_then(|u| Dimension::from_exponents(u.exp))
+        .filter(|d| expected.contains(d));
+    if let Some(d) = boxed.filter(|d| *d != parsed.dim) {
+        return Err(format!(
+            "`{}` is {}, but the unit box beside it says `{unit_box}` ({}); clear the unit typed in the value or choose its kind beside it",
+            text.trim(),
+            kind(parsed.dim),
+            kind(d)
+        ));
+    }
+    Ok(Reading {
+        quantity: Quantity::new(value, typed),
+        parsed,
+        typed_unit: true,
+    })
+}
+
+/// A dimension's kind in words: "a noise density or angle random walk".
+fn kind(d: Dimension) -> &'static str {
+    d.describe().split(" (").next().unwrap_or_default()
 }
 
 /// Converts `value` in `unit` to SI, checking its dimension is one of `expected`.
@@ -444,16 +536,9 @@ pub fn convert(value: f64, unit: &str, expected: &[Dimension]) -> Result<Parsed,
             dim,
         }),
         None => {
-            let got = Dimension::from_exponents(u.exp).map_or(
-                "a quantity of no known kind".to_string(),
-                |d| {
-                    d.describe()
-                        .split(" (")
-                        .next()
-                        .unwrap_or_default()
-                        .to_string()
-                },
-            );
+            let got = Dimension::from_exponents(u.exp)
+                .map_or("a quantity of no known kind", kind)
+                .to_string();
             let shown = if unit.is_empty() {
                 "no unit".to_string()
             } else {
@@ -645,6 +730,47 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("has no unit"), "{e}");
+    }
+
+    #[test]
+    fn a_decimal_comma_is_a_decimal_point_and_ambiguous_numbers_are_refused() {
+        assert_eq!(split("0,005").unwrap(), (0.005, ""));
+        assert_eq!(split("0,005 deg/s/rtHz").unwrap(), (0.005, "deg/s/rtHz"));
+        assert_eq!(split("12,5 %").unwrap(), (12.5, "%"));
+        assert_eq!(split("-2,5e-3 rad/s").unwrap(), (-2.5e-3, "rad/s"));
+        assert_eq!(split("0,0025").unwrap(), (0.0025, ""));
+        assert!((si("0,005 °/s/√Hz", NoiseDensity) - 0.005 * DEG).abs() < 1e-18);
+        for bad in ["1,000", "1,000.5", "1,000,000", "2,5.1"] {
+            let e = split(bad).unwrap_err();
+            assert!(e.contains("decimal point"), "{bad}: {e}");
+        }
+        // "0,005" is never read as 5 (a dropped comma) nor as 0.
+        assert_ne!(split("0,005").unwrap().0, 5.0);
+    }
+
+    #[test]
+    fn a_typed_unit_overrides_the_unit_box_of_its_kind_only() {
+        let nd = [NoiseDensity];
+        let r = read("5 mdps/rtHz", "deg/s/rtHz", &nd).unwrap();
+        assert!(r.typed_unit);
+        assert_eq!(r.quantity, Quantity::new(5.0, "mdps/rtHz"));
+        let bare = read("0.3", "°/√h", &nd).unwrap();
+        assert!(!bare.typed_unit);
+        assert_eq!(bare.quantity, Quantity::new(0.3, "°/√h"));
+        // 0.3 °/√h = 0.005 °/s/√Hz: the same SI value by the units alone.
+        assert!((bare.parsed.si - r.parsed.si).abs() < 1e-18);
+        // A typed unit of another kind than the unit box's is refused…
+        let e = read("5 mdps/rtHz", "°/h", &[NoiseDensity, Rate]).unwrap_err();
+        assert!(e.contains("unit box") && e.contains("angular rate"), "{e}");
+        // …and one of a kind the field does not take, whatever the unit box.
+        let e = read("5 mdps/rtHz", "°/h", &[Rate]).unwrap_err();
+        assert!(e.contains("expected an angular rate"), "{e}");
+        let e = read("8 furlongs", "deg/h", &[Rate]).unwrap_err();
+        assert!(e.contains("unknown unit `furlongs`"), "{e}");
+        // A unit box that does not parse is overridden by a good typed unit.
+        assert!(read("8 deg/h", "furlongs", &[Rate]).is_ok());
+        assert!(read("8", "furlongs", &[Rate]).is_err());
+        assert_eq!(read("2,5", "%", &[Fraction]).unwrap().parsed.si, 0.025);
     }
 
     #[test]
