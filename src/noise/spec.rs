@@ -131,8 +131,9 @@ pub struct GyroSpec {
     pub full_scale: Option<Quantity>,
 }
 
-/// A datasheet figure of [`GyroSpec`]: its field name, what it is, and the
-/// dimensions its value may have (a front end offers their units).
+/// A datasheet figure of [`GyroSpec`]: its field name, what it is, the
+/// dimensions its value may have (a front end offers their units) and the
+/// range datasheets give it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Field {
     /// The serde name of the field (`noise_density`, …).
@@ -141,6 +142,66 @@ pub struct Field {
     pub label: &'static str,
     /// The dimensions its value may have, the usual one first.
     pub dimensions: &'static [Dimension],
+    /// What datasheets hold, per dimension (one range each; none: no check).
+    pub typical: &'static [Typical],
+}
+
+/// The range of a figure across datasheets, from consumer MEMS to
+/// navigation grade (PRESETS.md and the gnss-ins-sim grades, widened by an
+/// order of magnitude or more): a value outside it is far more likely a
+/// wrong unit than a real gyro. Magnitudes are compared (a bias may be
+/// negative); 0 (error-free) is always accepted.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Typical {
+    /// The dimension the range is for.
+    pub dimension: Dimension,
+    /// Smallest usual magnitude, in `unit` (0: no lower bound).
+    pub min: f64,
+    /// Largest usual magnitude, in `unit`.
+    pub max: f64,
+    /// The unit of `min` and `max` (a common unit of the dimension).
+    pub unit: &'static str,
+}
+
+impl Typical {
+    /// The range in SI: (min, max).
+    pub fn si(&self) -> (f64, f64) {
+        let one = super::units::convert(1.0, self.unit, &[self.dimension])
+            .expect("a typical range's unit parses")
+            .si;
+        (self.min * one, self.max * one)
+    }
+}
+
+impl Field {
+    /// The field called `name` (`residual_bias[2]` is `residual_bias`).
+    pub fn named(name: &str) -> Option<&'static Field> {
+        let base = name.split(['[', '.']).next().unwrap_or(name);
+        FIELDS.iter().find(|f| f.name == base)
+    }
+
+    /// A warning when `si` (a value of dimension `dim`, in SI) lies outside
+    /// what datasheets give this figure, saying the usual range; None inside
+    /// it, at 0, or for a dimension without a range.
+    pub fn check(&self, si: f64, dim: Dimension) -> Option<String> {
+        let t = self.typical.iter().find(|t| t.dimension == dim)?;
+        let (lo, hi) = t.si();
+        let v = si.abs();
+        if v == 0.0 || (v >= lo && v <= hi) {
+            return None;
+        }
+        let side = if v > hi { "above" } else { "below" };
+        let shown = super::units::round_significant(v * t.max / hi, 3);
+        let range = if t.min > 0.0 {
+            format!("{}–{} {}", t.min, t.max, t.unit)
+        } else {
+            format!("up to {} {}", t.max, t.unit)
+        };
+        Some(format!(
+            "{} of {shown} {} is far {side} what datasheets give (usually {range}): check the number and its unit",
+            self.label, t.unit
+        ))
+    }
 }
 
 /// Every figure of [`GyroSpec`] that is a value with a unit, in the order a
@@ -148,64 +209,96 @@ pub struct Field {
 /// `bias_capture.duration` a time).
 pub const FIELDS: &[Field] = {
     use Dimension::*;
+    const fn range(dimension: Dimension, min: f64, max: f64, unit: &'static str) -> Typical {
+        Typical {
+            dimension,
+            min,
+            max,
+            unit,
+        }
+    }
     &[
         Field {
             name: "noise_density",
             label: "rate noise density",
             dimensions: &[NoiseDensity],
+            typical: &[range(NoiseDensity, 1e-5, 1.0, "°/s/√Hz")],
         },
         Field {
             name: "angle_random_walk",
             label: "angle random walk",
             dimensions: &[NoiseDensity],
+            typical: &[range(NoiseDensity, 5e-4, 60.0, "°/√h")],
         },
         Field {
             name: "bias_instability",
             label: "bias instability",
             dimensions: &[Rate],
+            typical: &[range(Rate, 1e-3, 1000.0, "°/h")],
         },
         Field {
             name: "correlation_time",
             label: "bias correlation time",
             dimensions: &[Time],
+            typical: &[range(Time, 0.1, 100_000.0, "s")],
         },
         Field {
             name: "rate_random_walk",
             label: "rate random walk",
             dimensions: &[RateRandomWalk],
+            typical: &[range(RateRandomWalk, 1e-4, 1000.0, "°/h/√h")],
         },
         Field {
             name: "residual_bias",
             label: "residual bias (per axis)",
             dimensions: &[Rate],
+            typical: &[range(Rate, 0.0, 10.0, "°/s")],
         },
         Field {
             name: "zero_rate_offset",
             label: "zero-rate offset",
             dimensions: &[Rate],
+            typical: &[range(Rate, 0.0, 50.0, "°/s")],
         },
         Field {
             name: "sensitivity_tolerance",
             label: "sensitivity tolerance",
             dimensions: &[Fraction],
+            typical: &[range(Fraction, 0.0, 10.0, "%")],
         },
         Field {
             name: "cross_axis",
             label: "cross-axis sensitivity",
             dimensions: &[Fraction, Angle],
+            typical: &[range(Fraction, 0.0, 10.0, "%"), range(Angle, 0.0, 5.0, "°")],
         },
         Field {
             name: "resolution",
             label: "resolution",
             dimensions: &[Resolution, Sensitivity, Rate],
+            typical: &[
+                range(Resolution, 1e-3, 1000.0, "mdps/LSB"),
+                range(Sensitivity, 1.0, 1e6, "LSB/(°/s)"),
+                range(Rate, 1e-3, 1000.0, "mdps"),
+            ],
         },
         Field {
             name: "full_scale",
             label: "full scale",
             dimensions: &[Rate],
+            typical: &[range(Rate, 10.0, 10_000.0, "°/s")],
         },
     ]
 };
+
+/// A figure outside the range datasheets give it ([`Field::check`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FieldWarning {
+    /// The spec field (`noise_density`, `residual_bias[1]`).
+    pub field: String,
+    /// What is unusual, with the usual range.
+    pub message: String,
+}
 
 fn is_default<T: Default + PartialEq>(v: &T) -> bool {
     *v == T::default()
@@ -239,6 +332,9 @@ pub struct Conversion {
     pub missing: Vec<String>,
     /// Assumptions made and figures not used.
     pub notes: Vec<String>,
+    /// Figures far outside what datasheets give ([`GyroSpec::warnings`]).
+    #[serde(default)]
+    pub warnings: Vec<FieldWarning>,
 }
 
 impl Conversion {
@@ -338,7 +434,48 @@ impl GyroSpec {
             lines: st.lines,
             missing: self.missing(),
             notes: st.notes,
+            warnings: self.warnings(),
         })
+    }
+
+    /// The figures far outside what datasheets give them, each with the
+    /// usual range (figures whose unit does not parse are left to
+    /// [`GyroSpec::convert`]'s errors).
+    pub fn warnings(&self) -> Vec<FieldWarning> {
+        let mut figures: Vec<(String, &Quantity)> = [
+            ("noise_density", &self.noise_density),
+            ("angle_random_walk", &self.angle_random_walk),
+            ("bias_instability", &self.bias_instability),
+            ("correlation_time", &self.correlation_time),
+            ("rate_random_walk", &self.rate_random_walk),
+            ("zero_rate_offset", &self.zero_rate_offset),
+            ("sensitivity_tolerance", &self.sensitivity_tolerance),
+            ("cross_axis", &self.cross_axis),
+            ("resolution", &self.resolution),
+            ("full_scale", &self.full_scale),
+        ]
+        .into_iter()
+        .filter_map(|(n, q)| q.as_ref().map(|q| (n.to_string(), q)))
+        .collect();
+        if let Some(b) = &self.residual_bias {
+            figures.extend(
+                b.iter()
+                    .enumerate()
+                    .map(|(i, q)| (format!("residual_bias[{i}]"), q)),
+            );
+        }
+        figures
+            .into_iter()
+            .filter_map(|(name, q)| {
+                let field = Field::named(&name)?;
+                let p = q.si(field.dimensions).ok()?;
+                let message = field.check(p.si, p.dim)?;
+                Some(FieldWarning {
+                    field: name,
+                    message,
+                })
+            })
+            .collect()
     }
 
     /// White noise: N from the noise density (read as `density_reading`
@@ -883,6 +1020,72 @@ mod tests {
                 assert!((k.0[0] - 1f64.to_radians() / 3600.0 / 60.0).abs() < 1e-18)
             }
             other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn figures_far_outside_datasheets_are_warned_with_the_usual_range() {
+        // The mistake: "5 mdps/rtHz" read as 5 °/s/√Hz (300 °/√h).
+        let spec = GyroSpec {
+            noise_density: q("5 deg/s/rtHz"),
+            bias_instability: q("2000 deg/h"),
+            sensitivity_tolerance: q("12 %"),
+            residual_bias: Some([
+                q("0 deg/s").unwrap(),
+                q("-30 deg/s").unwrap(),
+                q("1 deg/s").unwrap(),
+            ]),
+            ..Default::default()
+        };
+        let w = spec.convert(100.0).unwrap().warnings;
+        let fields: Vec<&str> = w.iter().map(|w| w.field.as_str()).collect();
+        assert_eq!(
+            fields,
+            [
+                "noise_density",
+                "bias_instability",
+                "sensitivity_tolerance",
+                "residual_bias[1]"
+            ]
+        );
+        assert!(
+            w[0].message.contains("5 °/s/√Hz") && w[0].message.contains("0.00001–1 °/s/√Hz"),
+            "{}",
+            w[0].message
+        );
+        assert!(
+            w[1].message.contains("above") && w[1].message.contains("1000 °/h"),
+            "{}",
+            w[1].message
+        );
+        assert!(w[3].message.contains("30 °/s"), "{}", w[3].message);
+        // The same density written right is within the range, and so is 0.
+        let ok = GyroSpec {
+            noise_density: q("5 mdps/rtHz"),
+            zero_rate_offset: q("0 deg/s"),
+            ..Default::default()
+        };
+        assert!(ok.warnings().is_empty());
+        let low = GyroSpec {
+            noise_density: q("1e-9 deg/s/rtHz"),
+            ..Default::default()
+        };
+        assert!(low.warnings()[0].message.contains("below"));
+    }
+
+    /// Every preset's figures are real datasheets' figures: none is outside
+    /// the typical ranges (an independent check of the ranges' width), and
+    /// every range's unit is of its dimension.
+    #[test]
+    fn no_preset_is_outside_the_typical_ranges() {
+        for p in super::super::presets::all() {
+            assert_eq!(p.spec.warnings(), [], "{}", p.id);
+        }
+        for f in FIELDS {
+            for t in f.typical {
+                let (lo, hi) = t.si();
+                assert!(lo < hi && f.dimensions.contains(&t.dimension), "{}", f.name);
+            }
         }
     }
 

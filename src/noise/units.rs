@@ -563,6 +563,22 @@ fn list(expected: &[Dimension]) -> String {
         .join(" or ")
 }
 
+/// `x` rounded to `digits` significant digits (as JavaScript's
+/// `Number(x.toPrecision(digits))`): the figures people read.
+///
+/// ```
+/// use gyrodrift::noise::units::round_significant;
+/// assert_eq!(round_significant(7.84088762917, 3), 7.84);
+/// assert_eq!(round_significant(0.000123456, 3), 0.000123);
+/// assert_eq!(round_significant(283_000.4, 3), 283_000.0);
+/// ```
+pub fn round_significant(x: f64, digits: usize) -> f64 {
+    if !x.is_finite() || x == 0.0 {
+        return x;
+    }
+    format!("{:.*e}", digits.max(1) - 1, x).parse().unwrap_or(x)
+}
+
 /// A datasheet figure as written: a number and its unit. In JSON either
 /// `"0.005 deg/s/rtHz"` or `{"value": 0.005, "unit": "deg/s/rtHz"}`; it is
 /// written back as the string form.
