@@ -17,6 +17,7 @@
 //! ```
 
 use crate::error::{Error, Result};
+use crate::noise::presets::Calibration;
 use crate::noise::spec::GyroSpec;
 use crate::noise::{NoiseKind, NoiseModel};
 use crate::signal::{Signal, SignalSource};
@@ -193,12 +194,16 @@ impl Scenario {
 /// - a [`NoiseModel`] in simulation units: `{"white_noise": 0.05, …}`;
 /// - a datasheet spec, tagged: `{"spec": {"noise_density": "0.005 dps/rtHz", …}}`
 ///   ([`GyroSpec`]);
-/// - a device preset, optionally with figures overridden:
-///   `{"device": "mpu-6050", "spec": {"bias_capture": {"samples": 500}}}`.
+/// - a device preset, optionally with figures overridden and a calibration
+///   ([`Calibration`]; absent: a 5 s bias capture):
+///   `{"device": "mpu-6050", "spec": {"bias_capture": {"samples": 500}}}`,
+///   `{"device": "mpu-6050", "calibration": "uncalibrated"}`.
 ///
 /// Specs and presets are converted at the signal's sampling rate by
 /// [`NoiseInput::resolve`]. (A tagged form rather than an untagged enum:
-/// serde's untagged enums report only "did not match any variant".)
+/// serde's untagged enums report only "did not match any variant".) An
+/// error inside a spec keeps its path (`noise.spec.noise_density`), in
+/// the JSON and in validation, so a front end marks that field.
 ///
 /// ```
 /// use gyrodrift::Scenario;
@@ -222,6 +227,8 @@ pub enum NoiseInput {
         device: String,
         /// Figures replacing the preset's.
         spec: Option<GyroSpec>,
+        /// The bias before the movement: the default capture, or none.
+        calibration: Calibration,
     },
 }
 
@@ -253,11 +260,18 @@ impl Serialize for NoiseInput {
                 map.serialize_entry("spec", spec)?;
                 map.end()
             }
-            NoiseInput::Device { device, spec } => {
+            NoiseInput::Device {
+                device,
+                spec,
+                calibration,
+            } => {
                 let mut map = s.serialize_map(None)?;
                 map.serialize_entry("device", device)?;
                 if let Some(spec) = spec {
                     map.serialize_entry("spec", spec)?;
+                }
+                if *calibration != Calibration::default() {
+                    map.serialize_entry("calibration", calibration)?;
                 }
                 map.end()
             }
@@ -267,62 +281,116 @@ impl Serialize for NoiseInput {
 
 impl<'de> Deserialize<'de> for NoiseInput {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
-        use serde::de::Error as _;
-        let v = serde_json::Value::deserialize(d)?;
-        let Some(obj) = v.as_object() else {
-            return Err(D::Error::custom(format!("`noise` must be an object (a noise model, {{\"spec\": …}} or {{\"device\": …}}), got {v}")));
-        };
-        let spec_of = |v: &serde_json::Value| {
-            serde_json::from_value::<GyroSpec>(v.clone())
-                .map_err(|e| D::Error::custom(format!("noise.spec: {e}")))
-        };
-        if let Some(device) = obj.get("device") {
-            if let Some(k) = obj.keys().find(|k| *k != "device" && *k != "spec") {
-                return Err(D::Error::custom(format!(
-                    "noise: unknown field `{k}` beside `device` (expected `spec` for overrides)"
-                )));
-            }
-            let device = device.as_str().ok_or_else(|| {
-                D::Error::custom("noise.device must be a preset name such as \"mpu-6050\"")
-            })?;
-            let spec = obj.get("spec").map(spec_of).transpose()?;
-            return Ok(NoiseInput::Device {
-                device: device.to_string(),
-                spec,
-            });
-        }
-        if let Some(spec) = obj.get("spec") {
-            if let Some(k) = obj.keys().find(|k| *k != "spec") {
-                return Err(D::Error::custom(format!("noise: unknown field `{k}` beside `spec` (a spec goes inside {{\"spec\": {{…}}}})")));
-            }
-            return Ok(NoiseInput::Spec(spec_of(spec)?));
-        }
-        serde_json::from_value::<NoiseModel>(v.clone())
-            .map(NoiseInput::Model)
-            .map_err(|e| {
-                let looks_like_spec = obj.keys().any(|k| {
-                    [
-                        "noise_density",
-                        "angle_random_walk",
-                        "bias_capture",
-                        "zero_rate_offset",
-                        "sensitivity_tolerance",
-                        "cross_axis",
-                        "rate_random_walk",
-                        "correlation_time",
-                        "density_reading",
-                    ]
-                    .contains(&k.as_str())
-                });
-                if looks_like_spec {
-                    D::Error::custom(format!(
-                        "noise: {e}; datasheet figures go inside {{\"spec\": {{…}}}}"
-                    ))
-                } else {
-                    D::Error::custom(format!("noise: {e}"))
-                }
-            })
+        d.deserialize_map(NoiseInputVisitor)
     }
+}
+
+/// Reads `noise` key by key: `device`, `spec` and `calibration` are read
+/// in place (so an error inside them keeps its path), the other keys are
+/// the model's, read once the form is known.
+struct NoiseInputVisitor;
+
+impl<'de> serde::de::Visitor<'de> for NoiseInputVisitor {
+    type Value = NoiseInput;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("an object: a noise model, {\"spec\": …} or {\"device\": …}")
+    }
+
+    fn visit_map<A: serde::de::MapAccess<'de>>(
+        self,
+        mut map: A,
+    ) -> std::result::Result<NoiseInput, A::Error> {
+        use serde::de::Error as _;
+        let (mut device, mut spec, mut calibration) = (None, None, None);
+        let mut model = serde_json::Map::new();
+        while let Some(key) = map.next_key::<String>()? {
+            let twice = || A::Error::custom(format!("noise: `{key}` is given twice"));
+            match key.as_str() {
+                "device" if device.is_some() => return Err(twice()),
+                "spec" if spec.is_some() => return Err(twice()),
+                "calibration" if calibration.is_some() => return Err(twice()),
+                "device" => device = Some(map.next_value::<String>()?),
+                "spec" => {
+                    let inner = map.next_value::<GyroSpec>();
+                    spec = Some(inner.map_err(|e| {
+                        A::Error::custom(format!(
+                            "noise.spec: {}",
+                            without_position(&e.to_string())
+                        ))
+                    })?)
+                }
+                "calibration" => calibration = Some(map.next_value::<Calibration>()?),
+                _ => {
+                    let v = map.next_value::<serde_json::Value>()?;
+                    if model.insert(key.clone(), v).is_some() {
+                        return Err(twice());
+                    }
+                }
+            }
+        }
+        let other = model.keys().next().cloned();
+        match (device, spec, calibration, other) {
+            (Some(_), _, _, Some(k)) => Err(A::Error::custom(format!(
+                "noise: unknown field `{k}` beside `device` (expected `spec` for overrides or `calibration`)"
+            ))),
+            (None, Some(_), _, Some(k)) => Err(A::Error::custom(format!(
+                "noise: unknown field `{k}` beside `spec` (a spec goes inside {{\"spec\": {{…}}}})"
+            ))),
+            (None, _, Some(_), _) => Err(A::Error::custom(
+                "noise: `calibration` belongs to a device preset ({\"device\": …}); own figures give spec.bias_capture",
+            )),
+            (Some(device), spec, calibration, None) => Ok(NoiseInput::Device {
+                device,
+                spec,
+                calibration: calibration.unwrap_or_default(),
+            }),
+            (None, Some(spec), None, None) => Ok(NoiseInput::Spec(spec)),
+            (None, None, None, _) => model_form(model).map_err(A::Error::custom),
+        }
+    }
+}
+
+/// `message` without serde_json's " at line L column C" suffix (the
+/// document's error gets its own position).
+fn without_position(message: &str) -> &str {
+    match message.rfind(" at line ") {
+        Some(i)
+            if message[i + 9..]
+                .split(" column ")
+                .all(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit())) =>
+        {
+            &message[..i]
+        }
+        _ => message,
+    }
+}
+
+/// The model form of `noise` from its keys; an error names the key path
+/// inside `noise` and points datasheet figures to `{"spec": …}`.
+fn model_form(
+    model: serde_json::Map<String, serde_json::Value>,
+) -> std::result::Result<NoiseInput, String> {
+    let looks_like_spec = model.keys().any(|k| {
+        crate::noise::spec::Field::named(k).is_some()
+            || ["bias_capture", "density_reading"].contains(&k.as_str())
+    });
+    serde_path_to_error::deserialize(serde_json::Value::Object(model))
+        .map(NoiseInput::Model)
+        .map_err(|e| {
+            let path = e.path().to_string();
+            let at = if path == "." {
+                String::new()
+            } else {
+                format!(".{path}")
+            };
+            let hint = if looks_like_spec {
+                "; datasheet figures go inside {\"spec\": {…}}"
+            } else {
+                ""
+            };
+            format!("noise{at}: {}{hint}", e.inner())
+        })
 }
 
 impl NoiseInput {
@@ -331,27 +399,49 @@ impl NoiseInput {
         match self {
             NoiseInput::Model(_) => Ok(None),
             NoiseInput::Spec(s) => Ok(Some(s.clone())),
-            NoiseInput::Device { device, spec } => Ok(Some(crate::noise::presets::with_overrides(
+            NoiseInput::Device {
                 device,
-                spec.as_ref(),
-            )?)),
+                spec,
+                calibration,
+            } => crate::noise::presets::with_overrides(device, spec.as_ref(), *calibration)
+                .map(Some)
+                .map_err(|e| e.under("noise")),
         }
     }
 
-    /// The model in simulation units at sampling rate `fs` (Hz).
+    /// The model in simulation units at sampling rate `fs` (Hz); errors
+    /// name the field under `noise` (`noise.spec.noise_density`).
     pub fn resolve(&self, fs: f64) -> Result<NoiseModel> {
         match self {
             NoiseInput::Model(m) => Ok(m.clone()),
-            _ => Ok(self.spec()?.expect("spec or device").convert(fs)?.model),
+            _ => self.spec_error(
+                self.spec()?
+                    .expect("spec or device")
+                    .convert(fs)
+                    .map(|c| c.model),
+            ),
         }
     }
 
-    /// Checks what can be checked without knowing the sampling rate.
+    /// Checks what can be checked without knowing the sampling rate;
+    /// errors name the field under `noise` (`noise.white_noise[0]`,
+    /// `noise.spec.noise_density`).
     pub fn validate(&self) -> Result<()> {
         match self {
-            NoiseInput::Model(m) => m.validate(),
-            _ => self.spec()?.expect("spec or device").validate(),
+            NoiseInput::Model(m) => m.validate().map_err(|e| e.under("noise")),
+            _ => self.spec_error(self.spec()?.expect("spec or device").validate()),
         }
+    }
+
+    /// A spec's error with its field put under `noise.spec` (the spec's
+    /// own figure) or `noise` (`calibration`); the sampling rate's is the
+    /// scenario's `fs`.
+    fn spec_error<T>(&self, r: Result<T>) -> Result<T> {
+        r.map_err(|e| match e.field.as_deref() {
+            Some("fs") => e,
+            Some("calibration") | None => e.under("noise"),
+            Some(_) => e.under("spec").under("noise"),
+        })
     }
 }
 
@@ -366,6 +456,7 @@ mod tests {
             r#"{"spec":{"noise_density":"0.005 deg/s/rtHz","bias_instability":"8 deg/h"}}"#,
             r#"{"device":"mpu-6050"}"#,
             r#"{"device":"adis16470","spec":{"correlation_time":"50 s"}}"#,
+            r#"{"device":"mpu-6050","calibration":"uncalibrated"}"#,
         ] {
             let n: NoiseInput = serde_json::from_str(text).unwrap();
             assert_eq!(serde_json::to_string(&n).unwrap(), text);
@@ -387,6 +478,72 @@ mod tests {
         // σ = N·√fs with N = ARW 0.34 °/√h.
         let sigma = m.white_noise.unwrap().0[0];
         assert!((sigma - (0.34f64 / 60.0).to_radians() * 200f64.sqrt()).abs() < 1e-15);
+    }
+
+    /// A bad figure inside `noise.spec` is reported at its own path, from
+    /// the JSON (a unit that does not parse) and from validation (a unit of
+    /// the wrong kind), not at `noise`.
+    #[test]
+    fn errors_inside_a_spec_keep_their_path() {
+        let doc = |noise: &str| {
+            format!(r#"{{"signal": {{"constant": {{"omega": [0, 0, 1]}}}}, "noise": {noise}}}"#)
+        };
+        for (noise, field) in [
+            (
+                r#"{"spec": {"noise_density": "5 furlongs"}}"#,
+                "noise.spec.noise_density",
+            ),
+            (
+                r#"{"spec": {"noise_density": "5 deg/h"}}"#,
+                "noise.spec.noise_density",
+            ),
+            (
+                r#"{"device": "mpu-6050", "spec": {"full_scale": "2000 deg"}}"#,
+                "noise.spec.full_scale",
+            ),
+            (
+                r#"{"device": "mpu-6050", "spec": {"residual_bias": ["1 dps", "x", "0 dps"]}}"#,
+                "noise.spec.residual_bias[1]",
+            ),
+            (r#"{"device": "mpu-9999"}"#, "noise.device"),
+            (
+                r#"{"device": "mpu-6050", "calibration": "sometimes"}"#,
+                "noise.calibration",
+            ),
+            (
+                r#"{"device": "mpu-6050", "calibration": "uncalibrated", "spec": {"bias_capture": {"samples": 9}}}"#,
+                "noise.calibration",
+            ),
+            (r#"{"white_noise": -1}"#, "noise.white_noise[0]"),
+        ] {
+            let e = Scenario::from_json(&doc(noise)).unwrap_err();
+            assert_eq!(e.field.as_deref(), Some(field), "{noise}: {e}");
+            assert!(!e.message.contains("line 1 column"), "{}", e.message);
+        }
+    }
+
+    /// `{"device": …}` is the preset after the default 5 s bias capture:
+    /// the residual bias is drawn per run with σ = N/√5 s; "uncalibrated"
+    /// keeps the zero-rate offset as a fixed bias.
+    #[test]
+    fn a_device_is_calibrated_by_default() {
+        let n: NoiseInput = serde_json::from_str(r#"{"device": "mpu-6050"}"#).unwrap();
+        let nd = 0.005f64.to_radians(); // rad/s/√Hz, two-sided
+        match n.resolve(100.0).unwrap().residual_bias {
+            Some(crate::noise::ResidualBias::Drawn { per_run_sigma }) => {
+                assert!((per_run_sigma.0[0] - nd / 5f64.sqrt()).abs() < 1e-15)
+            }
+            other => panic!("{other:?}"),
+        }
+        let raw: NoiseInput =
+            serde_json::from_str(r#"{"device": "mpu-6050", "calibration": "uncalibrated"}"#)
+                .unwrap();
+        match raw.resolve(100.0).unwrap().residual_bias {
+            Some(crate::noise::ResidualBias::Fixed(b)) => {
+                assert!((b.x - 20f64.to_radians()).abs() < 1e-15)
+            }
+            other => panic!("{other:?}"),
+        }
     }
 
     #[test]

@@ -15,6 +15,22 @@
 //! range, the preset takes the ±2000 °/s range (human motion reaches
 //! ±1000 °/s at the shank) and its LSB, 2·2000/2¹⁶ °/s = 1/16.384 °/s.
 //!
+//! Calibration: a preset is simulated after a bias capture at rest of
+//! [`DEFAULT_CAPTURE_SECONDS`] (5 s) unless the scenario says otherwise
+//! ([`Calibration`]): the residual bias is then drawn per run with σ/√N_cap
+//! (the datasheet's zero-rate offset is what the capture removes). This one
+//! rule serves the page, `gyrodrift spec --device`, `gyrodrift simulate
+//! --device` and every scenario with `{"device": …}`; `"calibration":
+//! "uncalibrated"` keeps the zero-rate offset as is.
+//!
+//! ```
+//! use gyrodrift::noise::presets::{self, Calibration};
+//! let s = presets::with_overrides("mpu-6050", None, Calibration::default()).unwrap();
+//! assert_eq!(s.bias_capture, Some(presets::default_capture()));
+//! let raw = presets::with_overrides("mpu-6050", None, Calibration::Uncalibrated).unwrap();
+//! assert_eq!(raw.bias_capture, None); // the zero-rate offset, 20 °/s, as is
+//! ```
+//!
 //! ```
 //! use gyrodrift::noise::presets;
 //! let p = presets::find("MPU-6050").unwrap();
@@ -25,7 +41,8 @@
 //! assert_eq!(presets::all().len(), 21);
 //! ```
 
-use super::spec::GyroSpec;
+use super::spec::{BiasCapture, GyroSpec};
+use super::units::Quantity;
 use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
 
@@ -103,16 +120,80 @@ pub fn get(name: &str) -> crate::Result<Preset> {
     })
 }
 
-/// The preset `name` with the figures given in `overrides` replacing its own.
-pub fn with_overrides(name: &str, overrides: Option<&GyroSpec>) -> crate::Result<GyroSpec> {
-    let base = get(name)?.spec;
-    let Some(o) = overrides else { return Ok(base) };
-    let mut v = serde_json::to_value(&base).expect("a spec serialises");
-    let over = serde_json::to_value(o).expect("a spec serialises");
-    for (k, x) in over.as_object().expect("a spec is an object") {
-        v[k] = x.clone();
+/// Length of the bias capture a preset is simulated with by default, s.
+pub const DEFAULT_CAPTURE_SECONDS: f64 = 5.0;
+
+/// The default calibration of a preset: a bias capture of
+/// [`DEFAULT_CAPTURE_SECONDS`] at rest before the movement.
+pub fn default_capture() -> BiasCapture {
+    BiasCapture {
+        samples: None,
+        duration: Some(Quantity::new(DEFAULT_CAPTURE_SECONDS, "s")),
     }
-    serde_json::from_value(v).map_err(|e| crate::Error::input(format!("spec overrides: {e}")))
+}
+
+/// How a preset's bias is treated before the movement starts.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Calibration {
+    /// A bias capture at rest ([`default_capture`], unless the spec gives
+    /// its own capture or a fixed residual bias): the residual bias is
+    /// drawn per run, σ/√N_cap.
+    #[default]
+    BiasCapture,
+    /// No calibration: the datasheet's zero-rate offset as is, on every axis.
+    Uncalibrated,
+}
+
+impl Calibration {
+    /// What the calibration does, in words (for front ends).
+    pub fn describe(self) -> String {
+        match self {
+            Calibration::BiasCapture => format!(
+                "a {DEFAULT_CAPTURE_SECONDS} s bias capture at rest before the movement (the default; \"calibration\": \"uncalibrated\" keeps the zero-rate offset as is)"
+            ),
+            Calibration::Uncalibrated => {
+                "uncalibrated: the datasheet's zero-rate offset as is".to_string()
+            }
+        }
+    }
+}
+
+/// The preset `name` with the figures given in `overrides` replacing its
+/// own, calibrated as `calibration` says: with [`Calibration::BiasCapture`]
+/// the default capture is added unless the figures give a capture or a
+/// fixed residual bias; [`Calibration::Uncalibrated`] refuses both.
+pub fn with_overrides(
+    name: &str,
+    overrides: Option<&GyroSpec>,
+    calibration: Calibration,
+) -> crate::Result<GyroSpec> {
+    let base = get(name)?.spec;
+    let mut spec = match overrides {
+        None => base,
+        Some(o) => {
+            let mut v = serde_json::to_value(&base).expect("a spec serialises");
+            let over = serde_json::to_value(o).expect("a spec serialises");
+            for (k, x) in over.as_object().expect("a spec is an object") {
+                v[k] = x.clone();
+            }
+            serde_json::from_value(v)
+                .map_err(|e| crate::Error::input(format!("spec overrides: {e}")))?
+        }
+    };
+    let calibrated = spec.bias_capture.is_some() || spec.residual_bias.is_some();
+    match calibration {
+        Calibration::BiasCapture if !calibrated => spec.bias_capture = Some(default_capture()),
+        Calibration::Uncalibrated if calibrated => {
+            return Err(crate::Error::param(
+                "calibration",
+                "uncalibrated",
+                "contradicts the spec's bias_capture or residual_bias: give one of them",
+            ))
+        }
+        _ => {}
+    }
+    Ok(spec)
 }
 
 #[cfg(test)]
@@ -157,6 +238,34 @@ mod tests {
         // ND 0.008 one-sided → 0.3394 °/s/√h vs the stated ARW 0.34: within 5 %, no note.
         assert!(!c.notes.iter().any(|n| n.contains("off")), "{:?}", c.notes);
         assert!((c.arw_deg_rt_h().unwrap() - 0.34).abs() < 1e-12);
+    }
+
+    /// The default calibration is a 5 s capture whatever the preset; the
+    /// figures' own capture or fixed bias wins; "uncalibrated" keeps the
+    /// zero-rate offset and refuses a capture.
+    #[test]
+    fn presets_are_calibrated_by_a_default_capture_unless_told_otherwise() {
+        for p in all() {
+            let s = with_overrides(&p.id, None, Calibration::default()).unwrap();
+            assert_eq!(s.bias_capture, Some(default_capture()), "{}", p.id);
+            let c = s.convert(100.0).unwrap();
+            // σ_rb = N/√S with S = 5 s.
+            let n = c.line("angle random walk N (SI)").unwrap().value;
+            let rb = c
+                .line("residual bias σ per axis, drawn per run")
+                .unwrap()
+                .value;
+            assert!((rb - n / 5f64.sqrt()).abs() <= 1e-15 * n, "{}", p.id);
+            assert_eq!(
+                with_overrides(&p.id, None, Calibration::Uncalibrated).unwrap(),
+                p.spec
+            );
+        }
+        let own: GyroSpec = serde_json::from_str(r#"{"bias_capture": {"samples": 500}}"#).unwrap();
+        let s = with_overrides("mpu-6050", Some(&own), Calibration::default()).unwrap();
+        assert_eq!(s.bias_capture.unwrap().samples, Some(500));
+        let e = with_overrides("mpu-6050", Some(&own), Calibration::Uncalibrated).unwrap_err();
+        assert_eq!(e.field.as_deref(), Some("calibration"));
     }
 
     #[test]

@@ -4,8 +4,8 @@
 //! `gyrodrift spec --json` and `gyrodrift allan --json`).
 //!
 //! ```text
-//! convertSpec({device?, spec?, fs})          ─► {preset, conversion: {model, lines, missing, notes}}
-//! checkSpec({device?, spec?, fs, duration, seed}) ─► {conversion, report}  (allan::check_spec)
+//! convertSpec({device?, spec?, calibration?, fs}) ─► {preset, conversion: {model, lines, missing, notes, warnings}}
+//! checkSpec({device?, spec?, calibration?, fs, duration, seed}) ─► {conversion, report}  (allan::check_spec)
 //! analyzeAllan({fs, samples, confidence?})   ─► AllanReport               (allan::analyze)
 //! presets()                                  ─► [{id, name, source, revision, spec, notes, missing}]
 //! convertQuantity(text, dimensions)          ─► {si, dimension, si_unit}  (noise::units::parse)
@@ -14,18 +14,34 @@
 use super::marshal::{from_json, to_js, usage, OrJs};
 use crate::allan::{analyze, check_spec, DEFAULT_CONFIDENCE};
 use crate::error::Error;
+use crate::noise::presets::Calibration;
 use crate::noise::spec::GyroSpec;
 use crate::noise::units::{self, Dimension};
 use crate::scenario::NoiseInput;
 use serde::Deserialize;
 use wasm_bindgen::prelude::*;
 
-/// A spec, a device preset, or a preset with figures overridden.
-fn noise_input(device: Option<String>, spec: Option<GyroSpec>) -> crate::Result<NoiseInput> {
-    match (device, spec) {
-        (Some(device), spec) => Ok(NoiseInput::Device { device, spec }),
-        (None, Some(s)) => Ok(NoiseInput::Spec(s)),
-        (None, None) => Err(Error::input("give `device`, `spec` or both").with_field("device")),
+/// A spec, a device preset, or a preset with figures overridden, with
+/// its calibration (a preset's default when absent).
+fn noise_input(
+    device: Option<String>,
+    spec: Option<GyroSpec>,
+    calibration: Option<Calibration>,
+) -> crate::Result<NoiseInput> {
+    match (device, spec, calibration) {
+        (Some(device), spec, calibration) => Ok(NoiseInput::Device {
+            device,
+            spec,
+            calibration: calibration.unwrap_or_default(),
+        }),
+        (None, _, Some(_)) => Err(Error::input(
+            "`calibration` belongs to a device preset; own figures give spec.bias_capture",
+        )
+        .with_field("calibration")),
+        (None, Some(s), None) => Ok(NoiseInput::Spec(s)),
+        (None, None, None) => {
+            Err(Error::input("give `device`, `spec` or both").with_field("device"))
+        }
     }
 }
 
@@ -36,6 +52,8 @@ struct SpecRequest {
     device: Option<String>, // preset id or name
     #[serde(default)]
     spec: Option<GyroSpec>, // figures, alone or over the preset's
+    #[serde(default)]
+    calibration: Option<Calibration>, // a preset's; absent: the default capture
     fs: f64, // Hz
 }
 
@@ -51,7 +69,7 @@ pub fn convert_spec(request: &str) -> Result<JsValue, JsValue> {
         .map(crate::noise::presets::get)
         .transpose()
         .js()?;
-    let input = noise_input(r.device, r.spec).js()?;
+    let input = noise_input(r.device, r.spec, r.calibration).js()?;
     let spec = input.spec().js()?.expect("a device or a spec");
     let conversion = spec.convert(r.fs).map_err(|e| e.under("spec")).js()?;
     to_js(&serde_json::json!({ "preset": preset, "conversion": conversion }))
@@ -82,6 +100,8 @@ struct CheckRequest {
     device: Option<String>, // preset id or name
     #[serde(default)]
     spec: Option<GyroSpec>, // figures, alone or over the preset's
+    #[serde(default)]
+    calibration: Option<Calibration>, // a preset's; absent: the default capture
     fs: f64,       // Hz
     duration: f64, // s, of the simulated recording
     #[serde(default)]
@@ -94,7 +114,7 @@ struct CheckRequest {
 #[wasm_bindgen(js_name = checkSpec)]
 pub fn check_spec_js(request: &str) -> Result<JsValue, JsValue> {
     let r: CheckRequest = from_json(request, "check request")?;
-    let spec = noise_input(r.device, r.spec)
+    let spec = noise_input(r.device, r.spec, r.calibration)
         .and_then(|i| i.spec())
         .js()?
         .expect("a device or a spec");
@@ -164,9 +184,8 @@ mod tests {
     fn convert_spec_through_wasm() {
         let req = r#"{"device": "mpu-6050", "fs": 100}"#;
         let v = json(convert_spec(req).unwrap());
-        let want = crate::noise::presets::get("mpu-6050")
+        let want = crate::noise::presets::with_overrides("mpu-6050", None, Calibration::default())
             .unwrap()
-            .spec
             .convert(100.0)
             .unwrap();
         assert_eq!(v["conversion"], json(to_js(&want).unwrap())); // the same JS round trip
