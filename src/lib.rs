@@ -24,6 +24,7 @@
 //! ```
 
 pub mod allan;
+pub mod answer;
 pub mod error;
 pub mod noise;
 pub mod quat;

@@ -5,6 +5,13 @@
 //! from runs in run order, so the summary of a merged [`RunSet`] is
 //! bit-identical however the runs were split.
 //!
+//! Warnings: θ is the smallest angle between the true and the computed
+//! orientation, so it never exceeds 180°; a run whose θ passes
+//! [`QUARTER_TURN_DEG`] is counted, and one whose θ comes within
+//! [`WRAP_MARGIN_DEG`] of 180° has (or nearly has) wrapped, after which its
+//! RMS no longer measures drift. [`Summary::warnings`] says both in words,
+//! with the share of runs.
+//!
 //! ```
 //! use gyrodrift::{noise::NoiseModel, signal::Signal, sim::Prepared};
 //! let signal = Signal::constant([0.0, 0.0, 1.0].into(), 1.0, 100.0).unwrap();
@@ -29,7 +36,14 @@ pub struct Curve {
     pub p5_deg: Vec<f64>,
     /// 95th percentile of θ over runs, degrees.
     pub p95_deg: Vec<f64>,
+    /// Median of θ over runs, degrees.
+    pub p50_deg: Vec<f64>,
 }
+
+/// θ beyond which a run is counted as having passed a quarter turn, degrees.
+pub const QUARTER_TURN_DEG: f64 = 90.0;
+/// A run whose largest θ is within this of 180° has wrapped (or nearly), degrees.
+pub const WRAP_MARGIN_DEG: f64 = 1.0;
 
 /// The result of one scenario.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -50,6 +64,12 @@ pub struct Summary {
     pub max_deg: Stats,
     /// θ(t), degrees.
     pub curve: Curve,
+    /// Runs whose θ passed [`QUARTER_TURN_DEG`] (90°).
+    pub runs_past_90_deg: u64,
+    /// Runs whose θ came within [`WRAP_MARGIN_DEG`] of 180°, where θ wraps.
+    pub runs_near_180_deg: u64,
+    /// The warnings of those counts, in words (empty when both are 0).
+    pub warnings: Vec<String>,
 }
 
 impl Summary {
@@ -59,7 +79,8 @@ impl Summary {
         let m = set.curve_len;
         let r = set.len();
         let mut column = vec![0.0; r];
-        let (mut mean_deg, mut p5_deg, mut p95_deg) = (
+        let (mut mean_deg, mut p5_deg, mut p95_deg, mut p50_deg) = (
+            Vec::with_capacity(m),
             Vec::with_capacity(m),
             Vec::with_capacity(m),
             Vec::with_capacity(m),
@@ -72,7 +93,14 @@ impl Summary {
             column.sort_by(f64::total_cmp);
             p5_deg.push(percentile_sorted(&column, 5.0) * deg);
             p95_deg.push(percentile_sorted(&column, 95.0) * deg);
+            p50_deg.push(percentile_sorted(&column, 50.0) * deg);
         }
+        let count = |deg_min: f64| {
+            let rad = deg_min.to_radians();
+            set.metrics.iter().filter(|m| m.max >= rad).count() as u64
+        };
+        let runs_past_90_deg = count(QUARTER_TURN_DEG);
+        let runs_near_180_deg = count(180.0 - WRAP_MARGIN_DEG);
         Summary {
             runs: r as u64,
             samples,
@@ -86,7 +114,78 @@ impl Summary {
                 mean_deg,
                 p5_deg,
                 p95_deg,
+                p50_deg,
             },
+            runs_past_90_deg,
+            runs_near_180_deg,
+            warnings: warnings(runs_past_90_deg, runs_near_180_deg, r as u64),
         }
+    }
+}
+
+/// The warnings of `past_90` and `near_180` runs out of `runs`.
+fn warnings(past_90: u64, near_180: u64, runs: u64) -> Vec<String> {
+    let share = |n: u64| {
+        let pct = crate::noise::units::round_significant(100.0 * n as f64 / runs as f64, 3);
+        format!("{pct} % of runs ({n} of {runs})")
+    };
+    let mut out = Vec::new();
+    if past_90 > 0 {
+        out.push(format!(
+            "θ passed {QUARTER_TURN_DEG}° in {}: the computed orientation is then off by more than a quarter turn",
+            share(past_90)
+        ));
+    }
+    if near_180 > 0 {
+        out.push(format!(
+            "θ reached 180° (within {WRAP_MARGIN_DEG}°) in {}: θ is the smallest angle between the true and the \
+             computed orientation, so it wraps at 180° and falls again; past 180° the RMS no longer measures drift",
+            share(near_180)
+        ));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::RunMetrics;
+
+    /// Counts and shares of runs past 90° and near 180° from the runs'
+    /// largest θ; the median curve is each point's middle run.
+    #[test]
+    fn warnings_count_the_runs_past_a_quarter_turn_and_near_a_half_turn() {
+        let m = |max_deg: f64| RunMetrics {
+            rms: 0.0,
+            last: 0.0,
+            max: max_deg.to_radians(),
+        };
+        let set = RunSet {
+            first_run: 0,
+            metrics: vec![m(10.0), m(95.0), m(179.5), m(120.0)],
+            curve_len: 1,
+            curves: vec![0.1, 0.4, 0.3, 0.2],
+        };
+        let s = Summary::from_runs(&set, 10, 10.0, vec![1.0]);
+        assert_eq!((s.runs_past_90_deg, s.runs_near_180_deg), (3, 1));
+        assert_eq!(s.warnings.len(), 2);
+        assert!(
+            s.warnings[0].contains("75 % of runs (3 of 4)"),
+            "{}",
+            s.warnings[0]
+        );
+        assert!(
+            s.warnings[1].contains("25 % of runs (1 of 4)")
+                && s.warnings[1].contains("RMS no longer")
+        );
+        assert!((s.curve.p50_deg[0] - 0.25f64.to_degrees()).abs() < 1e-12);
+        let calm = RunSet {
+            metrics: vec![m(89.9)],
+            curves: vec![0.1],
+            ..set
+        };
+        assert!(Summary::from_runs(&calm, 10, 10.0, vec![1.0])
+            .warnings
+            .is_empty());
     }
 }
