@@ -25,6 +25,7 @@
 
 pub mod allan;
 pub mod answer;
+pub mod cost;
 pub mod error;
 pub mod noise;
 pub mod quat;

@@ -1,0 +1,246 @@
+//! What a scenario will cost before it runs: its run-steps per part, the
+//! memory the current layout needs, and a time from a speed per run-step.
+//! Computed from the scenario alone — the signal is not built (a synthetic
+//! signal's length is duration × fs), so it is cheap enough to show while
+//! the user types.
+//!
+//! ```text
+//! Scenario ─ cost() ─► Cost {samples, parts: [{kind, runs, run_steps}], prepared_bytes, results_bytes}
+//!          ─ peak_bytes(copies), seconds(workers, ns per run-step)
+//! ```
+//!
+//! **Memory**, following the layout of `sim::prepared` and `sim::ideal`:
+//!
+//! - one part made ready (a `Prepared`) holds the ideal increments, 80 B per
+//!   sample (ω_kΔt/2 and (1+s)⊙ω_kΔt/2, 3 × f64 each, and conj(Δq_k), 4 ×
+//!   f64), while its signal is alive beside it: 24 B per sample when the
+//!   signal stores its samples (a gait, a recording), 0 for a constant ω —
+//!   `prepared_bytes = (80 + 24·stored) · N`;
+//! - each run keeps its metrics (3 × f64) and its curve (curve points ×
+//!   f64): `results_bytes = Σ_parts runs · (24 + 8·min(curve_points, N))`;
+//! - the peak holds `copies` prepared parts at once (the page: one per
+//!   worker plus the one that summarises; the CLI: 1, shared by its
+//!   threads) and the results twice (the partial results and their merge):
+//!   `peak_bytes(copies) = copies · prepared_bytes + 2 · results_bytes`.
+//!
+//! **Time** = Σ_parts run_steps · ns per run-step / workers. Without a
+//! measured speed, [`PartCost::ns_per_run_step`] is a built-in figure per
+//! error type: one wasm worker's ns per run-step measured with
+//! `node scripts/bench-wasm.mjs` (60 s at 128 Hz, 200 runs, best of 3) on
+//! the project's 2-core machine under load (load average ≈ 5): rb 30, sf
+//! 32, wn 43, bi 67, combined 82, and 20 more when a misalignment,
+//! saturation or quantisation stage runs. They err on the slow side.
+//!
+//! ```
+//! use gyrodrift::Scenario;
+//! let sc = Scenario::from_json(r#"{"signal": {"gait": {"model": "lower-back"}},
+//!     "duration": 36000, "fs": 1000, "noise": {"white_noise": 0.05}, "runs": 10}"#).unwrap();
+//! let c = sc.cost().unwrap();
+//! assert_eq!(c.samples, 36_000_000);
+//! assert_eq!(c.run_steps, 360_000_000);
+//! assert_eq!(c.prepared_bytes, 104 * 36_000_000); // the 10 h at 1000 Hz of the issue: 3.7 GB per copy
+//! ```
+
+use crate::error::Result;
+use crate::noise::{NoiseKind, NoiseModel};
+use crate::scenario::Scenario;
+use crate::signal::{sample_count, SignalSource, DEFAULT_DURATION, DEFAULT_FS};
+use serde::Serialize;
+
+/// Bytes per sample of the ideal increments of one prepared part.
+pub const IDEAL_BYTES_PER_SAMPLE: u64 = 80;
+/// Bytes per sample of a signal that stores its samples.
+pub const SIGNAL_BYTES_PER_SAMPLE: u64 = 24;
+/// Bytes per run of its metrics (RMS, final, max θ).
+pub const METRICS_BYTES_PER_RUN: u64 = 24;
+/// Bytes per curve point per run.
+pub const CURVE_BYTES_PER_POINT: u64 = 8;
+
+/// One part of a scenario (a type alone, or combined).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PartCost {
+    /// `rb`, `sf`, `wn`, `bi` or `combined`.
+    pub kind: &'static str,
+    /// Effective Monte Carlo runs.
+    pub runs: u64,
+    /// runs × samples.
+    pub run_steps: u64,
+    /// Built-in speed of one wasm worker on this part, ns per run-step.
+    pub ns_per_run_step: f64,
+}
+
+/// A scenario's cost ([`Scenario::cost`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Cost {
+    /// Samples per run N.
+    pub samples: usize,
+    /// Sampling rate, Hz.
+    pub fs: f64,
+    /// The parts in the order of [`Scenario::breakdown`].
+    pub parts: Vec<PartCost>,
+    /// Run-steps of every part.
+    pub run_steps: u64,
+    /// One prepared part: ideal increments and the signal beside them, bytes.
+    pub prepared_bytes: u64,
+    /// Every run's metrics and curve, every part, bytes.
+    pub results_bytes: u64,
+}
+
+impl Cost {
+    /// Peak memory with `copies` prepared parts alive at once, bytes.
+    pub fn peak_bytes(&self, copies: u64) -> u64 {
+        copies * self.prepared_bytes + 2 * self.results_bytes
+    }
+
+    /// Time on `workers` workers at the built-in speeds, s.
+    pub fn seconds(&self, workers: u64) -> f64 {
+        let ns: f64 = self
+            .parts
+            .iter()
+            .map(|p| p.run_steps as f64 * p.ns_per_run_step)
+            .sum();
+        ns * 1e-9 / workers.max(1) as f64
+    }
+}
+
+impl Scenario {
+    /// The scenario's run-steps, memory and built-in time, without
+    /// building its signal (a recording file is read, natively).
+    pub fn cost(&self) -> Result<Cost> {
+        self.validate()?;
+        let (samples, fs, stored) = self.extent()?;
+        let model = self.noise_model(fs)?;
+        let parts = part_costs(&model, self.runs, samples);
+        let points = self.curve_points.min(samples) as u64;
+        let results_bytes = parts
+            .iter()
+            .map(|p| p.runs * (METRICS_BYTES_PER_RUN + CURVE_BYTES_PER_POINT * points))
+            .sum();
+        let per_sample = IDEAL_BYTES_PER_SAMPLE + if stored { SIGNAL_BYTES_PER_SAMPLE } else { 0 };
+        Ok(Cost {
+            samples,
+            fs,
+            run_steps: parts.iter().map(|p| p.run_steps).sum(),
+            parts,
+            prepared_bytes: per_sample * samples as u64,
+            results_bytes,
+        })
+    }
+
+    /// (samples N, fs in Hz, whether the signal stores its samples).
+    fn extent(&self) -> Result<(usize, f64, bool)> {
+        let synthetic = |stored| {
+            let fs = self.fs.unwrap_or(DEFAULT_FS);
+            Ok((
+                sample_count(self.duration.unwrap_or(DEFAULT_DURATION), fs)?,
+                fs,
+                stored,
+            ))
+        };
+        match &self.signal {
+            SignalSource::Constant { .. } => synthetic(false),
+            SignalSource::Gait { .. } | SignalSource::Harmonics(_) => synthetic(true),
+            SignalSource::Csv {
+                stride_average: true,
+                ..
+            } => synthetic(true),
+            SignalSource::Samples { fs, omega } => Ok((omega.len(), *fs, true)),
+            SignalSource::Csv { .. } => {
+                let s = self.build_signal()?;
+                Ok((s.len(), s.fs(), true))
+            }
+        }
+    }
+}
+
+/// The parts of `model` as [`Scenario::breakdown`] lists them.
+fn part_costs(model: &NoiseModel, runs: u64, samples: usize) -> Vec<PartCost> {
+    let measured =
+        model.misalignment.is_some() || model.full_scale.is_some() || model.resolution.is_some();
+    let part = |kind: Option<NoiseKind>, m: &NoiseModel| {
+        let runs = m.effective_runs(runs);
+        PartCost {
+            kind: kind.map_or("combined", NoiseKind::code),
+            runs,
+            run_steps: runs * samples as u64,
+            ns_per_run_step: builtin_ns(kind) + if measured { 20.0 } else { 0.0 },
+        }
+    };
+    let components = model.components();
+    let mut out: Vec<PartCost> = components.iter().map(|(k, m)| part(Some(*k), m)).collect();
+    if components.len() != 1 {
+        out.push(part(None, model));
+    }
+    out
+}
+
+/// One wasm worker's ns per run-step by type (see the module's doc).
+fn builtin_ns(kind: Option<NoiseKind>) -> f64 {
+    match kind {
+        Some(NoiseKind::ResidualBias) => 30.0,
+        Some(NoiseKind::ScaleFactor) => 32.0,
+        Some(NoiseKind::WhiteNoise) => 43.0,
+        Some(NoiseKind::BiasInstability) => 67.0,
+        None => 82.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scenario(text: &str) -> Scenario {
+        Scenario::from_json(text).unwrap()
+    }
+
+    /// The parts and their runs are those of breakdown and of each part's
+    /// prepared simulation; run-steps are runs × samples of the built signal.
+    #[test]
+    fn parts_and_run_steps_follow_breakdown() {
+        let sc = scenario(
+            r#"{"signal": {"gait": {"model": "foot"}}, "duration": 7, "fs": 90, "runs": 13,
+                "noise": {"residual_bias": [0.001, 0, 0], "white_noise": 0.01,
+                          "bias_instability": {"random_walk": {"step": 1e-4}}}}"#,
+        );
+        let c = sc.cost().unwrap();
+        let signal = sc.build_signal().unwrap();
+        assert_eq!((c.samples, c.fs), (signal.len(), signal.fs()));
+        let parts = sc.breakdown().unwrap();
+        assert_eq!(c.parts.len(), parts.len());
+        for (pc, (kind, part)) in c.parts.iter().zip(&parts) {
+            let p = part.prepare().unwrap();
+            assert_eq!(pc.kind, kind.map_or("combined", NoiseKind::code));
+            assert_eq!(pc.runs, p.effective_runs(part.runs));
+            assert_eq!(pc.run_steps, pc.runs * signal.len() as u64);
+        }
+        assert_eq!(
+            c.run_steps,
+            c.parts.iter().map(|p| p.run_steps).sum::<u64>()
+        );
+        // rb is deterministic (1 run), wn, bi and combined 13: 1 + 3·13 runs of 630 samples.
+        assert_eq!(c.run_steps, 40 * 630);
+        assert_eq!(c.results_bytes, 40 * (24 + 8 * 630));
+        assert_eq!(c.prepared_bytes, 104 * 630);
+        assert_eq!(c.peak_bytes(3), 3 * 104 * 630 + 2 * 40 * (24 + 8 * 630));
+    }
+
+    /// A constant ω stores no samples; a single type has no combined part;
+    /// time scales with the workers.
+    #[test]
+    fn a_constant_signal_costs_its_ideal_increments_only() {
+        let sc = scenario(
+            r#"{"signal": {"constant": {"omega": [0, 0, 1]}}, "duration": 100, "fs": 100,
+                "noise": {"white_noise": 0.01}, "runs": 8, "curve_points": 50}"#,
+        );
+        let c = sc.cost().unwrap();
+        assert_eq!(c.parts.len(), 1);
+        assert_eq!(c.prepared_bytes, 80 * 10_000);
+        assert_eq!(c.results_bytes, 8 * (24 + 8 * 50));
+        assert!((c.seconds(1) - 80_000.0 * 43e-9).abs() < 1e-12);
+        assert!((c.seconds(4) - c.seconds(1) / 4.0).abs() < 1e-15);
+        let e = scenario(r#"{"signal": {"constant": {"omega": [0, 0, 1]}}, "duration": 1e12}"#)
+            .cost()
+            .unwrap_err();
+        assert_eq!(e.field.as_deref(), Some("duration"));
+    }
+}
