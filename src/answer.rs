@@ -113,7 +113,7 @@ fn shares(parts: &[(Option<NoiseKind>, &Summary)]) -> Vec<Share> {
         .filter_map(|(k, s)| k.map(|k| (k, mean_square(s))))
         .collect();
     let total: f64 = alone.iter().map(|(_, m)| m).sum();
-    if !(total > 0.0) {
+    if total.is_nan() || total <= 0.0 {
         return Vec::new();
     }
     let mut out: Vec<Share> = alone

@@ -120,6 +120,10 @@ pub fn get(name: &str) -> crate::Result<Preset> {
     })
 }
 
+/// The preset a front end opens on: the paper's sensor (APDM Opal v2),
+/// whose place on the lower back matches the built-in lower-back gait.
+pub const DEFAULT_DEVICE: &str = "opal-v2";
+
 /// Length of the bias capture a preset is simulated with by default, s.
 pub const DEFAULT_CAPTURE_SECONDS: f64 = 5.0;
 

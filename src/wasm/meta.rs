@@ -22,11 +22,13 @@ pub fn meta() -> Result<JsValue, JsValue> {
 ///   `field` is the kind's key in a scenario's `noise` and a study's
 ///   `kinds` (`white_noise`), and the first part of an error's `field`;
 /// - `dimensions`: `{NAME: {si_unit, describe, units: [spellings]}}`;
-/// - `spec_fields`: `[{name, label, dimensions}]` of `GyroSpec`;
+/// - `spec_fields`: `[{name, label, dimensions, typical: [{dimension, min, max, unit}]}]` of `GyroSpec`;
 /// - `gait_models`: `[{name, description, mean_magnitude (rad/s), stride_time (s), harmonics}]`;
 /// - `presets`: as `presets()`;
 /// - `studies`: `[{name, about}]`;
-/// - `defaults`: `{duration (s), fs (Hz), runs, seed, max_runs, max_samples}`;
+/// - `defaults`: `{duration (s), fs (Hz), runs, seed, max_runs, max_samples,
+///   device (the preset a page opens on), calibration: {bias_capture (a
+///   preset's default), describe}}`;
 /// - `lanes`: runs the kernel integrates side by side (a fact about
 ///   speed only: results never depend on it).
 pub fn meta_json() -> Value {
@@ -49,6 +51,11 @@ pub fn meta_json() -> Value {
             "seed": crate::scenario::DEFAULT_SEED,
             "max_runs": crate::scenario::MAX_RUNS,
             "max_samples": crate::signal::MAX_SAMPLES,
+            "device": crate::noise::presets::DEFAULT_DEVICE,
+            "calibration": {
+                "bias_capture": crate::noise::presets::default_capture(),
+                "describe": crate::noise::presets::Calibration::default().describe(),
+            },
         },
     })
 }
@@ -117,5 +124,11 @@ mod tests {
             crate::study::names().len()
         );
         assert_eq!(m["defaults"]["fs"], 128.0);
+        assert!(crate::noise::presets::find(m["defaults"]["device"].as_str().unwrap()).is_some());
+        assert_eq!(
+            m["defaults"]["calibration"]["bias_capture"]["duration"],
+            "5 s"
+        );
+        assert_eq!(m["spec_fields"][0]["typical"][0]["unit"], "°/s/√Hz");
     }
 }

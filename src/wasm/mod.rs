@@ -9,6 +9,7 @@
 //! | [`simulation`] | `plan`, `signalPreview`, `Simulation`, `summarize`, `benchRunSteps` |
 //! | [`study`] | `Study` (info, run, reduce) |
 //! | [`spec`] | `convertSpec`, `checkSpec`, `analyzeAllan`, `presets`, `convertQuantity` |
+//! | [`answer`] | `headline`, `crossings`, `cost`, `checkTypical` (on the main thread) |
 //! | [`import`] | `importCsv` |
 //! | [`meta`] | `meta`: the core's facts (kinds, units, spec fields, gait models, presets, studies) |
 //! | `marshal` | values and errors between Rust and JavaScript |
@@ -27,6 +28,7 @@
 //! const summary = gd.summarize(scenario, 0, [part]);  // degrees, as the CLI's JSON
 //! ```
 
+mod answer;
 mod import;
 mod marshal;
 mod meta;

@@ -346,6 +346,39 @@ mod tests {
         assert!(Simulation::new(js(&scenario()), 5).is_err());
     }
 
+    /// A bad figure inside the scenario's spec is reported at its own field
+    /// by plan() (the JS object read through the path tracker, then
+    /// validation), so the page marks that control and not all of `noise`.
+    #[wasm_bindgen_test]
+    fn spec_errors_keep_their_path_through_plan() {
+        for (noise, field) in [
+            (
+                serde_json::json!({"spec": {"noise_density": "5 furlongs"}}),
+                "noise.spec.noise_density",
+            ),
+            (
+                serde_json::json!({"spec": {"noise_density": "5 deg/h"}}),
+                "noise.spec.noise_density",
+            ),
+            (
+                serde_json::json!({"device": "opal-v2", "spec": {"full_scale": "1 deg"}}),
+                "noise.spec.full_scale",
+            ),
+            (
+                serde_json::json!({"device": "opal-v2", "calibration": "never"}),
+                "noise.calibration",
+            ),
+        ] {
+            let sc =
+                serde_json::json!({"signal": {"constant": {"omega": [0, 0, 1]}}, "noise": noise});
+            let e = plan(to_js(&sc).unwrap()).err().unwrap();
+            let got = js_sys::Reflect::get(&e, &"field".into())
+                .unwrap()
+                .as_string();
+            assert_eq!(got.as_deref(), Some(field), "{noise}: {}", message(e));
+        }
+    }
+
     /// Partial results that do not tile the runs are refused.
     #[wasm_bindgen_test]
     fn gaps_are_refused() {

@@ -142,19 +142,36 @@ pub(crate) fn presets_json() -> Vec<serde_json::Value> {
 
 /// A datasheet value with its unit (`"5 mdps/rtHz"`, `"0.3 °/√h"`) in SI,
 /// checked to have one of `dimensions` (their serde names: `noise_density`,
-/// `rate`, …): `{si, dimension, si_unit}`. The page's unit handling goes
-/// through here, the parser of `gyrodrift spec`.
+/// `rate`, …): `{si, dimension, si_unit, value, unit, typed_unit}`. With
+/// `unit` (the unit box beside a value box), a bare number is in that
+/// unit and a typed unit must be of its kind (`units::read`); a decimal
+/// comma reads as a point. The page's unit handling goes through here, the
+/// parser of `gyrodrift spec`.
 #[wasm_bindgen(js_name = convertQuantity)]
-pub fn convert_quantity(text: &str, dimensions: JsValue) -> Result<JsValue, JsValue> {
+pub fn convert_quantity(
+    text: &str,
+    dimensions: JsValue,
+    unit: Option<String>,
+) -> Result<JsValue, JsValue> {
     let dims: Vec<Dimension> = super::marshal::from_js(dimensions, "dimensions", false)?;
     if dims.is_empty() {
         return Err(usage("dimensions: name at least one"));
     }
-    let p = units::parse(text, &dims)
-        .map_err(|e| Error::param("value", text, e))
-        .js()?;
+    let r = match unit {
+        Some(unit) => units::read(text, &unit, &dims),
+        None => units::split(text).and_then(|(value, u)| {
+            Ok(units::Reading {
+                quantity: units::Quantity::new(value, u),
+                parsed: units::convert(value, u, &dims)?,
+                typed_unit: !u.is_empty(),
+            })
+        }),
+    }
+    .map_err(|e| Error::param("value", text, e))
+    .js()?;
     to_js(&serde_json::json!({
-        "si": p.si, "dimension": p.dim, "si_unit": p.dim.si_unit(),
+        "si": r.parsed.si, "dimension": r.parsed.dim, "si_unit": r.parsed.dim.si_unit(),
+        "value": r.quantity.value, "unit": r.quantity.unit, "typed_unit": r.typed_unit,
     }))
 }
 
@@ -280,10 +297,25 @@ mod tests {
     #[wasm_bindgen_test]
     fn quantities_through_wasm() {
         let dims = to_js(&["noise_density"]).unwrap();
-        let v = json(convert_quantity("5 mdps/rtHz", dims.clone()).unwrap());
+        let v = json(convert_quantity("5 mdps/rtHz", dims.clone(), None).unwrap());
         assert!((v["si"].as_f64().unwrap() - 5e-3f64.to_radians()).abs() < 1e-18);
         assert_eq!(v["dimension"], "noise_density");
-        let e = convert_quantity("5 deg/h", dims).err().unwrap();
+        let e = convert_quantity("5 deg/h", dims.clone(), None)
+            .err()
+            .unwrap();
         assert!(js_msg(e).contains("expected a noise density"));
+        // With the unit box: a bare number is in it, a decimal comma is a point,
+        // a typed unit of another kind than the box's is an error.
+        let v = json(convert_quantity("0,005", dims.clone(), Some("deg/s/rtHz".into())).unwrap());
+        assert!((v["si"].as_f64().unwrap() - 5e-3f64.to_radians()).abs() < 1e-18);
+        assert_eq!(
+            (v["value"].as_f64(), v["unit"].as_str()),
+            (Some(0.005), Some("deg/s/rtHz"))
+        );
+        let both = to_js(&["noise_density", "rate"]).unwrap();
+        let e = convert_quantity("5 mdps/rtHz", both, Some("°/h".into()))
+            .err()
+            .unwrap();
+        assert!(js_msg(e).contains("unit box"));
     }
 }
