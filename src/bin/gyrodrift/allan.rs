@@ -153,7 +153,9 @@ pub fn main(a: AllanArgs) -> Result<()> {
         (None, Some(name)) => {
             let p = presets::get(name)?;
             let fs = a.fs.unwrap_or(100.0);
-            let model = GyroSpec::convert(&p.spec, fs)?.model;
+            // The preset as every front end simulates it (its default calibration).
+            let spec = presets::with_overrides(name, None, presets::Calibration::default())?;
+            let model = GyroSpec::convert(&spec, fs)?.model;
             let n = gyrodrift::signal::sample_count(a.duration, fs)?;
             let s = static_output(&model, fs, n, a.seed, 0)?;
             (

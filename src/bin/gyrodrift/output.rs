@@ -1,5 +1,6 @@
 //! Human tables and JSON documents for CLI results.
 
+use gyrodrift::answer::{self, Crossings, Headline};
 use gyrodrift::noise::{BiasInstability, NoiseKind, NoiseModel, ResidualBias};
 use gyrodrift::sim::{Stats, Summary};
 use gyrodrift::Scenario;
@@ -115,42 +116,114 @@ pub fn table(s: &Summary) -> String {
     t
 }
 
-fn summary_value(sc: &Scenario, s: &Summary, curve: bool) -> Value {
-    let mut v = serde_json::to_value(s).expect("summary serialises");
-    if !curve {
-        v.as_object_mut().expect("object").remove("curve");
-    }
-    if let Ok(model) = sc.build_signal().and_then(|sig| sc.noise_model(sig.fs())) {
-        v.as_object_mut()
-            .expect("object")
-            .insert("noise".into(), serde_json::to_value(&model).expect("noise"));
-    }
-    v
+/// A run's results, as the CLI prints and writes them: the scenario, its
+/// parts (each type alone and combined with `--breakdown`, else one part
+/// of kind `None`) and the threshold asked for.
+pub struct Results<'a> {
+    /// The scenario as given.
+    pub scenario: &'a Scenario,
+    /// (kind, the part's scenario, its summary); kind `None` is the combined part.
+    pub parts: &'a [(Option<NoiseKind>, Scenario, Summary)],
+    /// `--threshold-deg`, degrees.
+    pub threshold_deg: Option<f64>,
 }
 
-/// One JSON object: the summary (degrees) and the scenario it came from.
-pub fn summary_json(sc: &Scenario, s: &Summary, curve: bool) -> String {
-    let mut v = summary_value(sc, s, curve);
-    v.as_object_mut().expect("object").insert(
-        "scenario".into(),
-        serde_json::to_value(sc).expect("scenario"),
-    );
-    serde_json::to_string_pretty(&v).expect("json")
-}
+impl Results<'_> {
+    fn headline(&self) -> Option<Headline> {
+        let refs: Vec<(Option<NoiseKind>, &Summary)> =
+            self.parts.iter().map(|(k, _, s)| (*k, s)).collect();
+        answer::headline(&refs)
+    }
 
-/// `{scenario, parts: {rb: summary, …, combined: summary}}`; each part
-/// carries its own scenario (the noise alone).
-pub fn breakdown_json(
-    sc: &Scenario,
-    parts: &[(Option<NoiseKind>, Scenario, Summary)],
-    curve: bool,
-) -> String {
-    let mut map = serde_json::Map::new();
-    for (k, part, s) in parts {
-        map.insert(
-            k.map_or("combined", |k| k.code()).into(),
-            summary_value(part, s, curve),
+    fn crossings(&self, s: &Summary) -> Option<Crossings> {
+        self.threshold_deg
+            .map(|t| answer::crossings(&s.curve, t).expect("checked by the caller"))
+    }
+
+    /// One part's summary (degrees) as JSON, with its noise model and its crossings.
+    fn summary_value(&self, sc: &Scenario, s: &Summary, curve: bool) -> Value {
+        let mut v = serde_json::to_value(s).expect("summary serialises");
+        let obj = v.as_object_mut().expect("object");
+        if !curve {
+            obj.remove("curve");
+        }
+        if let Ok(model) = sc.build_signal().and_then(|sig| sc.noise_model(sig.fs())) {
+            obj.insert("noise".into(), serde_json::to_value(&model).expect("noise"));
+        }
+        if let Some(c) = self.crossings(s) {
+            obj.insert(
+                "threshold".into(),
+                serde_json::to_value(c).expect("crossings"),
+            );
+        }
+        v
+    }
+
+    /// One JSON object: the only part's summary (degrees), the scenario it
+    /// came from and the headline.
+    pub fn summary_json(&self, curve: bool) -> String {
+        let (_, part, s) = &self.parts[0];
+        let mut v = self.summary_value(part, s, curve);
+        let obj = v.as_object_mut().expect("object");
+        obj.insert(
+            "scenario".into(),
+            serde_json::to_value(self.scenario).expect("scenario"),
         );
+        obj.insert("headline".into(), json!(self.headline()));
+        serde_json::to_string_pretty(&v).expect("json")
     }
-    serde_json::to_string_pretty(&json!({ "scenario": sc, "parts": map })).expect("json")
+
+    /// `{scenario, headline, parts: {rb: summary, …, combined: summary}}`;
+    /// each part carries its own noise model.
+    pub fn breakdown_json(&self, curve: bool) -> String {
+        let mut map = serde_json::Map::new();
+        for (k, part, s) in self.parts {
+            map.insert(
+                k.map_or("combined", |k| k.code()).into(),
+                self.summary_value(part, s, curve),
+            );
+        }
+        let v = json!({ "scenario": self.scenario, "headline": self.headline(), "parts": map });
+        serde_json::to_string_pretty(&v).expect("json")
+    }
+
+    /// The header, the headline, then each part's table with its threshold
+    /// crossings and warnings.
+    pub fn text(&self) -> String {
+        let mut out = header(self.scenario);
+        if let Some(h) = self.headline() {
+            out += &format!("\n{}\n", h.text);
+        }
+        for (kind, _, s) in self.parts {
+            if self.parts.len() > 1 {
+                out += &format!("\n{}\n", kind.map_or("all combined", |k| k.name()));
+            } else {
+                out += "\n";
+            }
+            out += &table(s);
+            if let Some(c) = self.crossings(s) {
+                out += &crossing_line(&c);
+            }
+            for w in &s.warnings {
+                out += &format!("warning: {w}\n");
+            }
+        }
+        out
+    }
+}
+
+/// "θ first reaches 5°: mean at 12.3 s, median at 11.9 s, p95 not within the duration".
+fn crossing_line(c: &Crossings) -> String {
+    let at = |t: Option<f64>| {
+        t.map_or("not within the duration".to_string(), |t| {
+            format!("at {t:.6} s")
+        })
+    };
+    format!(
+        "θ first reaches {}°: mean {}, median {}, p95 {}\n",
+        c.threshold_deg,
+        at(c.mean_s),
+        at(c.median_s),
+        at(c.p95_s)
+    )
 }

@@ -4,11 +4,12 @@
 use crate::args::{pair, per_axis, vector3};
 use crate::output;
 use anyhow::{Context, Result};
+use gyrodrift::noise::presets::Calibration;
 use gyrodrift::noise::{BiasInstability, NoiseModel, ResidualBias};
 use gyrodrift::signal::import::{ColumnRef, GyroUnit, ImportOptions};
 use gyrodrift::signal::SignalSource;
 use gyrodrift::sim::{parallel, Summary};
-use gyrodrift::Scenario;
+use gyrodrift::{NoiseInput, Scenario};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -74,6 +75,18 @@ pub struct SimulateArgs {
     /// Bias instability as first-order Gauss–Markov: σ_B (rad/s), τ (s).
     #[arg(long, value_name = "SIGMA,TAU", value_parser = pair, allow_hyphen_values = true)]
     bi_gm: Option<[f64; 2]>,
+    /// A device preset (see `gyrodrift spec --list`) as the errors, calibrated by a 5 s bias
+    /// capture at rest unless --uncalibrated.
+    #[arg(long, value_name = "NAME", conflicts_with_all = ["rb", "sf", "wn", "bi_step", "bi_rrw", "bi_gm"])]
+    device: Option<String>,
+    /// With --device: the datasheet's zero-rate offset as is (no bias capture).
+    #[arg(long, requires = "device")]
+    uncalibrated: bool,
+    /// A threshold of θ, degrees: the JSON gains, per part, when the mean, median and p95 of
+    /// θ(t) first reach it (linear interpolation between curve points; null: not within the
+    /// duration).
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    threshold_deg: Option<f64>,
     #[command(flatten)]
     run: crate::args::RunArgs,
     /// Simulate each error type alone, then all combined.
@@ -136,11 +149,12 @@ fn scenario(a: &SimulateArgs) -> Result<Scenario> {
         || a.wn.is_some()
         || a.bi_step.is_some()
         || a.bi_rrw.is_some()
-        || a.bi_gm.is_some();
+        || a.bi_gm.is_some()
+        || a.device.is_some();
     let mut sc = match &a.scenario {
         Some(path) => {
             if a.omega.is_some() || a.signal.is_some() || a.csv.is_some() || flags_noise {
-                anyhow::bail!("--scenario gives the signal and noise; do not combine it with --omega/--signal/--csv/--rb/--sf/--wn/--bi-*");
+                anyhow::bail!("--scenario gives the signal and noise; do not combine it with --omega/--signal/--csv/--rb/--sf/--wn/--bi-*/--device");
             }
             let text = std::fs::read_to_string(path)
                 .with_context(|| format!("cannot read {}", path.display()))?;
@@ -164,8 +178,23 @@ fn scenario(a: &SimulateArgs) -> Result<Scenario> {
                 bias_instability,
                 ..Default::default()
             };
+            let noise = match &a.device {
+                Some(device) => {
+                    gyrodrift::noise::presets::get(device)?;
+                    NoiseInput::Device {
+                        device: device.clone(),
+                        spec: None,
+                        calibration: if a.uncalibrated {
+                            Calibration::Uncalibrated
+                        } else {
+                            Calibration::BiasCapture
+                        },
+                    }
+                }
+                None => noise.into(),
+            };
             Scenario {
-                noise: noise.into(),
+                noise,
                 ..Scenario::new(signal)
             }
         }
@@ -223,29 +252,30 @@ pub fn main(a: SimulateArgs) -> Result<()> {
         println!("{}", sc.to_json());
         return Ok(());
     }
-    if a.breakdown {
+    if let Some(t) = a.threshold_deg.filter(|t| !(t.is_finite() && *t > 0.0)) {
+        anyhow::bail!("--threshold-deg {t}: must be a number of degrees > 0");
+    }
+    let parts = if a.breakdown {
         let mut parts = Vec::new();
         for (kind, part) in sc.breakdown()? {
             let label = kind.map_or("combined", |k| k.code());
             let summary = simulate(&part, a.run.threads, label)?;
             parts.push((kind, part, summary));
         }
-        if a.json {
-            println!("{}", output::breakdown_json(&sc, &parts, !a.no_curve));
-        } else {
-            print!("{}", output::header(&sc));
-            for (kind, _, s) in &parts {
-                let name = kind.map_or("all combined", |k| k.name());
-                print!("\n{name}\n{}", output::table(s));
-            }
-        }
+        parts
     } else {
         let s = simulate(&sc, a.run.threads, "simulating")?;
-        if a.json {
-            println!("{}", output::summary_json(&sc, &s, !a.no_curve));
-        } else {
-            print!("{}{}", output::header(&sc), output::table(&s));
-        }
+        vec![(None, sc.clone(), s)]
+    };
+    let out = output::Results {
+        scenario: &sc,
+        parts: &parts,
+        threshold_deg: a.threshold_deg,
+    };
+    match (a.json, a.breakdown) {
+        (true, true) => println!("{}", out.breakdown_json(!a.no_curve)),
+        (true, false) => println!("{}", out.summary_json(!a.no_curve)),
+        (false, _) => print!("{}", out.text()),
     }
     Ok(())
 }

@@ -2,7 +2,7 @@
 //! the simulation's noise model at a sampling rate, with every step shown.
 
 use anyhow::{Context, Result};
-use gyrodrift::noise::presets::{self, Preset};
+use gyrodrift::noise::presets::{self, Calibration, Preset};
 use gyrodrift::noise::spec::{BiasCapture, DensityReading, GyroSpec};
 use gyrodrift::noise::units::Quantity;
 use serde_json::json;
@@ -12,12 +12,18 @@ use std::path::PathBuf;
 #[command(
     after_help = "Figures take their unit, written with or without a space: 0.005dps/rtHz, '0.005 °/s/√Hz', \
 5mdps/rtHz, 0.3deg/rth, 8deg/h, 3%, 16.4LSB/(deg/s), 8.75mdps/LSB, 2000dps. ASCII spellings: deg for °, rt or sqrt \
-for √, dps for °/s. With --device the flags override the preset's figures."
+for √, dps for °/s; a decimal comma reads as a point (0,005dps/rtHz). With --device the flags override the preset's \
+figures, and the preset is calibrated by a 5 s bias capture at rest unless --uncalibrated or a capture is given. \
+Figures far outside what datasheets give are warned about, with the usual range."
 )]
 pub struct SpecArgs {
     /// A device preset (see --list), e.g. mpu-6050.
     #[arg(long, value_name = "NAME")]
     device: Option<String>,
+    /// With --device: no bias capture, the datasheet's zero-rate offset as is
+    /// [default: a 5 s bias capture at rest].
+    #[arg(long, requires = "device", conflicts_with_all = ["capture", "capture_samples"])]
+    uncalibrated: bool,
     /// List the device presets.
     #[arg(long)]
     list: bool,
@@ -120,16 +126,26 @@ pub fn main(a: SpecArgs) -> Result<()> {
         Some(name) => Some(presets::get(name)?),
         None => None,
     };
-    let base = match (&preset, &a.file) {
-        (Some(p), _) => p.spec.clone(),
+    let calibration = if a.uncalibrated {
+        Calibration::Uncalibrated
+    } else {
+        Calibration::BiasCapture
+    };
+    let spec = match (&preset, &a.file) {
+        (Some(p), _) => {
+            let flags = overlay(&a, GyroSpec::default());
+            presets::with_overrides(&p.id, Some(&flags), calibration)?
+        }
         (None, Some(path)) => {
             let text = std::fs::read_to_string(path)
                 .with_context(|| format!("cannot read {}", path.display()))?;
-            GyroSpec::from_json(&text).with_context(|| path.display().to_string())?
+            overlay(
+                &a,
+                GyroSpec::from_json(&text).with_context(|| path.display().to_string())?,
+            )
         }
-        (None, None) => GyroSpec::default(),
+        (None, None) => overlay(&a, GyroSpec::default()),
     };
-    let spec = overlay(&a, base);
     if spec == GyroSpec::default() {
         anyhow::bail!("give --device NAME (see --list), --file SPEC.json or datasheet figures (--nd, --bi, …; see --help)");
     }
@@ -137,8 +153,12 @@ pub fn main(a: SpecArgs) -> Result<()> {
     if a.json {
         println!(
             "{}",
-            serde_json::to_string_pretty(&json!({ "preset": preset, "conversion": c }))
-                .expect("json")
+            serde_json::to_string_pretty(&json!({
+                "preset": preset,
+                "calibration": preset.as_ref().map(|_| calibration),
+                "conversion": c,
+            }))
+            .expect("json")
         );
         return Ok(());
     }
@@ -150,7 +170,7 @@ pub fn main(a: SpecArgs) -> Result<()> {
         for n in &p.notes {
             println!("  note: {n}");
         }
-        println!();
+        println!("calibration: {}\n", calibration.describe());
     }
     println!("datasheet figures:");
     let v = serde_json::to_value(&spec).expect("json");
@@ -172,6 +192,9 @@ pub fn main(a: SpecArgs) -> Result<()> {
     }
     for n in &c.notes {
         println!("note: {n}");
+    }
+    for w in &c.warnings {
+        println!("warning: {}: {}", w.field, w.message);
     }
     println!(
         "\nnoise model (simulation units, scenario JSON \"noise\"):\n{}",
