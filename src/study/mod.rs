@@ -37,6 +37,7 @@
 
 pub mod analytical;
 pub mod budget;
+pub mod columns;
 pub mod grid;
 pub mod levels;
 pub mod magnitude;

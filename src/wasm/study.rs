@@ -12,6 +12,7 @@
 //! new Study(name, params)  ─► info(): {jobs: [{runs, samples}], run_steps}
 //! study.run([job, start, end, …], progress) ─► {metrics, curves}   (any worker)
 //! study.reduce([{tasks, metrics, curves}, …]) ─► {table, csv}       (one worker)
+//! columnLabel("rms_mean_deg")                    ─► "RMS mean, °"   (a header in words, main thread)
 //! ```
 
 use super::marshal::{from_js, get_f64s, to_js, usage, Obj, OrJs};
@@ -22,6 +23,13 @@ use crate::study::{configure, Configured, JobOutput, Overrides, Plan};
 use js_sys::{Array, Function};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
+
+/// The header of a study table's column `id` (a CSV identifier, or a
+/// nested key `a.b`) in words with its unit: `study::columns::label`.
+#[wasm_bindgen(js_name = columnLabel)]
+pub fn column_label(id: &str) -> String {
+    crate::study::columns::label(id)
+}
 
 #[derive(Serialize)]
 struct JobInfo {
