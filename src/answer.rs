@@ -56,6 +56,8 @@ pub enum Piece {
         value: f64,
         /// Its unit.
         unit: String,
+        /// What it is: `duration`, `median`, `p95` or `share`.
+        what: String,
     },
     /// Words.
     Text {
@@ -137,22 +139,27 @@ fn mean_square(s: &Summary) -> f64 {
 
 fn sentence(main: &Summary, shares: &[Share]) -> Vec<Piece> {
     let words = |t: &str| Piece::Text { text: t.into() };
-    let number = |value: f64, unit: &str| Piece::Number {
+    let number = |value: f64, unit: &str, what: &str| Piece::Number {
         value,
         unit: unit.into(),
+        what: what.into(),
     };
-    let mut p = vec![words("After "), number(main.duration, "s"), words(": ")];
+    let mut p = vec![
+        words("After "),
+        number(main.duration, "s", "duration"),
+        words(": "),
+    ];
     if main.runs == 1 {
         p.extend([
-            number(main.final_deg.p50, "°"),
+            number(main.final_deg.p50, "°", "median"),
             words(" (one run: the errors are deterministic)"),
         ]);
     } else {
         p.extend([
             words("typically "),
-            number(main.final_deg.p50, "°"),
+            number(main.final_deg.p50, "°", "median"),
             words(" (median), 95 % of runs below "),
-            number(main.final_deg.p95, "°"),
+            number(main.final_deg.p95, "°", "p95"),
         ]);
     }
     match shares {
@@ -166,7 +173,7 @@ fn sentence(main: &Summary, shares: &[Share]) -> Vec<Piece> {
             };
             p.extend([
                 words(&format!("{lead}{} (", first.kind.name())),
-                number(100.0 * first.share, "%"),
+                number(100.0 * first.share, "%", "share"),
                 words(")"),
             ]);
         }
@@ -180,7 +187,7 @@ fn text(pieces: &[Piece]) -> String {
         .iter()
         .map(|p| match p {
             Piece::Text { text } => text.clone(),
-            Piece::Number { value, unit } => {
+            Piece::Number { value, unit, .. } => {
                 let v = round_significant(*value, 3);
                 match unit.as_str() {
                     "°" => format!("{v}°"),

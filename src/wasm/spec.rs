@@ -145,13 +145,15 @@ pub(crate) fn presets_json() -> Vec<serde_json::Value> {
 /// `rate`, …): `{si, dimension, si_unit, value, unit, typed_unit}`. With
 /// `unit` (the unit box beside a value box), a bare number is in that
 /// unit and a typed unit must be of its kind (`units::read`); a decimal
-/// comma reads as a point. The page's unit handling goes through here, the
+/// comma reads as a point. An error names `field` (default `value`), the
+/// input it is about. The page's unit handling goes through here, the
 /// parser of `gyrodrift spec`.
 #[wasm_bindgen(js_name = convertQuantity)]
 pub fn convert_quantity(
     text: &str,
     dimensions: JsValue,
     unit: Option<String>,
+    field: Option<String>,
 ) -> Result<JsValue, JsValue> {
     let dims: Vec<Dimension> = super::marshal::from_js(dimensions, "dimensions", false)?;
     if dims.is_empty() {
@@ -167,7 +169,7 @@ pub fn convert_quantity(
             })
         }),
     }
-    .map_err(|e| Error::param("value", text, e))
+    .map_err(|e| Error::param(field.as_deref().unwrap_or("value"), text, e))
     .js()?;
     to_js(&serde_json::json!({
         "si": r.parsed.si, "dimension": r.parsed.dim, "si_unit": r.parsed.dim.si_unit(),
@@ -297,16 +299,17 @@ mod tests {
     #[wasm_bindgen_test]
     fn quantities_through_wasm() {
         let dims = to_js(&["noise_density"]).unwrap();
-        let v = json(convert_quantity("5 mdps/rtHz", dims.clone(), None).unwrap());
+        let v = json(convert_quantity("5 mdps/rtHz", dims.clone(), None, None).unwrap());
         assert!((v["si"].as_f64().unwrap() - 5e-3f64.to_radians()).abs() < 1e-18);
         assert_eq!(v["dimension"], "noise_density");
-        let e = convert_quantity("5 deg/h", dims.clone(), None)
+        let e = convert_quantity("5 deg/h", dims.clone(), None, None)
             .err()
             .unwrap();
         assert!(js_msg(e).contains("expected a noise density"));
         // With the unit box: a bare number is in it, a decimal comma is a point,
         // a typed unit of another kind than the box's is an error.
-        let v = json(convert_quantity("0,005", dims.clone(), Some("deg/s/rtHz".into())).unwrap());
+        let v =
+            json(convert_quantity("0,005", dims.clone(), Some("deg/s/rtHz".into()), None).unwrap());
         assert!((v["si"].as_f64().unwrap() - 5e-3f64.to_radians()).abs() < 1e-18);
         assert_eq!(
             (v["value"].as_f64(), v["unit"].as_str()),

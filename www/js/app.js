@@ -3,7 +3,10 @@
 //
 //   form (datasheet units) ─ scenario() ─► Scenario JSON (simulation units, the CLI's input;
 //        in the datasheet-spec mode noise = {spec} | {device[, spec]}, see spec.js)
-//        ─► pool: plan → simulate ranges in workers → summarize each part ─► table, charts, downloads
+//        ─ estimate.js (the core's cost; asks above 10 s or 1 GB)
+//        ─► pool: plan → simulate ranges in workers → summarize each part
+//        ─► results.js (headline, shares, warnings, table, threshold), charts, downloads,
+//           compare.js (this session's runs, pinned side by side)
 //
 // The form state (every named input) is what the share link carries in the
 // URL's fragment (#…), so a link restores exactly what was typed. With
@@ -17,9 +20,12 @@
 // plain function.
 
 import * as core from './core.js';
-import { thetaChart, signalChart } from './charts.js';
+import { thetaChart, signalChart, saveButton } from './charts.js';
+import * as compare from './compare.js';
 import * as csv from './csv.js';
+import * as estimate from './estimate.js';
 import * as F from './form.js';
+import * as results from './results.js';
 import * as spec from './spec.js';
 
 const form = F.byId('form', HTMLFormElement);
@@ -35,6 +41,7 @@ spec.wire(form, {
   seed: () => fields.seed.valueAsNumber,
   onSpecChange: () => onChange(),
 });
+F.nameControls(form);
 
 // ---------------------------------------------------------------- form state
 
@@ -81,36 +88,46 @@ function signalFs(s) {
 }
 
 /**
- * `value` in `unit` in SI, read by the core's parser (one of `dimensions`);
- * a unit it does not take marks control `unitName` and names `what`.
- * @param {number} value
+ * The value box `name` read by the core with the unit `unit` of the unit
+ * box beside it (core.read: a bare number is in `unit`; a number typed
+ * with a unit of that kind is in its own; a decimal comma is a point),
+ * checked ≥ `min` in SI; an error marks the box and names `what`.
+ * @param {string} name
+ * @param {string} what
  * @param {string} unit
  * @param {string[]} dimensions
- * @param {string} unitName
- * @param {string} what
+ * @param {{min?: number}} [limits]
+ * @returns {import('./core.js').Reading}
  */
-function parse(value, unit, dimensions, unitName, what) {
-  const u = fields[unitName];
-  u.removeAttribute('aria-invalid');
+function reading(name, what, unit, dimensions, { min = -Infinity } = {}) {
+  const e = fields[name];
+  e.removeAttribute('aria-invalid');
+  /** @param {string} why @returns {never} */
+  const fail = (why) => {
+    e.setAttribute('aria-invalid', 'true');
+    throw new InputError(`${what}: ${why}`);
+  };
+  let r;
   try {
-    return core.quantity(value, unit, dimensions);
-  } catch (e) {
-    u.setAttribute('aria-invalid', 'true');
-    throw new InputError(`${what}: ${F.errorMessage(e)}`);
+    r = core.read(e.value, unit, dimensions, e.dataset.field || name);
+  } catch (err) {
+    return fail(F.errorMessage(err));
   }
+  if (r.si < min) fail(`must be ≥ ${min} (got "${e.value}")`);
+  return r;
 }
 
 /**
- * The number in input `name` in the unit select `unitName` holds, in SI.
+ * The value box `name` in the unit select `unitName` holds (or the unit
+ * typed with it), in SI.
  * @param {string} name
  * @param {string} what
  * @param {string} unitName
  * @param {string[]} dimensions
- * @param {Parameters<typeof F.num>[3]} [limits]
+ * @param {{min?: number}} [limits]
  */
 function quantity(name, what, unitName, dimensions, limits) {
-  const unit = fields[unitName].value;
-  return parse(num(name, `${what} (${unit})`, limits), unit, dimensions, unitName, what).si;
+  return reading(name, what, fields[unitName].value, dimensions, limits).si;
 }
 
 /** An angle in degrees typed in input `name`, rad. @param {string} name @param {string} what */
@@ -173,19 +190,12 @@ function noise(s, fs) {
   }
   if (s.sf_on === '1') {
     const unit = s.sf_unit === 'fraction' ? '' : s.sf_unit;
-    const v = num('sf', `scale factor (${s.sf_unit})`);
-    n.scale_factor = parse(v, unit, ['fraction'], 'sf_unit', 'scale factor').si;
+    n.scale_factor = reading('sf', 'scale factor', unit, ['fraction']).si;
   }
   if (s.wn_on === '1') {
     // A density (rad/s/√Hz) becomes the per-sample σ = ND·√fs that keeps the angle random walk.
-    const v = num('wn', 'white noise', { min: 0 });
-    const q = parse(
-      v,
-      WHITE_UNITS[s.wn_unit] ?? s.wn_unit,
-      ['rate', 'noise_density'],
-      'wn_unit',
-      'white noise',
-    );
+    const unit = WHITE_UNITS[s.wn_unit] ?? s.wn_unit;
+    const q = reading('wn', 'white noise', unit, ['rate', 'noise_density'], { min: 0 });
     n.white_noise = q.dimension === 'noise_density' ? q.si * Math.sqrt(fs) : q.si;
   }
   if (s.bi_on === '1') {
@@ -207,12 +217,28 @@ function noise(s, fs) {
       n.bias_instability = {
         gauss_markov: {
           sigma: quantity('bi_sigma', 'Gauss–Markov σ_B', 'bi_sigma_unit', ['rate'], { min: 0 }),
-          tau: num('bi_tau', 'Gauss–Markov τ (s)', { positive: true }),
+          tau: positive(
+            reading('bi_tau', 'Gauss–Markov τ', 's', ['time']).si,
+            'bi_tau',
+            'Gauss–Markov τ',
+          ),
         },
       };
     }
   }
   return n;
+}
+
+/**
+ * `v` when > 0; else an error at input `name` naming `what`.
+ * @param {number} v
+ * @param {string} name
+ * @param {string} what
+ */
+function positive(v, name, what) {
+  if (v > 0) return v;
+  fields[name].setAttribute('aria-invalid', 'true');
+  throw new InputError(`${what}: must be > 0 (got "${fields[name].value}")`);
 }
 
 /** The scenario (simulation units) for the current form. */
@@ -256,8 +282,10 @@ function conversions() {
   const n = safe(() => noise({ ...s, rb_on: '1', sf_on: '1', wn_on: '1', bi_on: '1' }, fs));
   if (typeof n === 'string') {
     for (const { code } of facts.kinds) $(`${code}-conv`).textContent = n;
+    typesWarnings(null, fs, s);
     return specDone;
   }
+  typesWarnings(n, fs, s);
   const rb = n.residual_bias;
   /** @param {number} x */
   const degH = (x) => as(x, '°/h', 'rate');
@@ -293,6 +321,51 @@ function conversions() {
   return specDone;
 }
 
+/**
+ * The paper's four types read as datasheet figures (residual bias per
+ * axis, scale factor as a sensitivity tolerance, white noise as a noise
+ * density σ/√fs, bias instability as K or σ_B as B): a warning at each
+ * ticked type far outside what datasheets give (the core's typical ranges).
+ * @param {Record<string, any> | null} n the noise of noise() with every type on
+ * @param {number} fs
+ * @param {State} s
+ */
+function typesWarnings(n, fs, s) {
+  for (const el of form.querySelectorAll('fieldset.noise > .warn')) el.remove();
+  if (!n) return;
+  const rb = n.residual_bias;
+  const bi = n.bias_instability;
+  /** @type {[string, string, number, string][]} */
+  const checks = [
+    [
+      'rb',
+      'residual_bias',
+      Array.isArray(rb) ? Math.max(...rb.map(Math.abs)) : rb.per_run_sigma,
+      'rate',
+    ],
+    ['sf', 'sensitivity_tolerance', n.scale_factor, 'fraction'],
+    ['wn', 'noise_density', n.white_noise / Math.sqrt(fs), 'noise_density'],
+    bi.gauss_markov
+      ? ['bi', 'bias_instability', bi.gauss_markov.sigma, 'rate']
+      : [
+          'bi',
+          'rate_random_walk',
+          bi.random_walk ? bi.random_walk.step * Math.sqrt(fs) : bi.rate_random_walk.k,
+          'rate_random_walk',
+        ],
+  ];
+  for (const [code, field, si, dim] of checks) {
+    const w = s[`${code}_on`] === '1' && Number.isFinite(si) ? core.typical(field, si, dim) : null;
+    if (!w) continue;
+    const p = document.createElement('p');
+    p.className = 'warn';
+    p.setAttribute('role', 'status');
+    p.dataset.testid = `warn-${code}`;
+    p.textContent = `Read as a datasheet figure: ${w}`;
+    $(`noise-${code}`).append(p);
+  }
+}
+
 // ---------------------------------------------------------------- built-in signals
 
 /** Shows the chosen built-in gait model's description (the core's). */
@@ -309,20 +382,51 @@ const thePool = F.pagePool(form);
 const controls = new F.RunControls(form);
 /**
  * @typedef {{scenario: Record<string, any>, plan: import('./pool.js').Plan, summaries: any[],
- *   preview: any, seconds: number, workers: number}} Result
+ *   preview: any, seconds: number, workers: number, headline: import('./core.js').Headline}} Result
  */
 /** @type {Result | null} */
 let lastResult = null;
 
+/** Shows the cost of running the form's scenario (nothing when the form is not valid yet). */
+function showCost() {
+  try {
+    $('cost').replaceChildren(...estimate.estimate(scenario(), F.workers(form)).text);
+  } catch (_) {
+    $('cost').replaceChildren();
+  }
+}
+
+/**
+ * The scenario to run, after asking when its estimate is above the limits
+ * (null: a bad input, shown; or the question cancelled: nothing runs).
+ */
+async function confirmedScenario() {
+  const sc = controls.input(scenario);
+  if (!sc) return null;
+  const est = controls.input(() => estimate.estimate(sc, F.workers(form)));
+  if (!est) return null;
+  if (!est.large) return sc;
+  const ok = await F.ask(F.byId('confirm', HTMLDialogElement), [
+    ...est.text,
+    ` Limits: ${estimate.LIMIT_SECONDS} s, ${estimate.LIMIT_BYTES / 1e9} GB. Run it?`,
+  ]);
+  if (!ok) $('status').textContent = 'not run: the estimate was above the limits';
+  return ok ? sc : null;
+}
+
 async function run() {
   if (controls.busy) return;
-  const sc = controls.input(scenario);
+  const sc = await confirmedScenario();
   if (!sc) return;
   const p = thePool(true);
   const done = await controls.run(async (progress, signal) => {
+    controls.phase('planning: the signal and the parts');
     /** @type {import('./pool.js').Plan} */
     const plan = await p.one({ op: 'plan', scenario: sc }, { signal });
     const previewP = p.one({ op: 'preview', scenario: sc, points: 2000 }, { signal });
+    controls.phase(
+      `preparing ${plan.parts.length} part${plan.parts.length > 1 ? 's' : ''} of ${plan.samples} samples in ${p.size} worker${p.size > 1 ? 's' : ''}`,
+    );
     const summaries = await p.simulate(sc, plan, {
       signal,
       onProgress: (d, total) => progress(d, total),
@@ -336,53 +440,30 @@ async function run() {
   } = done;
   $('status').textContent =
     `done in ${seconds.toFixed(2)} s on ${p.size} worker${p.size > 1 ? 's' : ''}`;
-  lastResult = { scenario: sc, plan, summaries, preview, seconds, workers: p.size };
+  const steps = plan.parts.reduce((a, part) => a + part.runs * plan.samples, 0);
+  estimate.measuredSpeed(steps, seconds, p.size);
+  const headline = results.headlineOf(plan, summaries);
+  lastResult = { scenario: sc, plan, summaries, preview, seconds, workers: p.size, headline };
   try {
     render(lastResult);
+    compare.add(lastResult, headline);
+    results.focusResults();
   } catch (e) {
     controls.setError(e);
   }
+  showCost();
 }
 
 // ---------------------------------------------------------------- results
 
-/** @type {Record<string, string>} */
-const testid = {
-  rb: 'rms-mean-rb',
-  sf: 'rms-mean-sf',
-  wn: 'rms-mean-wn',
-  bi: 'rms-mean-bi',
-  combined: 'rms-mean-combined',
-};
-/** The number as printed in the table's mean cell: 12 significant digits. @param {number} x */
-const full = (x) => String(Number(x.toPrecision(12)));
-
 /** @type {{destroy(): void}[]} */
 let charts = [];
-/** Shows result `r`: the table, the caption, the scenario JSON and the charts. @param {Result} r */
+/** Shows result `r`: headline, shares, warnings, table, caption, scenario JSON, charts. @param {Result} r */
 function render(r) {
-  const tbody = F.byId('table', HTMLTableElement).tBodies[0];
-  tbody.replaceChildren();
-  r.plan.parts.forEach((p, i) => {
-    const s = r.summaries[i];
-    const tr = document.createElement('tr');
-    /** @param {string} text @param {{th?: boolean, testid?: string}} [attrs] */
-    const cell = (text, attrs = {}) => {
-      const td = document.createElement(attrs.th ? 'th' : 'td');
-      td.textContent = text;
-      if (td instanceof HTMLTableCellElement && attrs.th) td.scope = 'row';
-      if (attrs.testid) td.dataset.testid = attrs.testid;
-      tr.append(td);
-    };
-    cell(p.name, { th: true });
-    cell(String(s.runs));
-    cell(full(s.rms_deg.mean), { testid: testid[p.kind] });
-    cell(fmt(s.rms_deg.sd));
-    cell(`${fmt(s.rms_deg.p5)} – ${fmt(s.rms_deg.p95)}`);
-    cell(`${fmt(s.final_deg.mean)} ± ${fmt(s.final_deg.sd)}`);
-    cell(`${fmt(s.max_deg.mean)} ± ${fmt(s.max_deg.sd)}`);
-    tbody.append(tr);
-  });
+  results.showHeadline($('headline'), r.headline);
+  results.showShares($('shares'), r.headline.shares);
+  results.showWarnings($('warnings'), r.plan.parts, r.summaries);
+  results.showTable(F.byId('table', HTMLTableElement).tBodies[0], r.plan.parts, r.summaries);
   const sig = r.scenario.signal.constant
     ? `constant ω = (${r.scenario.signal.constant.omega.map((/** @type {number} */ w) => fmt(w)).join(', ')}) rad/s`
     : r.scenario.signal.samples
@@ -391,7 +472,7 @@ function render(r) {
         ? `built-in typical stride gait:${r.scenario.signal.gait.model}`
         : 'signal';
   $('results-caption').textContent =
-    `${sig}; ${fmt(r.plan.duration)} s at ${fmt(r.plan.fs)} Hz (${r.plan.samples} samples); seed ${r.scenario.seed}; ${r.seconds.toFixed(2)} s on ${r.workers} worker(s). RMS, final and max of θ: mean ± SD over the runs; p5–p95 of the RMS over the runs.`;
+    `${sig}; ${fmt(r.plan.duration)} s at ${fmt(r.plan.fs)} Hz (${r.plan.samples} samples); seed ${r.scenario.seed}; ${r.seconds.toFixed(2)} s on ${r.workers} worker(s). The headline is the final θ over the runs of ${r.plan.parts.length > 1 ? 'all errors combined' : 'the one part'}. Table: RMS, final and max of θ, mean ± SD over the runs; p5–p95 of the RMS over the runs; degrees, 3 significant digits (the downloads hold every digit).`;
   $('scenario-json').textContent = JSON.stringify(r.scenario, null, 2);
   const sel = F.byId('curve-part', HTMLSelectElement);
   const keep = sel.value;
@@ -401,25 +482,51 @@ function render(r) {
   drawCharts();
 }
 
+/** The threshold θ in Settings, degrees (NaN when empty). */
+const threshold = () =>
+  fields.threshold_deg.value === '' ? NaN : fields.threshold_deg.valueAsNumber;
+
 function drawCharts() {
   if (!lastResult) return;
   for (const c of charts) c.destroy();
   const r = lastResult;
   const i = Number(F.byId('curve-part', HTMLSelectElement).value);
-  charts = [
-    thetaChart($('chart-theta'), r.summaries[i].curve, r.plan.parts[i].name),
-    signalChart($('chart-signal'), r.preview),
-  ];
+  const summary = r.summaries[i];
+  /** @type {import('./core.js').Crossings | null} */
+  let marks = null;
+  try {
+    marks = results.crossingsOf(summary.curve, threshold());
+  } catch (e) {
+    controls.setError(e);
+  }
+  results.showCrossings($('threshold-time'), marks, r.plan.parts[i].name, r.plan.duration);
+  const theta = thetaChart($('chart-theta'), summary.curve, r.plan.parts[i].name, marks);
+  const sig = signalChart($('chart-signal'), r.preview);
+  charts = [theta, sig];
+  saveButton($('chart-theta'), () => theta, 'gyrodrift-theta.png', `θ(t), ${r.plan.parts[i].name}`);
+  saveButton(
+    $('chart-signal'),
+    () => sig,
+    'gyrodrift-signal.png',
+    'the signal |ω| and ωx, ωy, ωz, rad/s',
+  );
+  compare.redraw();
 }
 
-/** The JSON download: the scenario and every part's summary (the CLI's `--breakdown --json`). @param {Result} r */
+/**
+ * The JSON download: the scenario, the headline and every part's summary
+ * with, when a threshold is set, its crossings (the CLI's `--breakdown
+ * --json [--threshold-deg X]`). @param {Result} r
+ */
 function breakdownJson(r) {
   /** @type {Record<string, any>} */
   const parts = {};
+  const t = threshold();
   r.plan.parts.forEach((p, i) => {
-    parts[p.kind] = { ...r.summaries[i], noise: p.scenario.noise };
+    const c = results.crossingsOf(r.summaries[i].curve, t);
+    parts[p.kind] = { ...r.summaries[i], noise: p.scenario.noise, ...(c ? { threshold: c } : {}) };
   });
-  return { scenario: r.plan.scenario, parts };
+  return { scenario: r.plan.scenario, headline: r.headline, parts };
 }
 
 const { download } = F;
@@ -454,7 +561,12 @@ function resultsCsv(r) {
   rows.push([]);
   rows.push([
     't_s',
-    ...r.plan.parts.flatMap((p) => [`${p.kind}_mean_deg`, `${p.kind}_p5_deg`, `${p.kind}_p95_deg`]),
+    ...r.plan.parts.flatMap((p) => [
+      `${p.kind}_mean_deg`,
+      `${p.kind}_p5_deg`,
+      `${p.kind}_p95_deg`,
+      `${p.kind}_p50_deg`,
+    ]),
   ]);
   const len = Math.max(...r.summaries.map((s) => s.curve.t.length));
   for (let j = 0; j < len; j++) {
@@ -463,8 +575,8 @@ function resultsCsv(r) {
       t,
       ...r.summaries.flatMap((s) =>
         j < s.curve.t.length
-          ? [s.curve.mean_deg[j], s.curve.p5_deg[j], s.curve.p95_deg[j]]
-          : ['', '', ''],
+          ? [s.curve.mean_deg[j], s.curve.p5_deg[j], s.curve.p95_deg[j], s.curve.p50_deg[j]]
+          : ['', '', '', ''],
       ),
     ]);
   }
@@ -477,11 +589,12 @@ function onChange() {
   showHide();
   gaitHelp();
   conversions();
+  showCost();
   history.replaceState(null, '', shareUrl());
 }
 
 function init() {
-  F.wirePage(form, {
+  const link = F.wirePage(form, {
     onChange,
     run,
     onResize: drawCharts,
@@ -489,6 +602,7 @@ function init() {
     controls,
   });
   $('curve-part').addEventListener('change', drawCharts);
+  fields.threshold_deg.addEventListener('input', drawCharts);
   $('dl-json').addEventListener(
     'click',
     () =>
@@ -522,10 +636,11 @@ function init() {
       $('share-out').textContent = url;
     }
   });
-  spec.restoreDevice();
+  spec.restoreDevice(link);
   showHide();
   gaitHelp();
   const specReady = Promise.resolve(conversions());
+  showCost();
   if (F.testing()) {
     /** @type {any} */ (window).gyrodrift = {
       scenario,
@@ -536,6 +651,7 @@ function init() {
       convert: spec.convert,
       panic: (/** @type {string} */ m) => thePool().panic(m),
       result: () => lastResult,
+      runs: compare.kept,
     };
   }
   document.documentElement.dataset.ready = '1';

@@ -1,6 +1,12 @@
 // @ts-check
 // Charts drawn with uPlot (vendored in www/vendor/uplot, MIT): θ(t) with its
-// 5–95 % band, and the reference signal's |ω| and components.
+// 5–95 % band, median and threshold marks, the reference signal's |ω| and
+// components, pinned runs' θ(t) overlaid, and the studies' curves.
+//
+// Every chart can be saved as PNG (savePng / saveButton): uPlot draws on a
+// canvas, whose pixels go into the PNG with the chart's title and a legend
+// drawn under it. No SVG: uPlot has no SVG output, and one would need a
+// second drawing path for every chart.
 import uPlot from '../vendor/uplot/uPlot.esm.js';
 
 /** @param {HTMLElement} el */
@@ -9,13 +15,52 @@ function width(el) {
 }
 
 /**
- * θ(t) of one part: mean over runs and the p5–p95 band, degrees.
+ * θ(t) of one part: mean and median over runs and the p5–p95 band,
+ * degrees; with `marks`, the threshold as a dashed line and the first
+ * crossings of the mean, median and p95 as vertical lines.
  * @param {HTMLElement} el
- * @param {{t: number[], mean_deg: number[], p5_deg: number[], p95_deg: number[]}} curve
+ * @param {{t: number[], mean_deg: number[], p5_deg: number[], p95_deg: number[], p50_deg: number[]}} curve
  * @param {string} name
+ * @param {import('./core.js').Crossings | null} [marks]
  */
-export function thetaChart(el, curve, name) {
+export function thetaChart(el, curve, name, marks = null) {
   el.replaceChildren();
+  /** @param {uPlot} u */
+  const drawMarks = (u) => {
+    if (!marks) return;
+    const ctx = u.ctx;
+    const { left, top, width, height } = u.bbox;
+    ctx.save();
+    ctx.strokeStyle = '#a4161a';
+    ctx.fillStyle = '#a4161a';
+    ctx.lineWidth = Math.max(1, devicePixelRatio);
+    ctx.setLineDash([6 * devicePixelRatio, 4 * devicePixelRatio]);
+    const y = u.valToPos(marks.threshold_deg, 'y', true);
+    if (y >= top && y <= top + height) {
+      ctx.beginPath();
+      ctx.moveTo(left, y);
+      ctx.lineTo(left + width, y);
+      ctx.stroke();
+    }
+    ctx.setLineDash([]);
+    ctx.font = `${11 * devicePixelRatio}px system-ui, sans-serif`;
+    /** @type {[string, number | null][]} */
+    const at = [
+      ['mean', marks.mean_s],
+      ['median', marks.median_s],
+      ['p95', marks.p95_s],
+    ];
+    at.forEach(([label, t], i) => {
+      if (t === null) return;
+      const x = u.valToPos(t, 'x', true);
+      ctx.beginPath();
+      ctx.moveTo(x, top);
+      ctx.lineTo(x, top + height);
+      ctx.stroke();
+      ctx.fillText(label, x + 3 * devicePixelRatio, top + (12 + 12 * i) * devicePixelRatio);
+    });
+    ctx.restore();
+  };
   /** @type {uPlot.Options} */
   const opts = {
     width: width(el),
@@ -27,10 +72,120 @@ export function thetaChart(el, curve, name) {
       { label: 'p5, °', stroke: '#7aa6d6', width: 1 },
       { label: `${name}: mean θ, °`, stroke: '#1d4e89', width: 2 },
       { label: 'p95, °', stroke: '#7aa6d6', width: 1 },
+      { label: 'median θ, °', stroke: '#d35400', width: 1.5, dash: [5, 3] },
     ],
     bands: [{ series: [3, 1], fill: 'rgba(29, 78, 137, 0.15)' }],
+    hooks: { draw: [drawMarks] },
   };
-  return new uPlot(opts, [curve.t, curve.p5_deg, curve.mean_deg, curve.p95_deg], el);
+  const data = [curve.t, curve.p5_deg, curve.mean_deg, curve.p95_deg, curve.p50_deg];
+  return new uPlot(opts, /** @type {uPlot.AlignedData} */ (data), el);
+}
+
+/**
+ * Pinned runs' θ(t) overlaid, one colour each, degrees: `runs` are
+ * [{label, t, y}] (the label goes into the legend); their times may differ.
+ * @param {HTMLElement} el
+ * @param {{label: string, t: number[], y: number[]}[]} runs
+ * @param {string} what the curve drawn, for the y axis ("median θ")
+ */
+export function compareChart(el, runs, what) {
+  el.replaceChildren();
+  const data = uPlot.join(runs.map((r) => /** @type {uPlot.AlignedData} */ ([r.t, r.y])));
+  /** @type {uPlot.Options} */
+  const opts = {
+    width: width(el),
+    height: 300,
+    scales: { x: { time: false } },
+    axes: [{ label: 't, s' }, { label: `${what}, °` }],
+    series: [
+      { label: 't, s' },
+      ...runs.map((r, i) => ({
+        label: r.label,
+        stroke: PALETTE[i % PALETTE.length],
+        width: 2,
+        spanGaps: true,
+      })),
+    ],
+  };
+  return new uPlot(opts, data, el);
+}
+
+/** The colour of a series as drawn (uPlot keeps it as a function). @param {uPlot} u @param {number} i */
+function strokeOf(u, i) {
+  const s = /** @type {any} */ (u.series[i]).stroke;
+  return typeof s === 'function' ? s(u, i) : s || '#222';
+}
+
+/**
+ * The chart `u` as a PNG: its canvas (axes, curves, marks), `title` above
+ * and a legend of its shown series below, on white.
+ * @param {uPlot} u
+ * @param {string} title
+ * @returns {Promise<Blob>}
+ */
+export function savePng(u, title) {
+  const src = u.ctx.canvas;
+  const r = src.width / u.width || 1;
+  const line = 18 * r;
+  const shown = u.series.map((s, i) => ({ s, i })).filter(({ s, i }) => i > 0 && s.show !== false);
+  const head = title ? line * 1.5 : 0;
+  const out = document.createElement('canvas');
+  out.width = src.width;
+  out.height = src.height + head + line * (shown.length + 0.5);
+  const ctx = /** @type {CanvasRenderingContext2D} */ (out.getContext('2d'));
+  ctx.fillStyle = '#fff';
+  ctx.fillRect(0, 0, out.width, out.height);
+  ctx.fillStyle = '#1b1f24';
+  ctx.font = `600 ${13 * r}px system-ui, sans-serif`;
+  if (title) ctx.fillText(title, 8 * r, line);
+  ctx.drawImage(src, 0, head);
+  ctx.font = `${12 * r}px system-ui, sans-serif`;
+  shown.forEach(({ s, i }, k) => {
+    const y = head + src.height + line * (k + 0.5);
+    ctx.fillStyle = strokeOf(u, i);
+    ctx.fillRect(8 * r, y + 4 * r, 18 * r, 4 * r);
+    ctx.fillStyle = '#1b1f24';
+    ctx.fillText(String(s.label ?? ''), 32 * r, y + 10 * r);
+  });
+  return new Promise((resolve, reject) =>
+    out.toBlob(
+      (b) => (b ? resolve(b) : reject(new Error('the PNG could not be made'))),
+      'image/png',
+    ),
+  );
+}
+
+/**
+ * A "Save PNG" button after `el` for the chart `chart()` returns (the
+ * current one when clicked), downloaded as `file`; replaces an earlier
+ * button of `el`.
+ * @param {HTMLElement} el
+ * @param {() => uPlot | null | undefined} chart
+ * @param {string} file
+ * @param {string} title
+ */
+export function saveButton(el, chart, file, title) {
+  const id = `${el.id || 'chart'}-png`;
+  document.getElementById(id)?.remove();
+  const b = document.createElement('button');
+  b.type = 'button';
+  b.id = id;
+  b.className = 'save-png';
+  b.dataset.testid = id;
+  b.textContent = 'Save PNG';
+  b.setAttribute('aria-label', `Save the chart “${title}” as PNG`);
+  b.addEventListener('click', async () => {
+    const u = chart();
+    if (!u) return;
+    const blob = await savePng(u, title);
+    const a = document.createElement('a');
+    a.href = URL.createObjectURL(blob);
+    a.download = file;
+    a.click();
+    setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+  });
+  el.after(b);
+  return b;
 }
 
 /**
@@ -56,6 +211,9 @@ export function signalChart(el, p) {
   };
   return new uPlot(opts, [p.t, p.norm, p.x, p.y, p.z], el);
 }
+
+/** Numbers the study charts' boxes (their PNG buttons' ids). */
+let serial = 0;
 
 const PALETTE = [
   '#1d4e89',
@@ -110,5 +268,12 @@ export function xyChart(el, { title, x, xLabel, yLabel, series, logX = false, he
       })),
     ],
   };
-  return new uPlot(opts, [x, ...series.map((s) => s.y)], box);
+  const u = new uPlot(opts, [x, ...series.map((s) => s.y)], box);
+  const name = (title || yLabel)
+    .replace(/[^\w.-]+/g, '-')
+    .replace(/^-|-$/g, '')
+    .toLowerCase();
+  box.id = `xy-${++serial}`;
+  saveButton(box, () => u, `gyrodrift-${name}.png`, title || yLabel);
+  return u;
 }

@@ -10,7 +10,10 @@
 //   await load()                     once per page, before the form is built
 //   meta()                           the facts, read once and kept
 //   si(0.5, '°/√h', ['noise_density']) → rad/√s (the core's number)
+//   read('5 mdps/rtHz', '°/s/√Hz', ['noise_density']) → a value box with the unit box beside it
 //   inUnit(x, '°/h', 'rate')         an SI value in a display unit
+//   typical(field, si, dimension)    a datasheet-range warning, or undefined
+//   headline(parts), crossings(curve, deg), cost(scenario, workers), columnLabel(id)
 
 import init, * as gd from '../pkg/gyrodrift.js';
 import { wasmModule } from './pool.js';
@@ -22,11 +25,21 @@ import { wasmModule } from './pool.js';
  * @typedef {{name: string, label: string, dimensions: string[]}} SpecField a GyroSpec figure and the dimensions it takes
  * @typedef {{name: string, description: string, mean_magnitude: number, stride_time: number, harmonics: number}} GaitModel
  * @typedef {{id: string, name: string, source: string, revision: string, spec: Record<string, any>, notes: string[], missing: string[]}} Preset
- * @typedef {{duration: number, fs: number, runs: number, seed: number, max_runs: number, max_samples: number}} Defaults
+ * @typedef {{duration: number, fs: number, runs: number, seed: number, max_runs: number, max_samples: number,
+ *   device: string, calibration: {bias_capture: {samples?: number, duration?: string}, describe: string}}} Defaults
  * @typedef {{version: string, lanes: number, kinds: Kind[], dimensions: Record<string, Dimension>,
  *   spec_fields: SpecField[], gait_models: GaitModel[], presets: Preset[],
  *   studies: {name: string, about: string}[], defaults: Defaults}} Meta
  * @typedef {{si: number, dimension: string, si_unit: string}} Parsed
+ * @typedef {Parsed & {value: number, unit: string, typed_unit: boolean}} Reading a value box read with its unit box
+ * @typedef {{value: number, unit: string, what: string} | {text: string}} Piece a piece of the headline: a number with its unit, or words
+ * @typedef {{kind: string, mean_square_deg2: number, share: number}} Share a type's mean-square share of the final error
+ * @typedef {{duration: number, runs: number, median_deg: number, p95_deg: number, shares: Share[],
+ *   sentence: Piece[], text: string}} Headline src/answer.rs
+ * @typedef {{threshold_deg: number, mean_s: number | null, median_s: number | null, p95_s: number | null}} Crossings
+ * @typedef {{kind: string, runs: number, run_steps: number, ns_per_run_step: number}} PartCost
+ * @typedef {{samples: number, fs: number, parts: PartCost[], run_steps: number, prepared_bytes: number,
+ *   results_bytes: number, peak_bytes: number, seconds: number}} Cost src/cost.rs
  */
 
 /** @type {Promise<Meta> | null} */
@@ -57,8 +70,46 @@ export function meta() {
  */
 export function quantity(value, unit, dimensions) {
   meta();
-  return gd.convertQuantity(`${value} ${unit}`, dimensions);
+  return gd.convertQuantity(`${value} ${unit}`, dimensions, undefined, undefined);
 }
+
+/**
+ * The value box `text` ("5 mdps/rtHz", "0,005", "8") read with the unit
+ * box `unit` beside it by the core (noise::units::read): a bare number is
+ * in `unit`, a typed unit must be of its kind and of one of `dimensions`.
+ * Throws the core's error, about `field`.
+ * @param {string} text
+ * @param {string} unit
+ * @param {string[]} dimensions
+ * @param {string} field
+ * @returns {Reading}
+ */
+export function read(text, unit, dimensions, field) {
+  meta();
+  return gd.convertQuantity(text, dimensions, unit, field);
+}
+
+/**
+ * The core's warning when `si` (of `dimension`) lies far outside what
+ * datasheets give spec field `field`; undefined inside the usual range.
+ * @param {string} field
+ * @param {number} si
+ * @param {string} dimension
+ * @returns {string | undefined}
+ */
+export const typical = (field, si, dimension) => gd.checkTypical(field, si, dimension);
+
+/** The headline of a run's parts. @param {{kind: string, summary: any}[]} parts @returns {Headline} */
+export const headline = (parts) => gd.headline(parts);
+
+/** First crossings of `deg` by a summary's curve. @param {any} curve @param {number} deg @returns {Crossings} */
+export const crossings = (curve, deg) => gd.crossings(curve, deg);
+
+/** A scenario's cost on `workers` workers. @param {any} scenario @param {number} workers @returns {Cost} */
+export const cost = (scenario, workers) => gd.cost(scenario, workers);
+
+/** A study column's header in words with its unit. @param {string} id */
+export const columnLabel = (id) => gd.columnLabel(id);
 
 /** `value` in `unit`, in SI. @param {number} value @param {string} unit @param {string[]} dimensions */
 export const si = (value, unit, dimensions) => quantity(value, unit, dimensions).si;

@@ -126,6 +126,75 @@ export function fieldControls(root, field) {
   );
 }
 
+/**
+ * A result as the page shows it: 3 significant digits (the downloads, the
+ * scenario JSON and each number's data-value keep full precision).
+ * @param {number} x
+ */
+export function sig3(x) {
+  return Number.isFinite(x) ? String(Number(x.toPrecision(3))) : String(x);
+}
+
+/**
+ * A displayed number: its rounded text (sig3) and unit, with the full value
+ * in `data-value` (what tests and other pages read).
+ * @param {number} value
+ * @param {string} [unit] '°' is written without a space
+ * @param {string} [testid]
+ */
+export function numberSpan(value, unit = '', testid = '') {
+  const e = document.createElement('span');
+  e.className = 'num';
+  e.dataset.value = String(value);
+  if (testid) e.dataset.testid = testid;
+  e.textContent = `${sig3(value)}${unit === '°' || unit === '' ? unit : ` ${unit}`}`;
+  return e;
+}
+
+/**
+ * Gives every control whose label is only "unit" or "given as" an
+ * accessible name that says what it is ("residual bias unit", "white noise
+ * given as"): the name of its spec field, of the value beside it
+ * (data-label), or of its fieldset.
+ * @param {ParentNode} root
+ */
+export function nameControls(root) {
+  for (const el of root.querySelectorAll('select, input')) {
+    if (!(el instanceof HTMLElement) || el.hasAttribute('aria-label')) continue;
+    const own = labelText(el);
+    if (!/^(unit|given as)$/i.test(own)) continue;
+    const field = el.closest('.specfield')?.querySelector('label');
+    const beside = el.closest('.row')?.querySelector('[data-label]');
+    const legend = el.closest('fieldset')?.querySelector('legend');
+    const context =
+      (field && labelText(field)) ||
+      (beside instanceof HTMLElement && beside.dataset.label) ||
+      legend?.textContent?.replace(/\s+/g, ' ').trim() ||
+      '';
+    if (!context) continue;
+    const name = context.replace(/^[A-Z](?=[a-z])/, (c) => c.toLowerCase());
+    el.setAttribute('aria-label', `${name} ${own.toLowerCase()}`);
+  }
+}
+
+/**
+ * Asks `question` in the modal `dialog` (its buttons: value "run" and
+ * "cancel"); resolves true for "run", false for anything else (Cancel,
+ * Escape).
+ * @param {HTMLDialogElement} dialog
+ * @param {(Node | string)[]} question
+ * @returns {Promise<boolean>}
+ */
+export function ask(dialog, question) {
+  const body = dialog.querySelector('[data-question]');
+  body?.replaceChildren(...question);
+  dialog.returnValue = '';
+  dialog.showModal();
+  return new Promise((resolve) =>
+    dialog.addEventListener('close', () => resolve(dialog.returnValue === 'run'), { once: true }),
+  );
+}
+
 /** Short number for explanations (4 significant digits). @param {number} x */
 export function fmt(x) {
   if (!Number.isFinite(x)) return String(x);
@@ -202,8 +271,13 @@ export function num(form, name, what, { min = -Infinity, positive = false, integ
 
 /** Offers `text` as a file download named `name`. @param {string} name @param {string} type @param {string} text */
 export function download(name, type, text) {
+  downloadBlob(name, new Blob([text], { type }));
+}
+
+/** Offers `blob` as a file download named `name`. @param {string} name @param {Blob} blob */
+export function downloadBlob(name, blob) {
   const a = document.createElement('a');
-  a.href = URL.createObjectURL(new Blob([text], { type }));
+  a.href = URL.createObjectURL(blob);
   a.download = name;
   a.click();
   setTimeout(() => URL.revokeObjectURL(a.href), 1000);
@@ -283,6 +357,10 @@ export class RunControls {
     this.error = $('error');
     /** The running work's controller, null when idle. @type {AbortController | null} */
     this.controller = null;
+    /** When the current run started, ms (performance.now()). */
+    this.t0 = 0;
+    /** The ticker of the current phase (phase()), null when progress is counted. @type {ReturnType<typeof setInterval> | null} */
+    this.ticker = null;
     this.cancelButton.addEventListener('click', () => this.cancel());
     document.addEventListener('keydown', (e) => {
       if (e.key === 'Escape') this.cancel();
@@ -339,6 +417,27 @@ export class RunControls {
   }
 
   /**
+   * Shows a phase of the work that counts no run-steps (planning, making
+   * the signal ready): the bar moves without a value and the status says
+   * `text` with the time since the run started, until progress() is called.
+   * @param {string} text
+   */
+  phase(text) {
+    this.stopTicker();
+    this.bar.removeAttribute('value');
+    const show = () => {
+      this.status.textContent = `${text} · ${((performance.now() - this.t0) / 1000).toFixed(1)} s`;
+    };
+    show();
+    this.ticker = setInterval(show, 250);
+  }
+
+  stopTicker() {
+    if (this.ticker !== null) clearInterval(this.ticker);
+    this.ticker = null;
+  }
+
+  /**
    * Runs `work(progress, signal)` with the progress bar and status line; a
    * cancel (an AbortError) or a failure is shown, not thrown. Returns
    * {out, seconds}, or null when cancelled, failed or already busy.
@@ -355,9 +454,10 @@ export class RunControls {
     this.cancelButton.disabled = false;
     this.bar.value = 0;
     this.status.textContent = start;
-    const t0 = performance.now();
+    const t0 = (this.t0 = performance.now());
     /** @type {ShowProgress} */
     const progress = (done, total, detail = '') => {
+      this.stopTicker();
       this.bar.value = total > 0 ? done / total : 0;
       const el = (performance.now() - t0) / 1000;
       const left = eta(done > 0 ? (el * (total - done)) / done : NaN);
@@ -377,6 +477,8 @@ export class RunControls {
       }
       return null;
     } finally {
+      this.stopTicker();
+      if (!this.bar.hasAttribute('value')) this.bar.value = 0;
       this.controller = null;
       this.runButton.disabled = false;
       this.cancelButton.disabled = true;

@@ -6,16 +6,21 @@
 // worker of its own (one-worker Pool, so a running simulation neither
 // blocks the conversions nor cancels them):
 //
-//   form ─ specInput(s) ─► GyroSpec JSON ({value, unit} per figure)
+//   form ─ specFromForm() ─► GyroSpec JSON ({value, unit} per figure: a value box read with
+//        the unit box beside it by the core, core.read: "5 mdps/rtHz" or "0,005" in the box's unit)
 //        ─► worker 'spec' (convertSpec = noise::spec::convert_json at the signal's fs) ─► lines, notes, missing
-//   run:   scenario.noise = {device} | {device, spec: added figures} | {spec}   (gyrodrift simulate reads the same)
+//   run:   scenario.noise = {device} | {device, spec: added figures} | {spec}, with
+//          calibration: 'uncalibrated' when a device's bias is left as is (gyrodrift simulate reads the same)
 //   check: worker 'checkSpec' (allan::check_spec_json) ─► ADEV of run 0's noise at rest, plotted with N, B, K lines
 //   file:  worker 'import' (importCsv, as the signal's CSV) ─► worker 'allan' (allan::analyze_json) ─► fit ─► "use this spec"
 //
 // The fields, their labels and the units offered for each, and the device
 // presets are the core's (core.js meta(): spec_fields, dimensions, presets);
 // a library error marks the controls of the field it names (its `field`,
-// form.js fieldControls) and the field's label goes before its message.
+// form.js fieldControls) and the field's label goes before its message; a
+// figure far outside what datasheets give is flagged at its field with the
+// usual range (the conversion's warnings). The page opens on the core's
+// default device, calibrated by the core's default bias capture.
 import uPlot from '../vendor/uplot/uPlot.esm.js';
 import { Pool } from './pool.js';
 import * as core from './core.js';
@@ -41,7 +46,7 @@ let QUANTITIES = [];
  *   gives them ("0.005 deg/s/rtHz"), notes and the fields the datasheet lacks
  * @typedef {{value: number, unit: string}} Quantity
  * @typedef {{name: string, value: number, unit: string, note: string}} Line
- * @typedef {{lines: Line[], notes: string[], missing: string[]}} Conversion
+ * @typedef {{lines: Line[], notes: string[], missing: string[], warnings: {field: string, message: string}[]}} Conversion
  * @typedef {{value: number, datasheet: number, datasheet_unit: string, tau_range: number[]}} Coefficient
  * @typedef {{tau: number, m: number, adev: number, ci_low: number, ci_high: number, edf: number, alpha: number}} AdevPoint
  * @typedef {{axis: string, adev: {points: AdevPoint[], confidence: number}, fit: Record<string, Coefficient | undefined>}} Axis
@@ -81,6 +86,34 @@ function label(field) {
 /** A bad input of the spec form, naming its field path as the core's errors do. @param {string} message @param {string} field */
 const specError = (message, field) => Object.assign(new InputError(message), { field });
 
+/** The dimensions a figure of field path `field` may have (the core's). @param {string} field */
+function dimensions(field) {
+  if (field === 'bias_capture.duration') return ['time'];
+  const base = field.replace(/\[.*/, '');
+  return core.meta().spec_fields.find((x) => x.name === base)?.dimensions ?? [];
+}
+
+/**
+ * The figure in value box `name` read with the unit box `unitName` beside
+ * it (core.read: a bare number is in the box's unit, a typed unit wins
+ * when of its kind, a decimal comma is a point), as {value, unit}; ''
+ * when empty. Throws the core's error, naming `field`.
+ * @param {string} name
+ * @param {string} unitName
+ * @param {string} field
+ * @returns {Quantity | ''}
+ */
+function figure(name, unitName, field) {
+  const text = f[name].value.trim();
+  if (text === '') return '';
+  try {
+    const r = core.read(text, f[unitName].value, dimensions(field), field);
+    return { value: r.value, unit: r.unit };
+  } catch (e) {
+    throw specError(errorMessage(e), field);
+  }
+}
+
 /**
  * A finite number typed in input `name`, '' when empty; throws naming `field`.
  * @param {string} name
@@ -95,16 +128,13 @@ function value(name, field) {
   return e.valueAsNumber;
 }
 
-/** @param {number} v @param {string} unit @returns {Quantity} */
-const quantity = (v, unit) => ({ value: v, unit: unit.trim() });
-
 /** The spec the form holds (GyroSpec JSON; empty figures left out). */
 export function specFromForm() {
   /** @type {Record<string, any>} */
   const spec = {};
   for (const k of QUANTITIES) {
-    const v = value(`sp_${k}`, k);
-    if (v !== '') spec[k] = quantity(v, f[`sp_${k}_unit`].value);
+    const q = figure(`sp_${k}`, `sp_${k}_unit`, k);
+    if (q !== '') spec[k] = q;
   }
   if (f.sp_reading.value === 'one_sided') spec.density_reading = 'one_sided';
   const mode = f.sp_bias.value;
@@ -117,17 +147,17 @@ export function specFromForm() {
       );
     spec.bias_capture = { samples: n };
   } else if (mode === 'duration') {
-    const s = value('sp_cap_s', 'bias_capture.duration');
+    const s = figure('sp_cap_s', 'sp_cap_s_unit', 'bias_capture.duration');
     if (s === '')
       throw specError(
         "bias capture (bias_capture.duration): enter the capture's duration",
         'bias_capture.duration',
       );
-    spec.bias_capture = { duration: quantity(s, f.sp_cap_s_unit.value) };
+    spec.bias_capture = { duration: s };
   } else if (mode === 'fixed') {
     spec.residual_bias = ['sp_rbx', 'sp_rby', 'sp_rbz'].map((n, i) => {
-      const v = value(n, `residual_bias[${i}]`);
-      return quantity(v === '' ? 0 : v, f.sp_rb_unit.value);
+      const q = figure(n, 'sp_rb_unit', `residual_bias[${i}]`);
+      return q === '' ? { value: 0, unit: f.sp_rb_unit.value.trim() } : q;
     });
   }
   return spec;
@@ -145,10 +175,23 @@ function parseQuantity(text) {
 /** @param {Quantity} a @param {Quantity} b */
 const same = (a, b) => a.value === b.value && a.unit === b.unit;
 
+/** The core's default calibration of a preset: its bias capture ({duration: "5 s"}). */
+const defaultCapture = () => core.meta().defaults.calibration.bias_capture;
+
+/** Whether the form's bias capture `c` is the default one. @param {any} c */
+function isDefaultCapture(c) {
+  const d = defaultCapture();
+  if (!c || c.samples !== d.samples) return false;
+  if (!c.duration || !d.duration) return c.duration === d.duration;
+  return same(parseQuantity(d.duration), c.duration);
+}
+
 /**
  * The scenario's `noise` for the spec mode: `{device}` when the form holds
- * the preset's figures, `{device, spec}` when figures were only added or
- * changed, `{spec}` when one of the preset's figures was cleared.
+ * the preset's figures and its default bias capture, `{device, spec}` when
+ * figures were only added or changed, `{spec}` when one of the preset's
+ * figures was cleared; `calibration: 'uncalibrated'` when a device's bias
+ * is left as is.
  */
 export function noiseInput() {
   const spec = specFromForm();
@@ -159,6 +202,7 @@ export function noiseInput() {
   const overrides = {};
   for (const [k, v] of Object.entries(spec)) {
     const pv = p.spec[k];
+    if (k === 'bias_capture' && isDefaultCapture(v)) continue;
     if (QUANTITIES.includes(k)) {
       if (pv === undefined || !same(parseQuantity(pv), v)) overrides[k] = v;
     } else if (JSON.stringify(pv) !== JSON.stringify(v)) overrides[k] = v;
@@ -168,19 +212,32 @@ export function noiseInput() {
       if (p.spec[k] !== (spec[k] || 'two_sided')) return { spec };
     } else if (!(k in spec)) return { spec }; // a preset figure was cleared
   }
-  return Object.keys(overrides).length ? { device: id, spec: overrides } : { device: id };
+  /** @type {Record<string, any>} */
+  const out = { device: id };
+  if (Object.keys(overrides).length) out.spec = overrides;
+  if (!spec.bias_capture && !spec.residual_bias) out.calibration = 'uncalibrated';
+  return out;
 }
 
 // ---------------------------------------------------------------- device picker
 
-/** Clears the spec figures (units back to their defaults). */
+/** Clears the spec figures (units back to their defaults) and sets the core's default bias capture. */
 function clearForm() {
   for (const k of QUANTITIES) {
     f[`sp_${k}`].value = '';
     f[`sp_${k}_unit`].value = f[`sp_${k}_unit`].defaultValue;
   }
   f.sp_reading.value = 'two_sided';
-  f.sp_bias.value = 'none';
+  const cap = defaultCapture();
+  if (cap.duration) {
+    const q = parseQuantity(cap.duration);
+    f.sp_bias.value = 'duration';
+    f.sp_cap_s.value = String(q.value);
+    f.sp_cap_s_unit.value = q.unit;
+  } else {
+    f.sp_bias.value = 'samples';
+    f.sp_cap_n.value = String(cap.samples);
+  }
 }
 
 /** Fills the form with preset `id`'s figures; empty figures are marked "not on the datasheet". @param {string} id */
@@ -228,6 +285,8 @@ function fillPreset(id) {
     ` — ${p.source}, ${p.revision}.`,
     document.createElement('br'),
     `Not on the datasheet (left error-free unless you enter them): ${miss || 'none'}.`,
+    document.createElement('br'),
+    `Calibration: ${core.meta().defaults.calibration.describe}; choose "uncalibrated" under "Bias after start-up" to simulate the zero-rate offset as is.`,
     ul,
   );
 }
@@ -263,6 +322,26 @@ function showError(e) {
   box.hidden = false;
 }
 
+/**
+ * Shows each warning of the conversion (a figure far outside what
+ * datasheets give, with the usual range) under the controls of its field.
+ * @param {{field: string, message: string}[]} warnings
+ */
+function showWarnings(warnings) {
+  for (const el of form.querySelectorAll('#spec .warn')) el.remove();
+  for (const w of warnings) {
+    const [control] = fieldControls($('spec'), w.field);
+    const host = control?.closest('.specfield, .row');
+    if (!host) continue;
+    const p = document.createElement('p');
+    p.className = 'warn';
+    p.setAttribute('role', 'status');
+    p.dataset.testid = `warn-${w.field}`;
+    p.textContent = `${label(w.field.replace(/\[.*/, ''))}: ${w.message}`;
+    host.append(p);
+  }
+}
+
 let seq = 0;
 /** Converts the form's spec at the signal's fs and lists every step (what `gyrodrift spec --json` prints). */
 export async function convert() {
@@ -292,6 +371,7 @@ export async function convert() {
   showError('');
   /** @type {Conversion} */
   const c = out.conversion;
+  showWarnings(c.warnings);
   const tbody = byId('sp-lines', HTMLTableElement).tBodies[0];
   tbody.replaceChildren(
     ...c.lines.map((l) => {
@@ -666,20 +746,29 @@ export function wire(theForm, h) {
     if (file) analyzeRecording(file.name, new Uint8Array(await file.arrayBuffer()));
   });
   sel.append(...presets.map((p) => new Option(`${p.name} — ${p.source}, ${p.revision}`, p.id)));
+  // The page opens on the core's default device, with its default calibration.
+  sel.value = meta.defaults.device;
+  fillPreset(sel.value);
 }
 
-/** Fills the form from the device in the current selection (after a share link restored it). */
-export function restoreDevice() {
+/**
+ * Fills the form from the device in the current selection after a share
+ * link's state `link` was applied: a link naming the device but none of
+ * the figures gets the device's figures (own figures: an empty form);
+ * otherwise the link carries the figures as typed and only the missing
+ * ones are marked.
+ * @param {Record<string, string> | null} link
+ */
+export function restoreDevice(link) {
   const id = f.sp_device.value;
-  if (!id) return;
   const p = presets.find((x) => x.id === id);
-  if (!p) return;
-  // A link naming only the device: fill its figures. Otherwise the link
-  // carries the figures as typed; only mark the missing ones.
-  if (QUANTITIES.every((k) => f[`sp_${k}`].value === '')) {
+  const figures = link && QUANTITIES.some((k) => `sp_${k}` in link);
+  if (link && 'sp_device' in link && !figures) {
     fillPreset(id);
+    if (!p) clearForm();
     return;
   }
+  if (!p) return;
   for (const k of p.missing) {
     const el = form.querySelector(`.specfield[data-spec=${k}]`);
     if (el) {
