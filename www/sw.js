@@ -7,6 +7,7 @@ const FILES = [
   './', 'index.html', 'manifest.webmanifest', 'icon.svg', 'css/app.css',
   'js/app.js', 'js/pool.js', 'js/worker.js', 'js/charts.js', 'js/csv.js',
   'study.html', 'js/study.js', 'js/spheremap.js', 'js/form.js', 'js/spec.js', 'js/core.js',
+  'js/results.js', 'js/compare.js', 'js/estimate.js',
   'vendor/uplot/uPlot.esm.js', 'vendor/uplot/uPlot.min.css',
   'pkg/gyrodrift.js', 'pkg/gyrodrift_bg.wasm',
 ];

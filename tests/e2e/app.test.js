@@ -46,11 +46,11 @@ async function withPage(hash, fn, allow = null) {
   );
 }
 
-test('default scenario: every RMS mean equals the CLI breakdown', async () => {
-  await withPage('', async (page) => {
+test("the paper's four types: every RMS mean equals the CLI breakdown", async () => {
+  await withPage('noise_mode=types', async (page) => {
     await runAndWait(page);
     const sc = await page.evaluate(() => window.gyrodrift.scenario());
-    // The default is the documented one: four error types on the built-in lower-back gait, 500 runs, 60 s at 128 Hz.
+    // The paper's four-type mode at its levels on the default built-in lower-back gait, 500 runs, 60 s at 128 Hz.
     assert.deepEqual(sc.signal, { gait: { model: 'lower-back' } });
     assert.equal(sc.runs, 500);
     assert.equal(sc.seed, 1);
@@ -93,7 +93,7 @@ test('default scenario: every RMS mean equals the CLI breakdown', async () => {
 });
 
 test('1 and 2 workers give identical numbers, equal to the CLI', async () => {
-  const hash = 'runs=37&seed=9&duration=10&bi_model=gm&bi_sigma=3600&bi_tau=5';
+  const hash = 'noise_mode=types&runs=37&seed=9&duration=10&bi_model=gm&bi_sigma=3600&bi_tau=5';
   const results = [];
   for (const w of [1, 2]) {
     await withPage(`${hash}&workers=${w}`, async (page) => {
@@ -114,8 +114,10 @@ test('1 and 2 workers give identical numbers, equal to the CLI', async () => {
 });
 
 test('Cancel stops the work within 100 ms and the next run works', async () => {
-  await withPage('runs=200000&wn_on=0&rb_on=0&sf_on=0', async (page) => {
+  await withPage('noise_mode=types&runs=200000&wn_on=0&rb_on=0&sf_on=0', async (page) => {
     await page.getByTestId('run').click();
+    // 1.5·10⁹ run-steps are above the page's limits: it asks first.
+    await page.getByTestId('confirm-run').click();
     await page.waitForFunction(
       () => document.querySelector('[data-testid=progress]').value > 0,
       null,
@@ -168,7 +170,7 @@ test('bad input shows an error naming the parameter; a Rust panic becomes an err
 
 test('a share link restores the scenario (datasheet units converted as documented)', async () => {
   const hash =
-    'sig_kind=constant&wn_unit=arw&wn=0.5&sf_unit=ppm&sf=3000&rb_unit=deg%2Fh&rbx=36&rby=0&rbz=-36&sig_mode=polar&w_mag=90&w_unit=deg%2Fs&w_polar=90&w_azimuth=0&fs=200&bi_on=0';
+    'noise_mode=types&sig_kind=constant&wn_unit=arw&wn=0.5&sf_unit=ppm&sf=3000&rb_unit=deg%2Fh&rbx=36&rby=0&rbz=-36&sig_mode=polar&w_mag=90&w_unit=deg%2Fs&w_polar=90&w_azimuth=0&fs=200&bi_on=0';
   await withPage(hash, async (page) => {
     const sc = await page.evaluate(() => window.gyrodrift.scenario());
     const deg = Math.PI / 180;

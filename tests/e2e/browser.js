@@ -185,12 +185,15 @@ export async function runAndWait(page, timeout = 60000) {
 
 export const KINDS = ['rb', 'sf', 'wn', 'bi', 'combined'];
 
-/** The RMS-mean cells (degrees) the page shows, by kind (absent kinds: undefined). */
+/**
+ * The RMS-mean cells (degrees) the page shows, by kind (absent kinds:
+ * undefined): their full values (data-value), not the rounded text.
+ */
 export async function rmsMeans(page) {
   const out = {};
   for (const k of KINDS) {
     const cell = page.getByTestId(`rms-mean-${k}`);
-    if (await cell.count()) out[k] = Number(await cell.textContent());
+    if (await cell.count()) out[k] = Number(await cell.getAttribute('data-value'));
   }
   return out;
 }
@@ -212,7 +215,7 @@ export function cli(scenario, { curve = false } = {}) {
   }
 }
 
-export const REL = 1e-9; // page cells print 12 significant digits; CLI and wasm agree bit for bit
+export const REL = 1e-9; // page cells carry every digit in data-value; CLI and wasm agree bit for bit
 
 /** `got` equals `want` to REL relative. */
 export function assertClose(got, want, what, rel = REL) {
