@@ -475,9 +475,10 @@ pub struct Reading {
 }
 
 /// Reads a value box: a bare number is in `unit_box`; a number typed with
-/// its unit (`"5 mdps/rtHz"`) is in that unit, which must be of the unit
-/// box's kind (when the unit box holds a unit of one of `expected`) and of
-/// one of `expected`. Decimal commas as [`split`].
+/// its unit (`"5 mdps/rtHz"`) is in that unit, which must be of one of
+/// `expected` and of the unit box's kind whenever the unit box holds a
+/// known unit (a unit box of another kind than the typed unit is a
+/// contradiction, not an override). Decimal commas as [`split`].
 ///
 /// ```
 /// use gyrodrift::noise::units::{read, Dimension};
@@ -486,7 +487,7 @@ pub struct Reading {
 /// assert_eq!((r.quantity.value, r.quantity.unit.as_str()), (5.0, "mdps/rtHz"));
 /// assert!((r.parsed.si - 0.005f64.to_radians()).abs() < 1e-18);
 /// assert_eq!(read("0,005", "deg/s/rtHz", &nd).unwrap().quantity.value, 0.005);
-/// let e = read("5 mdps/rtHz", "deg/h", &[Dimension::NoiseDensity, Dimension::Rate]).unwrap_err();
+/// let e = read("5 mdps/rtHz", "deg/h", &nd).unwrap_err();
 /// assert!(e.contains("unit box"), "{e}");
 /// ```
 pub fn read(text: &str, unit_box: &str, expected: &[Dimension]) -> Result<Reading, String> {
@@ -504,8 +505,7 @@ pub fn read(text: &str, unit_box: &str, expected: &[Dimension]) -> Result<Readin
     let boxed = parse_unit(unit_box)
         .ok()
         .filter(|_| !unit_box.is_empty())
-        .and_then(|u| Dimension::from_exponents(u.exp))
-        .filter(|d| expected.contains(d));
+        .and_then(|u| Dimension::from_exponents(u.exp));
     if let Some(d) = boxed.filter(|d| *d != parsed.dim) {
         return Err(format!(
             "`{}` is {}, but the unit box beside it says `{unit_box}` ({}); clear the unit typed in the value or choose its kind beside it",
@@ -765,7 +765,7 @@ mod tests {
     }
 
     #[test]
-    fn a_typed_unit_overrides_the_unit_box_of_its_kind_only() {
+    fn a_typed_unit_overrides_a_unit_box_of_its_kind_only() {
         let nd = [NoiseDensity];
         let r = read("5 mdps/rtHz", "deg/s/rtHz", &nd).unwrap();
         assert!(r.typed_unit);
@@ -778,6 +778,9 @@ mod tests {
         // A typed unit of another kind than the unit box's is refused…
         let e = read("5 mdps/rtHz", "°/h", &[NoiseDensity, Rate]).unwrap_err();
         assert!(e.contains("unit box") && e.contains("angular rate"), "{e}");
+        // (also when the field takes only the typed unit's kind: the unit box contradicts it)
+        let e = read("5 mdps/rtHz", "°/h", &nd).unwrap_err();
+        assert!(e.contains("unit box") && e.contains("noise density"), "{e}");
         // …and one of a kind the field does not take, whatever the unit box.
         let e = read("5 mdps/rtHz", "°/h", &[Rate]).unwrap_err();
         assert!(e.contains("expected an angular rate"), "{e}");
