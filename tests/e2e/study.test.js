@@ -135,9 +135,21 @@ test('magnitude: plots with units, table and downloads equal `gyrodrift study ma
           ['|ω|, rad/s', 'mean RMS error, °'],
           ['|ω|, rad/s', 'mean RMS error, °'],
         ]);
-        // The HTML table has the CLI's CSV columns and one row per CSV row.
-        const head = await page.locator('[data-testid=table] thead th').allTextContents();
-        assert.deepEqual(head, cliStudy(r.name, r.params, 'csv').split('\n')[0].split(','));
+        // The HTML table has the CLI's CSV columns (each header names its identifier in
+        // data-column) and one row per CSV row; the headers read as words with units.
+        const columns = cliStudy(r.name, r.params, 'csv').split('\n')[0].split(',');
+        const head = await page.$$eval('[data-testid=table] thead th', (ths) =>
+          ths.map((th) => [th.dataset.column, th.textContent]),
+        );
+        assert.deepEqual(
+          head.map(([c]) => c),
+          columns,
+        );
+        assert.deepEqual(
+          Object.fromEntries(head.filter(([c]) => ['rms_mean_deg', 'magnitude'].includes(c))),
+          { rms_mean_deg: 'RMS mean, °', magnitude: '|ω|, rad/s' },
+        );
+        for (const [c, text] of head) assert.doesNotMatch(text, /_/, `header of ${c}: ${text}`);
         assert.equal(await page.locator('[data-testid=table] tbody tr').count(), ref.rows.length);
       }
     });

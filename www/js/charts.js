@@ -17,7 +17,8 @@ function width(el) {
 /**
  * θ(t) of one part: mean and median over runs and the p5–p95 band,
  * degrees; with `marks`, the threshold as a dashed line and the first
- * crossings of the mean, median and p95 as vertical lines.
+ * crossings of the mean, median and p95 as vertical lines (el's
+ * data-marks names the marks drawn: "threshold mean median p95").
  * @param {HTMLElement} el
  * @param {{t: number[], mean_deg: number[], p5_deg: number[], p95_deg: number[], p50_deg: number[]}} curve
  * @param {string} name
@@ -27,6 +28,11 @@ export function thetaChart(el, curve, name, marks = null) {
   el.replaceChildren();
   /** @param {uPlot} u */
   const drawMarks = (u) => {
+    el.dataset.marks = marks
+      ? ['threshold', ...['mean', 'median', 'p95'].filter((k) => marks[`${k}_s`] !== null)].join(
+          ' ',
+        )
+      : '';
     if (!marks) return;
     const ctx = u.ctx;
     const { left, top, width, height } = u.bbox;

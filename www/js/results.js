@@ -191,7 +191,10 @@ export function showCrossings(el, c, name, duration) {
     if (t === null) {
       span.dataset.value = '';
       span.append(`${what} not within the duration (${sig3(duration)} s)`);
-    } else span.append(`${what} at `, numberSpan(t, 's'));
+    } else {
+      span.dataset.value = String(t);
+      span.append(`${what} at `, numberSpan(t, 's'));
+    }
     return span;
   };
   el.replaceChildren(

@@ -15,6 +15,7 @@
 // and the defaults are the core's facts (core.js meta()).
 
 import { xyChart } from './charts.js';
+import { columnLabel } from './core.js';
 import { drawSphereMap } from './spheremap.js';
 import * as csv from './csv.js';
 import * as F from './form.js';
@@ -366,6 +367,18 @@ function el(tag, text, attrs = {}) {
   return e;
 }
 
+/**
+ * A column header: the identifier in words with its unit (the core's
+ * columnLabel); the identifier itself, as the CSV and JSON name it, in
+ * data-column and the tooltip.
+ * @param {string} id
+ */
+function columnHeader(id) {
+  const th = el('th', columnLabel(id), { scope: 'col', title: id });
+  th.dataset.column = id;
+  return th;
+}
+
 /** A table of objects: one column per key (nested objects flattened as a.b). @param {Record<string, any>[]} items */
 function objectTable(items) {
   /** @param {Record<string, any>} o @param {string} [pre] @returns {[string, unknown][]} */
@@ -378,7 +391,7 @@ function objectTable(items) {
   const rows = items.map((o) => flat(o));
   const t = el('table');
   const head = el('tr');
-  for (const [k] of rows[0]) head.append(el('th', k, { scope: 'col' }));
+  for (const [k] of rows[0]) head.append(columnHeader(k));
   t.append(el('thead'));
   t.tHead?.append(head);
   const body = el('tbody');
@@ -402,7 +415,7 @@ function rowsTable(r) {
   const pages = Math.max(1, Math.ceil(n / PAGE_ROWS));
   tablePage = Math.min(Math.max(0, tablePage), pages - 1);
   const head = el('tr');
-  for (const c of cols) head.append(el('th', c, { scope: 'col' }));
+  for (const c of cols) head.append(columnHeader(c));
   const table = F.byId('table', HTMLTableElement);
   table.tHead?.replaceChildren(head);
   const frag = document.createDocumentFragment();
