@@ -215,6 +215,13 @@ test('check my spec: the plotted ADEV is `gyrodrift allan --device` on the same 
       const slope = Math.log(data[1][3] / data[1][0]) / Math.log(data[0][3] / data[0][0]);
       assert.ok(Math.abs(slope + 0.5) < 0.03, `slope ${slope}`);
       assert.match(await page.getByTestId('check-fit').textContent(), /°\/√h/);
+      // The chart saves as a PNG image.
+      const [png] = await Promise.all([
+        page.waitForEvent('download'),
+        page.getByTestId('chart-check-png').click(),
+      ]);
+      const head = [...readFileSync(await png.path()).subarray(0, 4)];
+      assert.deepEqual(head, [0x89, 0x50, 0x4e, 0x47], 'a PNG file');
     },
   );
 });

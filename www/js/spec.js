@@ -23,6 +23,7 @@
 // default device, calibrated by the core's default bias capture.
 import uPlot from '../vendor/uplot/uPlot.esm.js';
 import { Pool } from './pool.js';
+import { saveButton } from './charts.js';
 import * as core from './core.js';
 import {
   $,
@@ -484,7 +485,9 @@ function adevChart(el, adev, lines, title) {
     series,
     bands: [{ series: [3, 2], fill: 'rgba(29, 78, 137, 0.15)' }],
   };
-  return new uPlot(opts, data, el);
+  const u = new uPlot(opts, data, el);
+  saveButton(el, () => u, `gyrodrift-adev-${el.id}.png`, `Allan deviation: ${title}`);
+  return u;
 }
 
 /** The datasheet's lines from a conversion (SI): N (rad/√s), B and its floor (rad/s), K (rad/s/√s). @param {Conversion} conversion @returns {Lines} */
