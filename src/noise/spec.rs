@@ -387,13 +387,12 @@ impl GyroSpec {
         serde_json::from_str(text).map_err(|e| Error::input(format!("gyro spec: {e}")))
     }
 
-    /// Names of the datasheet figures that are absent.
-    pub fn missing(&self) -> Vec<String> {
-        let mut m = Vec::new();
-        if self.noise_density.is_none() && self.angle_random_walk.is_none() {
-            m.push("noise_density".to_string());
-        }
-        for (name, v) in [
+    /// The single-quantity figures by field name: noise density and angle
+    /// random walk first, then the others in the datasheet's order.
+    fn quantities(&self) -> [(&'static str, &Option<Quantity>); 10] {
+        [
+            ("noise_density", &self.noise_density),
+            ("angle_random_walk", &self.angle_random_walk),
             ("bias_instability", &self.bias_instability),
             ("correlation_time", &self.correlation_time),
             ("rate_random_walk", &self.rate_random_walk),
@@ -402,7 +401,16 @@ impl GyroSpec {
             ("cross_axis", &self.cross_axis),
             ("resolution", &self.resolution),
             ("full_scale", &self.full_scale),
-        ] {
+        ]
+    }
+
+    /// Names of the datasheet figures that are absent.
+    pub fn missing(&self) -> Vec<String> {
+        let mut m = Vec::new();
+        if self.noise_density.is_none() && self.angle_random_walk.is_none() {
+            m.push("noise_density".to_string());
+        }
+        for (name, v) in self.quantities().into_iter().skip(2) {
             if v.is_none() && !(name == "correlation_time" && self.bias_instability.is_none()) {
                 m.push(name.to_string());
             }
@@ -442,21 +450,11 @@ impl GyroSpec {
     /// usual range (figures whose unit does not parse are left to
     /// [`GyroSpec::convert`]'s errors).
     pub fn warnings(&self) -> Vec<FieldWarning> {
-        let mut figures: Vec<(String, &Quantity)> = [
-            ("noise_density", &self.noise_density),
-            ("angle_random_walk", &self.angle_random_walk),
-            ("bias_instability", &self.bias_instability),
-            ("correlation_time", &self.correlation_time),
-            ("rate_random_walk", &self.rate_random_walk),
-            ("zero_rate_offset", &self.zero_rate_offset),
-            ("sensitivity_tolerance", &self.sensitivity_tolerance),
-            ("cross_axis", &self.cross_axis),
-            ("resolution", &self.resolution),
-            ("full_scale", &self.full_scale),
-        ]
-        .into_iter()
-        .filter_map(|(n, q)| q.as_ref().map(|q| (n.to_string(), q)))
-        .collect();
+        let mut figures: Vec<(String, &Quantity)> = self
+            .quantities()
+            .into_iter()
+            .filter_map(|(n, q)| q.as_ref().map(|q| (n.to_string(), q)))
+            .collect();
         if let Some(b) = &self.residual_bias {
             figures.extend(
                 b.iter()

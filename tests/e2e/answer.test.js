@@ -10,30 +10,15 @@
 // Every page must show no console error and make no request outside its origin.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { execFileSync } from 'node:child_process';
-import { mkdtempSync, writeFileSync, rmSync, readFileSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
-import { open, sharedBrowser, runAndWait, assertClose, root } from './browser.js';
+import { open, sharedBrowser, runAndWait, assertClose, cli } from './browser.js';
 
 const env = sharedBrowser();
 
 /** `gyrodrift simulate --scenario (sc) --breakdown --json --no-curve …extra`, parsed. */
-function simulate(sc, ...extra) {
-  const dir = mkdtempSync(path.join(tmpdir(), 'gyrodrift-answer-'));
-  const f = path.join(dir, 'scenario.json');
-  writeFileSync(f, JSON.stringify(sc));
-  try {
-    const out = execFileSync(
-      path.join(root, 'target/release/gyrodrift'),
-      ['simulate', '--scenario', f, '--breakdown', '--json', '--no-curve', ...extra],
-      { encoding: 'utf8', maxBuffer: 1 << 28 },
-    );
-    return JSON.parse(out);
-  } finally {
-    rmSync(dir, { recursive: true, force: true });
-  }
-}
+const simulate = (sc, ...extra) => cli(sc, { extra });
 
 async function withPage(url, fn, viewport = null) {
   const { page, problems } = await open(env.browser.context, url);

@@ -198,16 +198,24 @@ export async function rmsMeans(page) {
   return out;
 }
 
-/** The CLI's breakdown (`gyrodrift simulate --scenario F --breakdown --json [--no-curve]`). */
-export function cli(scenario, { curve = false } = {}) {
+/** The CLI's breakdown (`gyrodrift simulate --scenario F --breakdown --json [--no-curve] …extra`). */
+export function cli(scenario, { curve = false, extra = [] } = {}) {
   const dir = mkdtempSync(path.join(tmpdir(), 'gyrodrift-sc-'));
   const f = path.join(dir, 'scenario.json');
   writeFileSync(f, JSON.stringify(scenario));
   try {
     const out = execFileSync(
       path.join(root, 'target/release/gyrodrift'),
-      ['simulate', '--scenario', f, '--breakdown', '--json', ...(curve ? [] : ['--no-curve'])],
-      { encoding: 'utf8' },
+      [
+        'simulate',
+        '--scenario',
+        f,
+        '--breakdown',
+        '--json',
+        ...(curve ? [] : ['--no-curve']),
+        ...extra,
+      ],
+      { encoding: 'utf8', maxBuffer: 1 << 28 },
     );
     return JSON.parse(out);
   } finally {

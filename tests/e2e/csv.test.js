@@ -11,7 +11,10 @@ const fixture = (name) => path.join(root, 'tests/e2e/fixtures', name);
 const env = sharedBrowser();
 
 test('a CSV recording: detected columns, units and rate; the run equals the CLI on the same samples', async () => {
-  const { page, problems } = await open(env.browser.context, `${env.server.url}#noise_mode=types&runs=40&bi_on=0`);
+  const { page, problems } = await open(
+    env.browser.context,
+    `${env.server.url}#noise_mode=types&runs=40&bi_on=0`,
+  );
   await page.getByTestId('csv-input').setInputFiles(fixture('walk_dps.csv'));
   const preview = page.locator('#csv-preview');
   await preview.getByText('gyro_x_dps').waitFor();

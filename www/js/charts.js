@@ -29,9 +29,12 @@ export function thetaChart(el, curve, name, marks = null) {
   /** @param {uPlot} u */
   const drawMarks = (u) => {
     el.dataset.marks = marks
-      ? ['threshold', ...['mean', 'median', 'p95'].filter((k) => marks[`${k}_s`] !== null)].join(
-          ' ',
-        )
+      ? [
+          'threshold',
+          ...[marks.mean_s, marks.median_s, marks.p95_s].flatMap((t, k) =>
+            t === null ? [] : [['mean', 'median', 'p95'][k]],
+          ),
+        ].join(' ')
       : '';
     if (!marks) return;
     const ctx = u.ctx;
