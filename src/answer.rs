@@ -10,7 +10,7 @@
 //! ```
 //!
 //! The share of a type is its **mean-square share** of the final error:
-//! s_i = E[θ_i,N²] / Σ_j E[θ_j,N²], with θ_i the type simulated alone. For
+//! s_i = E\[θ_i,N²\] / Σ_j E\[θ_j,N²\], with θ_i the type simulated alone. For
 //! independent small error rotations the mean squares add (the combined
 //! mean square is close to the sum), so the shares sum to 100 % and read
 //! as "how much of the combined squared error comes from this type". The

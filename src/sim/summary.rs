@@ -64,9 +64,9 @@ pub struct Summary {
     pub max_deg: Stats,
     /// θ(t), degrees.
     pub curve: Curve,
-    /// Runs whose θ passed [`QUARTER_TURN_DEG`] (90°).
+    /// Runs whose θ passed 90°.
     pub runs_past_90_deg: u64,
-    /// Runs whose θ came within [`WRAP_MARGIN_DEG`] of 180°, where θ wraps.
+    /// Runs whose θ came within 1° of 180°, where θ wraps.
     pub runs_near_180_deg: u64,
     /// The warnings of those counts, in words (empty when both are 0).
     pub warnings: Vec<String>,
