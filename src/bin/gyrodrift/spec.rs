@@ -3,7 +3,7 @@
 
 use anyhow::{Context, Result};
 use gyrodrift::noise::presets::{self, Calibration, Preset};
-use gyrodrift::noise::spec::{BiasCapture, DensityReading, GyroSpec};
+use gyrodrift::noise::spec::{BiasCapture, Conversion, DensityReading, GyroSpec};
 use gyrodrift::noise::units::Quantity;
 use serde_json::json;
 use std::path::PathBuf;
@@ -162,7 +162,20 @@ pub fn main(a: SpecArgs) -> Result<()> {
         );
         return Ok(());
     }
-    if let Some(p) = &preset {
+    print_text(preset.as_ref(), calibration, &spec, &c, a.fs);
+    Ok(())
+}
+
+/// The conversion as text: the preset and its calibration, the figures,
+/// every conversion line, what is missing, notes and warnings, the model.
+fn print_text(
+    preset: Option<&Preset>,
+    calibration: Calibration,
+    spec: &GyroSpec,
+    c: &Conversion,
+    fs: f64, // Hz
+) {
+    if let Some(p) = preset {
         println!(
             "{} ({})\nsource: {}, {}",
             p.name, p.id, p.source, p.revision
@@ -173,11 +186,11 @@ pub fn main(a: SpecArgs) -> Result<()> {
         println!("calibration: {}\n", calibration.describe());
     }
     println!("datasheet figures:");
-    let v = serde_json::to_value(&spec).expect("json");
+    let v = serde_json::to_value(spec).expect("json");
     for (k, x) in v.as_object().expect("object") {
         println!("  {k:<22} {}", x.to_string().trim_matches('"'));
     }
-    println!("\nconversion at fs = {} Hz:", a.fs);
+    println!("\nconversion at fs = {fs} Hz:");
     for l in &c.lines {
         println!(
             "  {:<52} {:>14.6e} {:<12} {}",
@@ -200,5 +213,4 @@ pub fn main(a: SpecArgs) -> Result<()> {
         "\nnoise model (simulation units, scenario JSON \"noise\"):\n{}",
         serde_json::to_string_pretty(&c.model).expect("json")
     );
-    Ok(())
 }
