@@ -24,6 +24,8 @@
 //! ```
 
 pub mod allan;
+pub mod answer;
+pub mod cost;
 pub mod error;
 pub mod noise;
 pub mod quat;

@@ -4,8 +4,8 @@
 //! `gyrodrift spec --json` and `gyrodrift allan --json`).
 //!
 //! ```text
-//! convertSpec({device?, spec?, fs})          ─► {preset, conversion: {model, lines, missing, notes}}
-//! checkSpec({device?, spec?, fs, duration, seed}) ─► {conversion, report}  (allan::check_spec)
+//! convertSpec({device?, spec?, calibration?, fs}) ─► {preset, conversion: {model, lines, missing, notes, warnings}}
+//! checkSpec({device?, spec?, calibration?, fs, duration, seed}) ─► {conversion, report}  (allan::check_spec)
 //! analyzeAllan({fs, samples, confidence?})   ─► AllanReport               (allan::analyze)
 //! presets()                                  ─► [{id, name, source, revision, spec, notes, missing}]
 //! convertQuantity(text, dimensions)          ─► {si, dimension, si_unit}  (noise::units::parse)
@@ -14,18 +14,34 @@
 use super::marshal::{from_json, to_js, usage, OrJs};
 use crate::allan::{analyze, check_spec, DEFAULT_CONFIDENCE};
 use crate::error::Error;
+use crate::noise::presets::Calibration;
 use crate::noise::spec::GyroSpec;
 use crate::noise::units::{self, Dimension};
 use crate::scenario::NoiseInput;
 use serde::Deserialize;
 use wasm_bindgen::prelude::*;
 
-/// A spec, a device preset, or a preset with figures overridden.
-fn noise_input(device: Option<String>, spec: Option<GyroSpec>) -> crate::Result<NoiseInput> {
-    match (device, spec) {
-        (Some(device), spec) => Ok(NoiseInput::Device { device, spec }),
-        (None, Some(s)) => Ok(NoiseInput::Spec(s)),
-        (None, None) => Err(Error::input("give `device`, `spec` or both").with_field("device")),
+/// A spec, a device preset, or a preset with figures overridden, with
+/// its calibration (a preset's default when absent).
+fn noise_input(
+    device: Option<String>,
+    spec: Option<GyroSpec>,
+    calibration: Option<Calibration>,
+) -> crate::Result<NoiseInput> {
+    match (device, spec, calibration) {
+        (Some(device), spec, calibration) => Ok(NoiseInput::Device {
+            device,
+            spec,
+            calibration: calibration.unwrap_or_default(),
+        }),
+        (None, _, Some(_)) => Err(Error::input(
+            "`calibration` belongs to a device preset; own figures give spec.bias_capture",
+        )
+        .with_field("calibration")),
+        (None, Some(s), None) => Ok(NoiseInput::Spec(s)),
+        (None, None, None) => {
+            Err(Error::input("give `device`, `spec` or both").with_field("device"))
+        }
     }
 }
 
@@ -36,6 +52,8 @@ struct SpecRequest {
     device: Option<String>, // preset id or name
     #[serde(default)]
     spec: Option<GyroSpec>, // figures, alone or over the preset's
+    #[serde(default)]
+    calibration: Option<Calibration>, // a preset's; absent: the default capture
     fs: f64, // Hz
 }
 
@@ -51,7 +69,7 @@ pub fn convert_spec(request: &str) -> Result<JsValue, JsValue> {
         .map(crate::noise::presets::get)
         .transpose()
         .js()?;
-    let input = noise_input(r.device, r.spec).js()?;
+    let input = noise_input(r.device, r.spec, r.calibration).js()?;
     let spec = input.spec().js()?.expect("a device or a spec");
     let conversion = spec.convert(r.fs).map_err(|e| e.under("spec")).js()?;
     to_js(&serde_json::json!({ "preset": preset, "conversion": conversion }))
@@ -82,6 +100,8 @@ struct CheckRequest {
     device: Option<String>, // preset id or name
     #[serde(default)]
     spec: Option<GyroSpec>, // figures, alone or over the preset's
+    #[serde(default)]
+    calibration: Option<Calibration>, // a preset's; absent: the default capture
     fs: f64,       // Hz
     duration: f64, // s, of the simulated recording
     #[serde(default)]
@@ -94,7 +114,7 @@ struct CheckRequest {
 #[wasm_bindgen(js_name = checkSpec)]
 pub fn check_spec_js(request: &str) -> Result<JsValue, JsValue> {
     let r: CheckRequest = from_json(request, "check request")?;
-    let spec = noise_input(r.device, r.spec)
+    let spec = noise_input(r.device, r.spec, r.calibration)
         .and_then(|i| i.spec())
         .js()?
         .expect("a device or a spec");
@@ -122,19 +142,38 @@ pub(crate) fn presets_json() -> Vec<serde_json::Value> {
 
 /// A datasheet value with its unit (`"5 mdps/rtHz"`, `"0.3 °/√h"`) in SI,
 /// checked to have one of `dimensions` (their serde names: `noise_density`,
-/// `rate`, …): `{si, dimension, si_unit}`. The page's unit handling goes
-/// through here, the parser of `gyrodrift spec`.
+/// `rate`, …): `{si, dimension, si_unit, value, unit, typed_unit}`. With
+/// `unit` (the unit box beside a value box), a bare number is in that
+/// unit and a typed unit must be of its kind (`units::read`); a decimal
+/// comma reads as a point. An error names `field` (default `value`), the
+/// input it is about. The page's unit handling goes through here, the
+/// parser of `gyrodrift spec`.
 #[wasm_bindgen(js_name = convertQuantity)]
-pub fn convert_quantity(text: &str, dimensions: JsValue) -> Result<JsValue, JsValue> {
+pub fn convert_quantity(
+    text: &str,
+    dimensions: JsValue,
+    unit: Option<String>,
+    field: Option<String>,
+) -> Result<JsValue, JsValue> {
     let dims: Vec<Dimension> = super::marshal::from_js(dimensions, "dimensions", false)?;
     if dims.is_empty() {
         return Err(usage("dimensions: name at least one"));
     }
-    let p = units::parse(text, &dims)
-        .map_err(|e| Error::param("value", text, e))
-        .js()?;
+    let r = match unit {
+        Some(unit) => units::read(text, &unit, &dims),
+        None => units::split(text).and_then(|(value, u)| {
+            Ok(units::Reading {
+                quantity: units::Quantity::new(value, u),
+                parsed: units::convert(value, u, &dims)?,
+                typed_unit: !u.is_empty(),
+            })
+        }),
+    }
+    .map_err(|e| Error::param(field.as_deref().unwrap_or("value"), text, e))
+    .js()?;
     to_js(&serde_json::json!({
-        "si": p.si, "dimension": p.dim, "si_unit": p.dim.si_unit(),
+        "si": r.parsed.si, "dimension": r.parsed.dim, "si_unit": r.parsed.dim.si_unit(),
+        "value": r.quantity.value, "unit": r.quantity.unit, "typed_unit": r.typed_unit,
     }))
 }
 
@@ -164,9 +203,8 @@ mod tests {
     fn convert_spec_through_wasm() {
         let req = r#"{"device": "mpu-6050", "fs": 100}"#;
         let v = json(convert_spec(req).unwrap());
-        let want = crate::noise::presets::get("mpu-6050")
+        let want = crate::noise::presets::with_overrides("mpu-6050", None, Calibration::default())
             .unwrap()
-            .spec
             .convert(100.0)
             .unwrap();
         assert_eq!(v["conversion"], json(to_js(&want).unwrap())); // the same JS round trip
@@ -261,10 +299,26 @@ mod tests {
     #[wasm_bindgen_test]
     fn quantities_through_wasm() {
         let dims = to_js(&["noise_density"]).unwrap();
-        let v = json(convert_quantity("5 mdps/rtHz", dims.clone()).unwrap());
+        let v = json(convert_quantity("5 mdps/rtHz", dims.clone(), None, None).unwrap());
         assert!((v["si"].as_f64().unwrap() - 5e-3f64.to_radians()).abs() < 1e-18);
         assert_eq!(v["dimension"], "noise_density");
-        let e = convert_quantity("5 deg/h", dims).err().unwrap();
+        let e = convert_quantity("5 deg/h", dims.clone(), None, None)
+            .err()
+            .unwrap();
         assert!(js_msg(e).contains("expected a noise density"));
+        // With the unit box: a bare number is in it, a decimal comma is a point,
+        // a typed unit of another kind than the box's is an error.
+        let v =
+            json(convert_quantity("0,005", dims.clone(), Some("deg/s/rtHz".into()), None).unwrap());
+        assert!((v["si"].as_f64().unwrap() - 5e-3f64.to_radians()).abs() < 1e-18);
+        assert_eq!(
+            (v["value"].as_f64(), v["unit"].as_str()),
+            (Some(0.005), Some("deg/s/rtHz"))
+        );
+        let both = to_js(&["noise_density", "rate"]).unwrap();
+        let e = convert_quantity("5 mdps/rtHz", both, Some("°/h".into()))
+            .err()
+            .unwrap();
+        assert!(js_msg(e).contains("unit box"));
     }
 }

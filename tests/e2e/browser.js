@@ -185,25 +185,36 @@ export async function runAndWait(page, timeout = 60000) {
 
 export const KINDS = ['rb', 'sf', 'wn', 'bi', 'combined'];
 
-/** The RMS-mean cells (degrees) the page shows, by kind (absent kinds: undefined). */
+/**
+ * The RMS-mean cells (degrees) the page shows, by kind (absent kinds:
+ * undefined): their full values (data-value), not the rounded text.
+ */
 export async function rmsMeans(page) {
   const out = {};
   for (const k of KINDS) {
     const cell = page.getByTestId(`rms-mean-${k}`);
-    if (await cell.count()) out[k] = Number(await cell.textContent());
+    if (await cell.count()) out[k] = Number(await cell.getAttribute('data-value'));
   }
   return out;
 }
 
-/** The CLI's breakdown (`gyrodrift simulate --scenario F --breakdown --json [--no-curve]`). */
-export function cli(scenario, { curve = false } = {}) {
+/** The CLI's breakdown (`gyrodrift simulate --scenario F --breakdown --json [--no-curve] …extra`). */
+export function cli(scenario, { curve = false, extra = [] } = {}) {
   const dir = mkdtempSync(path.join(tmpdir(), 'gyrodrift-sc-'));
   const f = path.join(dir, 'scenario.json');
   writeFileSync(f, JSON.stringify(scenario));
   try {
     const out = execFileSync(
       path.join(root, 'target/release/gyrodrift'),
-      ['simulate', '--scenario', f, '--breakdown', '--json', ...(curve ? [] : ['--no-curve'])],
+      [
+        'simulate',
+        '--scenario',
+        f,
+        '--breakdown',
+        '--json',
+        ...(curve ? [] : ['--no-curve']),
+        ...extra,
+      ],
       { encoding: 'utf8', maxBuffer: 1 << 28 }, // the output repeats a recording's samples
     );
     return JSON.parse(out);
@@ -212,7 +223,7 @@ export function cli(scenario, { curve = false } = {}) {
   }
 }
 
-export const REL = 1e-9; // page cells print 12 significant digits; CLI and wasm agree bit for bit
+export const REL = 1e-9; // page cells carry every digit in data-value; CLI and wasm agree bit for bit
 
 /** `got` equals `want` to REL relative. */
 export function assertClose(got, want, what, rel = REL) {
