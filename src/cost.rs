@@ -143,8 +143,12 @@ impl Scenario {
             SignalSource::Csv {
                 stride_average: true,
                 ..
+            }
+            | SignalSource::Samples {
+                stride_average: true,
+                ..
             } => synthetic(true),
-            SignalSource::Samples { fs, omega } => Ok((omega.len(), *fs, true)),
+            SignalSource::Samples { fs, omega, .. } => Ok((omega.len(), *fs, true)),
             SignalSource::Csv { .. } => {
                 let s = self.build_signal()?;
                 Ok((s.len(), s.fs(), true))

@@ -4,21 +4,44 @@
 // and from the cache when it is not. Requests to other origins are refused.
 const CACHE = 'gyrodrift-v1';
 const FILES = [
-  './', 'index.html', 'manifest.webmanifest', 'icon.svg', 'css/app.css',
-  'js/app.js', 'js/pool.js', 'js/worker.js', 'js/charts.js', 'js/csv.js',
-  'study.html', 'js/study.js', 'js/spheremap.js', 'js/form.js', 'js/spec.js', 'js/core.js',
-  'js/results.js', 'js/compare.js', 'js/estimate.js',
-  'vendor/uplot/uPlot.esm.js', 'vendor/uplot/uPlot.min.css',
-  'pkg/gyrodrift.js', 'pkg/gyrodrift_bg.wasm',
+  './',
+  'index.html',
+  'manifest.webmanifest',
+  'icon.svg',
+  'css/app.css',
+  'js/app.js',
+  'js/pool.js',
+  'js/worker.js',
+  'js/charts.js',
+  'js/csv.js',
+  'study.html',
+  'js/study.js',
+  'js/spheremap.js',
+  'js/form.js',
+  'js/spec.js',
+  'js/core.js',
+  'js/results.js',
+  'js/compare.js',
+  'js/estimate.js',
+  'vendor/uplot/uPlot.esm.js',
+  'vendor/uplot/uPlot.min.css',
+  'pkg/gyrodrift.js',
+  'pkg/gyrodrift_bg.wasm',
 ];
 
 self.addEventListener('install', (e) => {
-  e.waitUntil(caches.open(CACHE).then((c) => c.addAll(FILES)).then(() => self.skipWaiting()));
+  e.waitUntil(
+    caches
+      .open(CACHE)
+      .then((c) => c.addAll(FILES))
+      .then(() => self.skipWaiting()),
+  );
 });
 
 self.addEventListener('activate', (e) => {
   e.waitUntil(
-    caches.keys()
+    caches
+      .keys()
       .then((keys) => Promise.all(keys.filter((k) => k !== CACHE).map((k) => caches.delete(k))))
       .then(() => self.clients.claim()),
   );
@@ -40,6 +63,8 @@ self.addEventListener('fetch', (e) => {
         }
         return r;
       })
-      .catch(() => caches.match(e.request, { ignoreSearch: true }).then((r) => r || Response.error())),
+      .catch(() =>
+        caches.match(e.request, { ignoreSearch: true }).then((r) => r || Response.error()),
+      ),
   );
 });
