@@ -5,8 +5,7 @@
 // csv-gyro-x/y/z, csv-segment, csv-stride-average), and every run equals
 // `gyrodrift simulate --csv FILE` with the same answers as flags, to 1e-9
 // relative on every RMS mean. The page's numbers are read at full
-// precision: a cell's data-value where the page has one, else the
-// summaries behind the table (window.gyrodrift.result(), the test hook).
+// precision from each cell's data-value.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { existsSync, readFileSync } from 'node:fs';
@@ -17,17 +16,23 @@ import { open, sharedBrowser, runAndWait, cli, root, assertClose } from './brows
 const fixture = (name) => path.join(root, 'tests/fixtures/csv', name);
 const env = sharedBrowser();
 
-/** The RMS means the page shows, by kind, at full precision. */
+/**
+ * The RMS means the page shows, by kind, at full precision: each cell's
+ * data-value (its text is rounded for reading).
+ */
 async function pageMeans(page) {
-  return page.evaluate(() => {
+  const means = await page.evaluate(() => {
     const r = window.gyrodrift.result();
     return Object.fromEntries(
-      r.plan.parts.map((p, i) => {
+      r.plan.parts.map((p) => {
         const cell = document.querySelector(`[data-testid=rms-mean-${p.kind}][data-value]`);
-        return [p.kind, cell ? Number(cell.dataset.value) : r.summaries[i].rms_deg.mean];
+        return [p.kind, cell ? Number(cell.getAttribute('data-value')) : null];
       }),
     );
   });
+  for (const [k, v] of Object.entries(means))
+    assert.ok(Number.isFinite(v), `data-value of rms-mean-${k}`);
+  return means;
 }
 
 /** The CLI flags of the page scenario's noise (the paper's four types). */
@@ -134,7 +139,10 @@ async function found(page, text) {
 
 test('two sensors without a time column: choose the sensor, type its rate, run = CLI', async () => {
   const file = fixture('two_sensors_no_time.csv');
-  const { page, problems } = await open(env.browser.context, `${env.server.url}#runs=40`);
+  const { page, problems } = await open(
+    env.browser.context,
+    `${env.server.url}#noise_mode=types&runs=40`,
+  );
   await page.getByTestId('csv-input').setInputFiles(file);
   await errorSays(page, /choose one with sensor/);
   assert.match(await errorText(page), /`left_sensor`, `right_sensor`/);
@@ -161,7 +169,10 @@ test('two sensors without a time column: choose the sensor, type its rate, run =
 
 test('an MT Manager export with an empty SampleTimeFine: type 100 Hz, run = CLI --fs 100', async () => {
   const file = fixture('mtmanager_empty_sampletimefine.txt');
-  const { page, problems } = await open(env.browser.context, `${env.server.url}#runs=40`);
+  const { page, problems } = await open(
+    env.browser.context,
+    `${env.server.url}#noise_mode=types&runs=40`,
+  );
   await page.getByTestId('csv-input').setInputFiles(file);
   await errorSays(page, /`SampleTimeFine` is empty.*give fs/);
   await assertErrorsInPanel(page);
@@ -183,7 +194,10 @@ test('an MT Manager export with an empty SampleTimeFine: type 100 Hz, run = CLI 
 
 test('a phone export: choose the three gyro columns, the time column is found; run = CLI', async () => {
   const file = fixture('phone_attr.csv');
-  const { page, problems } = await open(env.browser.context, `${env.server.url}#runs=40`);
+  const { page, problems } = await open(
+    env.browser.context,
+    `${env.server.url}#noise_mode=types&runs=40`,
+  );
   await page.getByTestId('csv-input').setInputFiles(file);
   await errorSays(page, /no gyro columns found/);
   await assertErrorsInPanel(page);
@@ -219,7 +233,10 @@ test('a phone export: choose the three gyro columns, the time column is found; r
 
 /** Uploads `file`, answers `fs`, ticks the typical stride and checks the run against the CLI. */
 async function strideAverage(file, fs) {
-  const { page, problems } = await open(env.browser.context, `${env.server.url}#runs=40`);
+  const { page, problems } = await open(
+    env.browser.context,
+    `${env.server.url}#noise_mode=types&runs=40`,
+  );
   await page.getByTestId('csv-input').setInputFiles(file);
   await errorSays(page, /give fs/);
   await page.getByTestId('csv-fs').fill(String(fs));
