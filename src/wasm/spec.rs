@@ -316,7 +316,7 @@ mod tests {
             (Some(0.005), Some("deg/s/rtHz"))
         );
         let both = to_js(&["noise_density", "rate"]).unwrap();
-        let e = convert_quantity("5 mdps/rtHz", both, Some("°/h".into()))
+        let e = convert_quantity("5 mdps/rtHz", both, Some("°/h".into()), None)
             .err()
             .unwrap();
         assert!(js_msg(e).contains("unit box"));
