@@ -1,8 +1,9 @@
-//! Allan deviation against allantools' recorded values, against the white-noise
-//! law σ(τ) = σ/√(τ·fs), and the coverage of its confidence intervals.
+//! Allan deviation against allantools' recorded values (deviation, edf,
+//! noise type, intervals), against the white-noise law σ(τ) = σ/√(τ·fs),
+//! and the coverage of its confidence intervals.
 
 use crate::util::assert_close;
-use gyrodrift::allan::{edf_simple, oadev, oadev_at};
+use gyrodrift::allan::{edf_greenhall, edf_simple, oadev, oadev_at, NoiseId};
 use gyrodrift::rng::{stream, Source};
 use rand_distr::{Distribution, StandardNormal};
 use serde_json::Value;
@@ -63,8 +64,21 @@ fn oadev_matches_allantools_on_the_fixture() {
                 p.m
             );
         }
-        // The interval at the α our slope rule picked, against scipy's chi-square quantiles.
-        let ci = &r["confidence_interval"][p.alpha.to_string()][i];
+        // Greenhall's edf for every α (the paper's algorithm in both; float
+        // summation order aside).
+        for alpha in [2, 1, 0, -1, -2] {
+            let e = r["edf_greenhall"][alpha.to_string()][i].as_f64().unwrap();
+            let got = edf_greenhall(alpha, p.m, rate.len() + 1);
+            assert_close!(got, e, rel = 1e-9, "Greenhall edf α={alpha} m={}", p.m);
+        }
+        // The noise type: allantools' autocorr_noise_id (lag-1 ACF) where it applies.
+        if let Some(want) = r["autocorr_noise_id"][i].as_i64() {
+            assert_eq!(p.noise_id, NoiseId::Lag1Acf, "m = {}", p.m);
+            assert_eq!(p.alpha as i64, want, "noise type at m = {}", p.m);
+        }
+        // The interval at the identified α (Greenhall's edf, which the
+        // intervals use), against scipy's chi-square quantiles.
+        let ci = &r["confidence_interval_greenhall"][p.alpha.to_string()][i];
         let (lo, hi) = (ci[0].as_f64().unwrap(), ci[1].as_f64().unwrap());
         assert_close!(p.ci_low, lo, rel = 1e-8, "CI low m={}", p.m);
         assert_close!(p.ci_high, hi, rel = 1e-8, "CI high m={}", p.m);
@@ -137,5 +151,21 @@ fn confidence_intervals_cover_at_their_level() {
     for (j, m) in ms.iter().enumerate() {
         let cover = hits[j] as f64 / 400.0;
         assert!((0.85..=0.95).contains(&cover), "m = {m}: coverage {cover}");
+    }
+}
+
+/// The chi-square quantiles of the intervals against scipy's (recorded by
+/// scripts/allantools_reference.py) from ν = 0.7 to 2.5·10⁶.
+#[test]
+fn chi_square_quantiles_match_scipy() {
+    let r: Value = serde_json::from_str(&fixture("oadev_reference.json")).unwrap();
+    for c in r["chi2_ppf"].as_array().unwrap() {
+        let (nu, p, q) = (
+            c["nu"].as_f64().unwrap(),
+            c["p"].as_f64().unwrap(),
+            c["q"].as_f64().unwrap(),
+        );
+        let got = gyrodrift::allan::chi_square_quantile(nu, p).unwrap();
+        assert_close!(got, q, rel = 1e-12, "ν = {nu}, p = {p}");
     }
 }

@@ -15,6 +15,7 @@
 mod util;
 
 mod allan;
+mod allan_stable32;
 mod cli;
 mod cli_recordings;
 mod cli_spec;
