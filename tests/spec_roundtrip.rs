@@ -80,3 +80,91 @@ fn white_noise_alone_gives_n_and_no_random_walk() {
         assert!(fit.k.is_none(), "{:?}", fit.k);
     }
 }
+
+
+/// N = 0.3 °/√h and K = 20 °/h/√h (white noise and rate random walk cross
+/// at √3·N/K ≈ 94 s), axis x of seeds 1–10, run 0.
+fn n_and_k(samples: usize, seed: u64) -> gyrodrift::allan::NoiseFit {
+    let spec = GyroSpec::from_json(
+        r#"{"angle_random_walk": "0.3 deg/rth", "rate_random_walk": "20 deg/h/rth"}"#,
+    )
+    .unwrap();
+    let model = spec.convert(FS).unwrap().model;
+    let y = static_output(&model, FS, samples, seed, 0).unwrap();
+    let mut r = analyze(&y, FS, 0.683).unwrap();
+    r.axes.swap_remove(0).fit
+}
+
+/// The true N and K against the fits' 95 % intervals, axis x of seeds
+/// 1–10 (2 h at 100 Hz). Were the intervals exact, the number of seeds
+/// whose interval misses is Binomial(10, 0.05): 3 or more misses happen
+/// with probability 0.012, so the bound is at most 2 misses for each of N
+/// and K. (Measured: K holds on 10 of 10 seeds, N on 8 — seeds 3 and 5
+/// estimate N 0.17 % and 0.22 % low, just below intervals ±0.16 % wide.)
+/// No flat part between −½ and +½: no B, and the warning says so.
+#[test]
+fn fit_intervals_hold_the_true_n_and_k() {
+    let (n_true, k_true) = (0.3, 20.0); // °/√h, °/h/√h
+    let (mut n_held, mut k_held) = (0, 0);
+    for seed in 1..=10 {
+        let fit = n_and_k(SAMPLES, seed);
+        let n = fit.n.as_ref().expect("N identified");
+        let k = fit.k.as_ref().expect("K identified");
+        let inside = |c: &gyrodrift::allan::Coefficient, t: f64| {
+            c.datasheet_interval[0] <= t && t <= c.datasheet_interval[1]
+        };
+        println!(
+            "seed {seed}: N {:.5} {:?} K {:.3} {:?} (τ {:?} s)",
+            n.datasheet, n.datasheet_interval, k.datasheet, k.datasheet_interval, k.tau_range
+        );
+        n_held += usize::from(inside(n, n_true));
+        k_held += usize::from(inside(k, k_true));
+        assert!(fit.b.is_none(), "seed {seed}: {:?}", fit.b);
+        assert!(
+            fit.warnings.iter().any(|w| w
+                .message
+                .starts_with("no flicker floor found (the curve goes from −½ to +½)")),
+            "seed {seed}: {:?}",
+            fit.warnings
+        );
+    }
+    assert!(n_held >= 8, "true N inside the intervals for {n_held} of 10 seeds");
+    assert!(k_held >= 8, "true K inside the intervals for {k_held} of 10 seeds");
+}
+
+/// 30 min of the same noise: a warning on every seed that K is poorly (or
+/// not) resolved, saying how long a recording would resolve it.
+#[test]
+fn thirty_minutes_warn_that_k_is_poorly_resolved() {
+    use gyrodrift::allan::WarningKind::{KNotResolved, KPoorlyResolved};
+    for seed in 1..=10 {
+        let fit = n_and_k(SAMPLES / 4, seed);
+        let w = fit
+            .warnings
+            .iter()
+            .find(|w| matches!(w.kind, KPoorlyResolved | KNotResolved))
+            .unwrap_or_else(|| panic!("seed {seed}: no K warning in {:?}", fit.warnings));
+        assert!(w.message.contains("record ≥"), "{}", w.message);
+    }
+}
+
+/// A spec with only a Gauss–Markov bias (and white noise): no K, a
+/// warning saying the rise is a correlated bias, and B with its convention
+/// (B = peak / 0.664, the floor beside it) and correlation time.
+#[test]
+fn gauss_markov_bias_gives_b_with_its_convention_and_no_k() {
+    use gyrodrift::allan::{BiasModel, WarningKind};
+    for fit in fitted(
+        r#"{"angle_random_walk": "0.34 deg/rth", "bias_instability": "8 deg/h", "correlation_time": "100 s"}"#,
+    ) {
+        assert!(fit.k.is_none(), "{:?}", fit.k);
+        assert!(fit.warnings.iter().any(|w| w.kind == WarningKind::GaussMarkov));
+        let (b, floor) = (fit.b.as_ref().unwrap(), fit.floor.as_ref().unwrap());
+        assert_close!(floor.value, 0.664 * b.value, rel = 1e-3);
+        assert!(fit.convention.contains("peak / 0.664"), "{}", fit.convention);
+        let Some(BiasModel::GaussMarkov { correlation_time }) = fit.bias_model else {
+            panic!("{:?}", fit.bias_model)
+        };
+        assert!((50.0..200.0).contains(&correlation_time), "{correlation_time}");
+    }
+}
