@@ -81,7 +81,6 @@ fn white_noise_alone_gives_n_and_no_random_walk() {
     }
 }
 
-
 /// N = 0.3 °/√h and K = 20 °/h/√h (white noise and rate random walk cross
 /// at √3·N/K ≈ 94 s), axis x of seeds 1–10, run 0.
 fn n_and_k(samples: usize, seed: u64) -> gyrodrift::allan::NoiseFit {
@@ -128,8 +127,14 @@ fn fit_intervals_hold_the_true_n_and_k() {
             fit.warnings
         );
     }
-    assert!(n_held >= 8, "true N inside the intervals for {n_held} of 10 seeds");
-    assert!(k_held >= 8, "true K inside the intervals for {k_held} of 10 seeds");
+    assert!(
+        n_held >= 8,
+        "true N inside the intervals for {n_held} of 10 seeds"
+    );
+    assert!(
+        k_held >= 8,
+        "true K inside the intervals for {k_held} of 10 seeds"
+    );
 }
 
 /// 30 min of the same noise: a warning on every seed that K is poorly (or
@@ -158,13 +163,23 @@ fn gauss_markov_bias_gives_b_with_its_convention_and_no_k() {
         r#"{"angle_random_walk": "0.34 deg/rth", "bias_instability": "8 deg/h", "correlation_time": "100 s"}"#,
     ) {
         assert!(fit.k.is_none(), "{:?}", fit.k);
-        assert!(fit.warnings.iter().any(|w| w.kind == WarningKind::GaussMarkov));
+        assert!(fit
+            .warnings
+            .iter()
+            .any(|w| w.kind == WarningKind::GaussMarkov));
         let (b, floor) = (fit.b.as_ref().unwrap(), fit.floor.as_ref().unwrap());
         assert_close!(floor.value, 0.664 * b.value, rel = 1e-3);
-        assert!(fit.convention.contains("peak / 0.664"), "{}", fit.convention);
+        assert!(
+            fit.convention.contains("peak / 0.664"),
+            "{}",
+            fit.convention
+        );
         let Some(BiasModel::GaussMarkov { correlation_time }) = fit.bias_model else {
             panic!("{:?}", fit.bias_model)
         };
-        assert!((50.0..200.0).contains(&correlation_time), "{correlation_time}");
+        assert!(
+            (50.0..200.0).contains(&correlation_time),
+            "{correlation_time}"
+        );
     }
 }

@@ -77,7 +77,7 @@ fn steps(samples: &[[f64; 3]], axis: usize, fs: f64, name: &str) -> Option<Warni
     }
     let jumps: Vec<f64> = means.windows(2).map(|w| w[1] - w[0]).collect();
     let spread = robust_sd(&jumps);
-    if !(spread > 0.0) {
+    if spread.is_nan() || spread <= 0.0 {
         return None;
     }
     let big: Vec<usize> = (0..jumps.len())

@@ -277,13 +277,13 @@ fn irls(obs: &[Obs], terms: &[Term]) -> Option<(Vec<f64>, f64)> {
             obs[i].avar * (obs[i].edf / 2.0).sqrt() / var[i]
         });
         let scale: Vec<f64> = a.column_iter().map(|c| c.norm()).collect();
-        if scale.iter().any(|s| !(*s > 0.0)) {
+        if scale.iter().any(|s| s.is_nan() || *s <= 0.0) {
             return None;
         }
         let scaled = nalgebra::DMatrix::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)] / scale[j]);
         let x = scaled.svd(true, true).solve(&b, 1e-14).ok()?;
         coef = (0..terms.len()).map(|j| x[j] / scale[j]).collect();
-        if coef.iter().any(|c| !(*c >= 0.0)) {
+        if coef.iter().any(|c| c.is_nan() || *c < 0.0) {
             return None;
         }
         var = obs
@@ -296,7 +296,7 @@ fn irls(obs: &[Obs], terms: &[Term]) -> Option<(Vec<f64>, f64)> {
                     .sum()
             })
             .collect();
-        if var.iter().any(|v: &f64| !(*v > 0.0)) {
+        if var.iter().any(|v: &f64| v.is_nan() || *v <= 0.0) {
             return None;
         }
     }
