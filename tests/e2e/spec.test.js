@@ -277,6 +277,33 @@ test('static recording → spec: fitted N equals `gyrodrift allan FILE --json`; 
         );
       });
       assertDeepClose(rec.report, ref, 'report', () => CONV);
+      // The fit table: every coefficient with its interval, and every warning, as the CLI's JSON.
+      for (const k of ['n', 'b', 'floor', 'k']) {
+        const cells = await page.$$eval(
+          `[data-testid=rec-fit] tr[data-testid=fit-${k}] td`,
+          (tds) => tds.map((t) => ({ ...t.dataset, text: t.textContent })),
+        );
+        ref.axes.forEach((a, i) => {
+          const c = a.fit[k];
+          if (!c) {
+            assert.equal(cells[i].text, 'not identified', `${k}, axis ${a.axis}`);
+            return;
+          }
+          assertClose(Number(cells[i].value), c.value, `${k}, axis ${a.axis}`, CONV);
+          assertClose(Number(cells[i].lo), c.interval[0], `${k} low, axis ${a.axis}`, CONV);
+          assertClose(Number(cells[i].hi), c.interval[1], `${k} high, axis ${a.axis}`, CONV);
+        });
+      }
+      const shownWarnings = await page.$$eval('[data-testid=rec-fit-warnings] li', (lis) =>
+        lis.filter((l) => l.dataset.kind !== 'convention').map((l) => l.textContent),
+      );
+      assert.deepEqual(shownWarnings, [
+        ...ref.warnings.map((w) => `warning: ${w.message}`),
+        ...ref.axes.flatMap((a) =>
+          a.fit.warnings.map((w) => `warning, axis ${a.axis}: ${w.message}`),
+        ),
+      ]);
+      assert.ok(shownWarnings.length > 0, 'white noise alone: K and B not resolved');
       // Use axis z's figures.
       await page.locator('[name=sp_rec_axis]').selectOption('2');
       await page.getByTestId('use-spec').click();

@@ -42,10 +42,14 @@ let QUANTITIES = [];
  * @typedef {{value: number, unit: string}} Quantity
  * @typedef {{name: string, value: number, unit: string, note: string}} Line
  * @typedef {{lines: Line[], notes: string[], missing: string[]}} Conversion
- * @typedef {{value: number, datasheet: number, datasheet_unit: string, tau_range: number[]}} Coefficient
+ * @typedef {{value: number, unit: string, datasheet: number, datasheet_unit: string, interval: number[],
+ *   datasheet_interval: number[], tau_range: number[], edf: number}} Coefficient
+ * @typedef {{kind: string, message: string}} Warning
+ * @typedef {{n?: Coefficient, b?: Coefficient, floor?: Coefficient, k?: Coefficient, confidence: number,
+ *   convention: string, warnings: Warning[], bias_model?: {kind: string, correlation_time?: number}}} Fit
  * @typedef {{tau: number, m: number, adev: number, ci_low: number, ci_high: number, edf: number, alpha: number}} AdevPoint
- * @typedef {{axis: string, adev: {points: AdevPoint[], confidence: number}, fit: Record<string, Coefficient | undefined>}} Axis
- * @typedef {{samples: number, fs: number, axes: Axis[]}} AllanReport
+ * @typedef {{axis: string, adev: {points: AdevPoint[], confidence: number}, fit: Fit}} Axis
+ * @typedef {{samples: number, fs: number, axes: Axis[], warnings: Warning[]}} AllanReport
  * @typedef {{fs(): number, seed(): number, onSpecChange(): void}} Hooks
  */
 
@@ -339,14 +343,16 @@ function chartWidth(el) {
 /** The datasheet's lines, SI: N (rad/√s), B and its floor (rad/s), K (rad/s/√s). @typedef {{n?: number, b?: number, floor?: number, k?: number}} Lines */
 
 /**
- * Log–log ADEV (°/h) of one axis with its confidence band, and datasheet
- * lines N/√τ, 0.664·B and K·√(τ/3) (SI values; absent ones not drawn).
+ * Log–log ADEV (°/h) of one axis with its confidence band, datasheet
+ * lines N/√τ, 0.664·B and K·√(τ/3) (SI values; absent ones not drawn),
+ * and the fitted lines, each drawn on the τ range it was read on.
  * @param {HTMLElement} el
  * @param {Axis['adev']} adev
  * @param {Lines} lines
  * @param {string} title
+ * @param {Fit | null} fit
  */
-function adevChart(el, adev, lines, title) {
+function adevChart(el, adev, lines, title, fit) {
   el.replaceChildren();
   const tau = adev.points.map((p) => p.tau);
   const y = adev.points.map((p) => p.adev * RAD_TO_DEG_H);
@@ -390,6 +396,7 @@ function adevChart(el, adev, lines, title) {
       '#8e44ad',
       (t) => k * Math.sqrt(t / 3),
     );
+  if (fit) fittedLines(fit, tau, series, data);
   /** @param {uPlot} u @param {number[]} t */
   const ticks = (u, t) => t.map((v) => (v == null ? '' : String(Number(v.toPrecision(3)))));
   /** @type {uPlot.Options} */
@@ -407,6 +414,36 @@ function adevChart(el, adev, lines, title) {
   return new uPlot(opts, data, el);
 }
 
+/**
+ * Appends the fitted N/√τ, floor and K·√(τ/3) lines (°/h) to `series` and
+ * `data`, each on its τ range (null outside it, so the line stops there).
+ * @param {Fit} fit @param {number[]} tau @param {uPlot.Series[]} series @param {uPlot.AlignedData} data
+ */
+function fittedLines(fit, tau, series, data) {
+  /** @type {[Coefficient | undefined, string, string, (c: number, t: number) => number][]} */
+  const lines = [
+    [fit.n, 'fitted N/√τ', '#e67e22', (c, t) => c / Math.sqrt(t)],
+    [fit.floor, 'fitted floor', '#16a085', (c) => c],
+    [fit.k, 'fitted K·√(τ/3)', '#d35400', (c, t) => c * Math.sqrt(t / 3)],
+  ];
+  for (const [c, name, color, at] of lines) {
+    if (!c) continue;
+    const [t0, t1] = c.tau_range;
+    series.push({
+      label: `${name} (τ ${sig(t0)}–${sig(t1)} s), °/h`,
+      stroke: color,
+      width: 2.5,
+      points: { show: false },
+    });
+    /** @type {(number | null)[][]} */ (data).push(
+      tau.map((t) => (t >= t0 && t <= t1 ? at(c.value, t) * RAD_TO_DEG_H : null)),
+    );
+  }
+}
+
+/** @param {number} x */
+const sig = (x) => Number(x.toPrecision(3));
+
 /** The datasheet's lines from a conversion (SI): N (rad/√s), B and its floor (rad/s), K (rad/s/√s). @param {Conversion} conversion @returns {Lines} */
 function datasheetLines(conversion) {
   /** @param {string} name */
@@ -420,12 +457,16 @@ function datasheetLines(conversion) {
 }
 
 /**
- * The fitted N, B, K of every axis (and the datasheet's, when given).
+ * The fitted N, B (and its floor), K of every axis with their intervals and
+ * τ ranges (and the datasheet's, when given); below it the convention of B
+ * and every warning, per axis. Each cell carries data-value, data-lo and
+ * data-hi (SI, exact).
  * @param {HTMLTableElement} el
  * @param {Axis[]} axes
  * @param {Record<string, string | null> | null} reference
+ * @param {Warning[]} recordingWarnings
  */
-function fitTable(el, axes, reference) {
+function fitTable(el, axes, reference, recordingWarnings) {
   /** @param {string[]} cells @param {boolean} [th] */
   const row = (cells, th = false) => {
     const tr = document.createElement('tr');
@@ -440,10 +481,11 @@ function fitTable(el, axes, reference) {
   /** @param {Coefficient | undefined} c */
   const show = (c) =>
     c
-      ? `${full(c.datasheet)} ${c.datasheet_unit} (τ ${Number(c.tau_range[0].toPrecision(3))}–${Number(c.tau_range[1].toPrecision(3))} s)`
+      ? `${full(c.datasheet)} ${c.datasheet_unit} [${full(c.datasheet_interval[0])}, ${full(c.datasheet_interval[1])}] (τ ${sig(c.tau_range[0])}–${sig(c.tau_range[1])} s)`
       : 'not identified';
+  const conf = Math.round((axes[0]?.fit.confidence ?? 0.95) * 100);
   const head = [
-    'fitted',
+    `fitted [${conf} % interval]`,
     ...axes.map((a) => `axis ${a.axis}`),
     ...(reference ? ['datasheet'] : []),
   ];
@@ -451,10 +493,11 @@ function fitTable(el, axes, reference) {
   /** @type {Record<string, string>} */
   const names = {
     n: 'N, angle random walk (−½ line at τ = 1 s)',
-    b: 'B, bias instability (floor / 0.664)',
+    b: 'B, bias instability (floor / 0.664; "use this spec" takes it)',
+    floor: 'floor, the ADEV at the flat part (0.664·B)',
     k: 'K, rate random walk (+½ line at τ = 3 s)',
   };
-  for (const k of ['n', 'b', 'k']) {
+  for (const k of /** @type {('n' | 'b' | 'floor' | 'k')[]} */ (['n', 'b', 'floor', 'k'])) {
     const tr = row([
       names[k],
       ...axes.map((a) => show(a.fit[k])),
@@ -463,12 +506,49 @@ function fitTable(el, axes, reference) {
     tr.dataset.testid = `fit-${k}`;
     axes.forEach((a, i) => {
       const c = a.fit[k];
-      if (c) /** @type {HTMLElement} */ (tr.children[i + 1]).dataset.value = String(c.value);
+      const td = /** @type {HTMLElement} */ (tr.children[i + 1]);
+      if (c) {
+        td.dataset.value = String(c.value);
+        td.dataset.lo = String(c.interval[0]);
+        td.dataset.hi = String(c.interval[1]);
+      }
     });
     rows.push(tr);
   }
   el.replaceChildren(...rows);
   el.hidden = false;
+  fitNotes(el, axes, recordingWarnings);
+}
+
+/**
+ * The list after the fit table: B's convention per axis, then the
+ * recording's warnings and each axis's (data-testid `${table id}-warnings`).
+ * @param {HTMLTableElement} el @param {Axis[]} axes @param {Warning[]} recordingWarnings
+ */
+function fitNotes(el, axes, recordingWarnings) {
+  const id = `${el.id}-warnings`;
+  let list = document.getElementById(id);
+  if (!list) {
+    list = document.createElement('ul');
+    list.id = id;
+    list.dataset.testid = id;
+    el.after(list);
+  }
+  /** @param {string} text @param {string} kind */
+  const item = (text, kind) => {
+    const li = document.createElement('li');
+    li.textContent = text;
+    li.dataset.kind = kind;
+    return li;
+  };
+  const conventions = [...new Set(axes.map((a) => a.fit.convention).filter(Boolean))];
+  list.replaceChildren(
+    ...conventions.map((c) => item(`convention: ${c}`, 'convention')),
+    ...recordingWarnings.map((w) => item(`warning: ${w.message}`, w.kind)),
+    ...axes.flatMap((a) =>
+      a.fit.warnings.map((w) => item(`warning, axis ${a.axis}: ${w.message}`, w.kind)),
+    ),
+  );
 }
 
 /** "Check my spec": simulate the spec's noise at rest, plot its ADEV against the datasheet's lines. */
@@ -506,14 +586,16 @@ export async function check() {
       ax.adev,
       datasheetLines(out.conversion),
       'simulated noise, axis x',
+      ax.fit,
     );
     const L = datasheetLines(out.conversion);
     const ref = {
       n: L.n ? `${full((L.n * 60 * 180) / Math.PI)} °/√h` : null,
       b: L.b ? `${full(L.b * RAD_TO_DEG_H)} °/h` : null,
+      floor: L.floor ? `${full(L.floor * RAD_TO_DEG_H)} °/h` : null,
       k: L.k ? `${full(L.k * RAD_TO_DEG_H * 60)} °/h/√h` : null,
     };
-    fitTable(byId('check-fit', HTMLTableElement), out.report.axes, ref);
+    fitTable(byId('check-fit', HTMLTableElement), out.report.axes, ref, out.report.warnings);
     lastCheck = { request, ...out };
     showError('');
     status.textContent = `${out.report.samples} samples at ${fs} Hz, seed ${request.seed}: done in ${((performance.now() - t0) / 1000).toFixed(2)} s`;
@@ -563,14 +645,8 @@ function showRecording() {
   const axis = Number(f.sp_rec_axis.value);
   const a = lastRec.report.axes[axis];
   if (charts.rec) charts.rec.destroy();
-  const lines = {
-    n: a.fit.n?.value,
-    b: a.fit.b?.value,
-    floor: a.fit.b ? a.fit.b.value * Math.sqrt((2 * Math.LN2) / Math.PI) : undefined,
-    k: a.fit.k?.value,
-  };
-  charts.rec = adevChart($('chart-rec'), a.adev, lines, `${lastRec.name}, axis ${a.axis}`);
-  fitTable(byId('rec-fit', HTMLTableElement), lastRec.report.axes, null);
+  charts.rec = adevChart($('chart-rec'), a.adev, {}, `${lastRec.name}, axis ${a.axis}`, a.fit);
+  fitTable(byId('rec-fit', HTMLTableElement), lastRec.report.axes, null, lastRec.report.warnings);
   const t = $('rec-table');
   const head = document.createElement('tr');
   for (const h of ['τ, s', 'm', 'ADEV, °/h', 'interval, °/h', 'edf', 'α']) {
@@ -616,6 +692,11 @@ function useSpec() {
   put('angle_random_walk', a.fit.n);
   put('bias_instability', a.fit.b);
   put('rate_random_walk', a.fit.k);
+  const tc = a.fit.bias_model?.correlation_time;
+  if (tc) {
+    f.sp_correlation_time.value = String(tc);
+    f.sp_correlation_time_unit.value = 's';
+  }
   f.noise_mode.value = 'spec';
   hooks?.onSpecChange();
 }

@@ -12,7 +12,7 @@
 //! ```
 
 use anyhow::{Context, Result};
-use gyrodrift::allan::{analyze, AllanReport, DEFAULT_CONFIDENCE};
+use gyrodrift::allan::{analyze, AllanReport, Coefficient, NoiseFit, DEFAULT_CONFIDENCE};
 use gyrodrift::noise::{presets, spec::GyroSpec, static_output};
 use gyrodrift::signal::import::{import_file, ColumnRef, GyroUnit, ImportOptions};
 use std::path::PathBuf;
@@ -107,16 +107,45 @@ fn print_report(r: &AllanReport, axes: usize, label: &str) {
                 p.alpha
             );
         }
-        let show = |name: &str, c: &Option<gyrodrift::allan::Coefficient>| match c {
-            Some(c) => println!(
-                "  {name} = {:.4} {} = {:.4e} {}   (fitted on τ = {:.3}…{:.1} s)",
-                c.datasheet, c.datasheet_unit, c.value, c.unit, c.tau_range[0], c.tau_range[1]
-            ),
-            None => println!("  {name}: not identified"),
-        };
-        show("N (angle random walk, −½ line at τ = 1 s)", &ax.fit.n);
-        show("B (bias instability, floor / 0.664)     ", &ax.fit.b);
-        show("K (rate random walk, +½ line at τ = 3 s)", &ax.fit.k);
+        print_fit(&ax.fit);
+    }
+    for w in &r.warnings {
+        println!("\nwarning: {}", w.message);
+    }
+}
+
+/// N, B (with its floor and convention), K with their intervals, and the fit's warnings.
+fn print_fit(fit: &NoiseFit) {
+    println!(
+        "\n  fitted, with {:.0} % intervals:",
+        fit.confidence * 100.0
+    );
+    let show = |name: &str, c: &Option<Coefficient>| {
+        match c {
+        Some(c) => println!(
+            "  {name} = {:.4} {}  [{:.4}, {:.4}]  = {:.4e} {}   (τ = {:.3}…{:.1} s, {:.1} degrees of freedom)",
+            c.datasheet,
+            c.datasheet_unit,
+            c.datasheet_interval[0],
+            c.datasheet_interval[1],
+            c.value,
+            c.unit,
+            c.tau_range[0],
+            c.tau_range[1],
+            c.edf
+        ),
+        None => println!("  {name}: not identified"),
+    }
+    };
+    show("N (angle random walk, −½ line at τ = 1 s)", &fit.n);
+    show("B (bias instability, floor / 0.664)     ", &fit.b);
+    show("  floor (ADEV at the flat part, 0.664·B)", &fit.floor);
+    show("K (rate random walk, +½ line at τ = 3 s)", &fit.k);
+    if !fit.convention.is_empty() {
+        println!("  convention: {}", fit.convention);
+    }
+    for w in &fit.warnings {
+        println!("  warning: {}", w.message);
     }
 }
 
