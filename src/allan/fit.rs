@@ -604,10 +604,13 @@ impl Context<'_> {
     }
 }
 
-/// `x` to 3 significant digits, as text.
+/// `x` to 3 significant digits, as text (in exponent form below 10⁻³ and from 10⁶).
 fn sig(x: f64) -> String {
     if x == 0.0 || !x.is_finite() {
         return format!("{x}");
+    }
+    if !(1e-3..1e6).contains(&x.abs()) {
+        return format!("{x:.2e}");
     }
     let d = 2 - x.abs().log10().floor() as i32;
     let p = 10f64.powi(d);

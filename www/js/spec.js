@@ -444,6 +444,12 @@ function fittedLines(fit, tau, series, data) {
 /** @param {number} x */
 const sig = (x) => Number(x.toPrecision(3));
 
+/** `x` to `digits` significant digits for reading (exponent form below 10⁻³). @param {number} x @param {number} digits */
+const read = (x, digits) =>
+  Math.abs(x) < 1e-3 && x !== 0
+    ? x.toExponential(digits - 1)
+    : String(Number(x.toPrecision(digits)));
+
 /** The datasheet's lines from a conversion (SI): N (rad/√s), B and its floor (rad/s), K (rad/s/√s). @param {Conversion} conversion @returns {Lines} */
 function datasheetLines(conversion) {
   /** @param {string} name */
@@ -481,7 +487,7 @@ function fitTable(el, axes, reference, recordingWarnings) {
   /** @param {Coefficient | undefined} c */
   const show = (c) =>
     c
-      ? `${full(c.datasheet)} ${c.datasheet_unit} [${full(c.datasheet_interval[0])}, ${full(c.datasheet_interval[1])}] (τ ${sig(c.tau_range[0])}–${sig(c.tau_range[1])} s)`
+      ? `${read(c.datasheet, 4)} ${c.datasheet_unit} [${read(c.datasheet_interval[0], 3)}, ${read(c.datasheet_interval[1], 3)}] (τ ${sig(c.tau_range[0])}–${sig(c.tau_range[1])} s)`
       : 'not identified';
   const conf = Math.round((axes[0]?.fit.confidence ?? 0.95) * 100);
   const head = [
