@@ -169,3 +169,23 @@ fn chi_square_quantiles_match_scipy() {
         assert_close!(got, q, rel = 1e-12, "ν = {nu}, p = {p}");
     }
 }
+
+/// A recording with a constant 5 °/s (above the 3 °/s limit) is flagged as
+/// not static; the same noise at 1 °/s is not, and has no step warning.
+#[test]
+fn a_moving_recording_is_flagged_not_static() {
+    use gyrodrift::allan::{analyze, WarningKind};
+    let fs = 100.0;
+    let noise = white(13, 0, 60_000, 0.01);
+    let at = |deg_s: f64| {
+        let r = deg_s.to_radians();
+        let y: Vec<[f64; 3]> = noise.iter().map(|v| [r + v, *v, -v]).collect();
+        analyze(&y, fs, 0.683).unwrap().warnings
+    };
+    let moving = at(5.0);
+    assert!(
+        moving.iter().any(|w| w.kind == WarningKind::NotStatic),
+        "{moving:?}"
+    );
+    assert_eq!(at(1.0), vec![], "1 °/s is static");
+}
