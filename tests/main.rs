@@ -15,6 +15,7 @@
 mod util;
 
 mod allan;
+mod allan_stable32;
 mod answer;
 mod cli;
 mod cli_recordings;
