@@ -23,8 +23,10 @@
 //! ```
 //! use gyrodrift::allan::{edf_greenhall, edf_simple};
 //! // White rate noise, m = 8192 of 241 218 phase points: r = 27.4, Table 2.
+//! // (Stable32's interval there, from this edf, is matched to 7·10⁻⁵:
+//! // tests/allan_stable32.rs.)
 //! let g = edf_greenhall(0, 8192, 241_218);
-//! assert!((g - 41.86).abs() < 0.01, "{g}");
+//! assert!((g - 41.93).abs() < 0.01, "{g}");
 //! // NIST SP 1065 Table 5 agrees to a few percent there.
 //! assert!((edf_simple(241_218, 8192, 0) / g - 1.0).abs() < 0.05);
 //! ```
