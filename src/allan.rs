@@ -513,7 +513,7 @@ pub fn check_spec(
     seed: u64,
 ) -> Result<(Conversion, AllanReport)> {
     let c = spec.convert(fs)?;
-    let n = crate::signal::sample_count(duration, fs)?;
+    let n = crate::signal::stored_sample_count(duration, fs)?;
     let y = crate::noise::static_output(&c.model, fs, n, seed, 0)?;
     let report = analyze(&y, fs, DEFAULT_CONFIDENCE)?;
     Ok((c, report))

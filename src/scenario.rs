@@ -19,7 +19,7 @@
 use crate::error::{Error, Result};
 use crate::noise::spec::GyroSpec;
 use crate::noise::{NoiseKind, NoiseModel};
-use crate::signal::{Signal, SignalSource};
+use crate::signal::{Signal, SignalSource, MAX_RUN_STEPS};
 use crate::sim::{Prepared, Summary, MAX_CURVE_POINTS};
 use serde::{Deserialize, Serialize};
 
@@ -137,12 +137,21 @@ impl Scenario {
 
     /// Prepares the simulation on an already built signal.
     pub fn prepare_with(&self, signal: &Signal) -> Result<Prepared> {
-        Prepared::new(
+        let p = Prepared::new(
             signal,
             &self.noise_model(signal.fs())?,
             self.seed,
             self.curve_points,
-        )
+        )?;
+        check_work(p.effective_runs(self.runs), signal.len())?;
+        Ok(p)
+    }
+
+    /// Checks that every part of the scenario on `signal` stays within the
+    /// work limit (runs × samples ≤ [`MAX_RUN_STEPS`]).
+    pub fn check_work(&self, signal: &Signal) -> Result<()> {
+        let model = self.noise_model(signal.fs())?;
+        check_work(model.effective_runs(self.runs), signal.len())
     }
 
     /// Simulates on the calling thread and summarises.
@@ -185,6 +194,21 @@ impl Scenario {
         }
         Ok(out)
     }
+}
+
+fn check_work(runs: u64, samples: usize) -> Result<()> {
+    let steps = runs as u128 * samples as u128;
+    if steps > MAX_RUN_STEPS as u128 {
+        return Err(Error::param(
+            "runs",
+            runs,
+            format!(
+                "{runs} runs × {samples} samples = {steps:e} run-steps exceed the limit of \
+                 {MAX_RUN_STEPS:e}: fewer runs, a shorter duration or a lower sampling rate"
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// The noise part of a scenario, in one of three forms (picked by the keys

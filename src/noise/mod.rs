@@ -153,13 +153,13 @@ impl BiasInstability {
     fn validate(&self) -> Result<()> {
         match self {
             BiasInstability::RandomWalk { step } => {
-                step.validate_non_negative("bias_instability.random_walk.step")
+                step.validate_level("bias_instability.random_walk.step", "rad/s")
             }
             BiasInstability::RateRandomWalk { k } => {
-                k.validate_non_negative("bias_instability.rate_random_walk.k")
+                k.validate_level("bias_instability.rate_random_walk.k", "rad/s/√s")
             }
             BiasInstability::GaussMarkov { sigma, tau } => {
-                sigma.validate_non_negative("bias_instability.gauss_markov.sigma")?;
+                sigma.validate_level("bias_instability.gauss_markov.sigma", "rad/s")?;
                 positive("bias_instability.gauss_markov.tau", *tau)
             }
         }
@@ -217,27 +217,30 @@ impl NoiseModel {
                     .zip(b.iter())
                 {
                     crate::error::finite(name, *v)?;
+                    check_level(name, *v, "rad/s")?;
                 }
             }
             Some(ResidualBias::Drawn { per_run_sigma }) => {
-                per_run_sigma.validate_non_negative("residual_bias.per_run_sigma")?
+                per_run_sigma.validate_level("residual_bias.per_run_sigma", "rad/s")?
             }
             None => {}
         }
         if let Some(s) = &self.scale_factor {
             for (i, v) in s.0.iter().enumerate() {
                 crate::error::finite(&format!("scale_factor[{i}]"), *v)?;
-                if *v <= -1.0 {
+                if *v <= -1.0 || *v > MAX_SCALE_FACTOR {
                     return Err(crate::Error::param(
                         format!("scale_factor[{i}]"),
                         v,
-                        "must be > −1 (a fraction: 0.01 means +1 %)",
+                        format!(
+                            "must be > −1 and ≤ {MAX_SCALE_FACTOR} (a fraction: 0.01 means +1 %)"
+                        ),
                     ));
                 }
             }
         }
         if let Some(s) = &self.white_noise {
-            s.validate_non_negative("white_noise")?;
+            s.validate_level("white_noise", "rad/s")?;
         }
         if let Some(b) = &self.bias_instability {
             b.validate()?;
@@ -245,7 +248,17 @@ impl NoiseModel {
         if let Some(m) = &self.misalignment {
             for (i, row) in m.iter().enumerate() {
                 for (j, v) in row.iter().enumerate() {
-                    crate::error::finite(&format!("misalignment[{i}][{j}]"), *v)?;
+                    let name = format!("misalignment[{i}][{j}]");
+                    crate::error::finite(&name, *v)?;
+                    if v.abs() > MAX_MISALIGNMENT {
+                        return Err(crate::Error::param(
+                            name,
+                            v,
+                            format!(
+                                "must be within ±{MAX_MISALIGNMENT} (M is close to the identity)"
+                            ),
+                        ));
+                    }
                 }
             }
             let det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
@@ -266,6 +279,18 @@ impl NoiseModel {
             if let Some(v) = v {
                 for (i, x) in v.0.iter().enumerate() {
                     positive(&format!("{name}[{i}]"), *x)?;
+                    check_level(&format!("{name}[{i}]"), *x, "rad/s")?;
+                }
+            }
+        }
+        if let Some(q) = &self.resolution {
+            for (i, x) in q.0.iter().enumerate() {
+                if *x < MIN_RESOLUTION {
+                    return Err(crate::Error::param(
+                        format!("resolution[{i}]"),
+                        x,
+                        format!("must be ≥ {MIN_RESOLUTION:e} rad/s"),
+                    ));
                 }
             }
         }
@@ -366,4 +391,27 @@ impl NoiseModel {
 
 pub(crate) fn check_non_negative(name: &str, v: f64) -> Result<()> {
     non_negative(name, v)
+}
+
+/// Largest level of a rate-like error (white noise σ, residual bias, bias
+/// instability step, σ_B and K, full scale), in its unit (rad/s, or
+/// rad/s/√s for K): with the signal's rate limit and the sampling rate's
+/// bounds it keeps every increment, and so every statistic, finite.
+pub const MAX_NOISE: f64 = 1e6;
+/// Largest scale factor s (fraction: 1000 = +100 000 %).
+pub const MAX_SCALE_FACTOR: f64 = 1e3;
+/// Largest |M_ij| of a misalignment matrix.
+pub const MAX_MISALIGNMENT: f64 = 10.0;
+/// Smallest resolution (quantisation step), rad/s.
+pub const MIN_RESOLUTION: f64 = 1e-12;
+
+pub(crate) fn check_level(name: &str, v: f64, unit: &str) -> Result<()> {
+    if v.abs() > MAX_NOISE {
+        return Err(crate::Error::param(
+            name,
+            v,
+            format!("must be within ±{MAX_NOISE:e} {unit}: a larger error cannot be integrated to finite statistics"),
+        ));
+    }
+    Ok(())
 }

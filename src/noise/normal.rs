@@ -160,15 +160,21 @@ pub fn sample_lanes<const L: usize>(
     #[cfg(target_arch = "x86_64")]
     let any = {
         use std::any::Any;
-        match (
+        let words = g.words_mut() as &mut dyn Any;
+        if let (Some(s), true) = (
+            words.downcast_mut::<[[u64; 8]; 4]>(),
+            std::arch::is_x86_feature_detected!("avx512f"),
+        ) {
+            // SAFETY: the CPU supports AVX-512F, checked just above.
+            unsafe { words_and_rectangles_avx512(t, s, out.as_flattened_mut(), &mut missed) }
+        } else if let (Some(s), true) = (
             (g.words_mut() as &mut dyn Any).downcast_mut::<[[u64; 4]; 4]>(),
             std::arch::is_x86_feature_detected!("avx2"),
         ) {
             // SAFETY: the CPU supports AVX2, checked just above.
-            (Some(s), true) => unsafe {
-                words_and_rectangles_avx2(t, s, out.as_flattened_mut(), &mut missed)
-            },
-            _ => words_and_rectangles(t, g, out, &mut missed),
+            unsafe { words_and_rectangles_avx2(t, s, out.as_flattened_mut(), &mut missed) }
+        } else {
+            words_and_rectangles(t, g, out, &mut missed)
         }
     };
     #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
@@ -283,6 +289,68 @@ unsafe fn words_and_rectangles_avx2(
     let store = |w: &mut [u64; 4], v: __m256i| unsafe {
         _mm256_storeu_si256(w.as_mut_ptr() as *mut __m256i, v)
     };
+    store(&mut s[0], s0);
+    store(&mut s[1], s1);
+    store(&mut s[2], s2);
+    store(&mut s[3], s3);
+    any
+}
+
+/// [`words_and_rectangles`] for 8 lanes in AVX-512F registers: the same
+/// Xoshiro256++ step and the same IEEE operations per lane as the portable
+/// code (two table gathers, u·x_i, |x| < x_{i+1}), so the same bits. `out`
+/// holds 8 values per draw; `s` is the lanes' state (word j of lane l at `s[j][l]`).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn words_and_rectangles_avx512(
+    t: &Tables,
+    s: &mut [[u64; 8]; 4],
+    out: &mut [f64],
+    missed: &mut [u8; LANE_DRAWS],
+) -> u8 {
+    use std::arch::x86_64::*;
+    // SAFETY: each `[u64; 8]` is 64 readable bytes; the load is unaligned.
+    let load = |w: &[u64; 8]| unsafe { _mm512_loadu_si512(w.as_ptr() as *const _) };
+    let (mut s0, mut s1, mut s2, mut s3) = (load(&s[0]), load(&s[1]), load(&s[2]), load(&s[3]));
+    let exponent = _mm512_set1_epi64(0x4000_0000_0000_0000);
+    let layer = _mm512_set1_epi64(0xff);
+    let three = _mm512_set1_pd(3.0);
+    let mut any = 0u8;
+    for (o, m) in out.chunks_exact_mut(8).zip(missed.iter_mut()) {
+        // Xoshiro256++: out = rotl(s0 + s3, 23) + s0, then the state update.
+        let bits = _mm512_add_epi64(_mm512_rol_epi64::<23>(_mm512_add_epi64(s0, s3)), s0);
+        let t17 = _mm512_slli_epi64::<17>(s1);
+        s2 = _mm512_xor_si512(s2, s0);
+        s3 = _mm512_xor_si512(s3, s1);
+        s1 = _mm512_xor_si512(s1, s2);
+        s0 = _mm512_xor_si512(s0, s3);
+        s2 = _mm512_xor_si512(s2, t17);
+        s3 = _mm512_rol_epi64::<45>(s3);
+        // The rectangle test.
+        let i = _mm512_and_si512(bits, layer);
+        // SAFETY: i ≤ 255 (masked above) and `t.x` has LAYERS + 1 = 257
+        // entries, so both x_i and x_{i+1} are in bounds.
+        let (xi, xo) = unsafe {
+            (
+                _mm512_i64gather_pd::<8>(i, t.x.as_ptr()),
+                _mm512_i64gather_pd::<8>(i, t.x.as_ptr().add(1)),
+            )
+        };
+        let u = _mm512_sub_pd(
+            _mm512_castsi512_pd(_mm512_or_si512(_mm512_srli_epi64::<12>(bits), exponent)),
+            three,
+        );
+        let x = _mm512_mul_pd(u, xi);
+        let inside = _mm512_cmp_pd_mask::<_CMP_LT_OQ>(_mm512_abs_pd(x), xo);
+        let draws = _mm512_mask_blend_pd(inside, _mm512_castsi512_pd(bits), x);
+        // SAFETY: `o` is a chunk of exactly 8 f64 (chunks_exact_mut(8)).
+        unsafe { _mm512_storeu_pd(o.as_mut_ptr(), draws) };
+        *m = !inside;
+        any |= *m;
+    }
+    // SAFETY: each `[u64; 8]` is 64 writable bytes; the store is unaligned.
+    let store =
+        |w: &mut [u64; 8], v: __m512i| unsafe { _mm512_storeu_si512(w.as_mut_ptr() as *mut _, v) };
     store(&mut s[0], s0);
     store(&mut s[1], s1);
     store(&mut s[2], s2);
@@ -467,6 +535,46 @@ mod tests {
         }
         assert_eq!(a.words_mut(), b.words_mut());
         assert!(marks > 1000, "{marks}");
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx512_words_and_rectangles_are_the_portable_ones() {
+        if !std::arch::is_x86_feature_detected!("avx512f") {
+            println!("SKIP: this CPU has no AVX-512F");
+            return;
+        }
+        use crate::rng::{stream, Source};
+        let t = tables();
+        let g: [Generator; 8] = std::array::from_fn(|r| stream(2, r as u64, Source::WhiteNoise));
+        let mut a = GeneratorLanes::gather(g.each_ref());
+        let mut b = a.clone();
+        let (mut oa, mut ob) = ([[0.0; 8]; LANE_DRAWS], [[0.0; 8]; LANE_DRAWS]);
+        let (mut ma, mut mb) = ([0u8; LANE_DRAWS], [0u8; LANE_DRAWS]);
+        let mut marks = 0usize;
+        for n in (0..3_000).map(|k| k % LANE_DRAWS + 1) {
+            let any_a = words_and_rectangles(t, &mut a, &mut oa[..n], &mut ma);
+            // SAFETY: AVX-512F checked above.
+            let any_b = unsafe {
+                words_and_rectangles_avx512(t, b.words_mut(), ob[..n].as_flattened_mut(), &mut mb)
+            };
+            assert_eq!(any_a, any_b);
+            assert_eq!(ma[..n], mb[..n]);
+            let bits = |o: &[[f64; 8]]| {
+                o.as_flattened()
+                    .iter()
+                    .map(|x| x.to_bits())
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(bits(&oa[..n]), bits(&ob[..n]));
+            marks += ma[..n]
+                .iter()
+                .map(|m| m.count_ones() as usize)
+                .sum::<usize>();
+            (ma, mb) = ([0; LANE_DRAWS], [0; LANE_DRAWS]);
+        }
+        assert_eq!(a.words_mut(), b.words_mut());
+        assert!(marks > 2000, "{marks}");
     }
 
     #[test]

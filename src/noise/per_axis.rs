@@ -68,4 +68,14 @@ impl PerAxis {
         }
         Ok(())
     }
+
+    /// Checks each value is finite, ≥ 0 and ≤ [`super::MAX_NOISE`] (in
+    /// `unit`), naming `name[i]` otherwise.
+    pub fn validate_level(&self, name: &str, unit: &str) -> Result<()> {
+        self.validate_non_negative(name)?;
+        for (i, v) in self.0.iter().enumerate() {
+            super::check_level(&format!("{name}[{i}]"), *v, unit)?;
+        }
+        Ok(())
+    }
 }

@@ -3,15 +3,22 @@
 //!
 //! A [`Signal`] is a sampling rate and samples ω_k (rad/s, sensor frame),
 //! k = 0..N-1, held piecewise constant over each Δt = 1/fs. Sources
-//! ([`SignalSource`]) build signals: a constant vector of any duration, or
-//! raw sample arrays; recordings and gait models arrive through the same
-//! type. The simulation ([`crate::sim`]) only ever sees a `Signal`.
+//! ([`SignalSource`]) build signals: a constant vector of any duration, a
+//! built-in or given typical stride (synthesised from its harmonics as it
+//! is read), or stored samples (a recording, explicit arrays). The
+//! simulation ([`crate::sim`]) only ever sees a `Signal`, and reads it a
+//! [`block`](Signal::block) at a time, so a constant or synthesised signal
+//! costs the same memory for one minute or ten hours; cloning one shares
+//! its stored samples.
 //!
 //! ```
 //! use gyrodrift::signal::Signal;
 //! let s = Signal::constant([0.0, 0.0, 1.0].into(), 60.0, 128.0).unwrap();
 //! assert_eq!(s.len(), 7680);
 //! assert_eq!(s.duration(), 60.0); // s
+//! let mut block = [Default::default(); 4];
+//! s.block(7676, &mut block);
+//! assert_eq!(block[3], [0.0, 0.0, 1.0].into()); // rad/s
 //! ```
 
 pub mod gait;
@@ -21,12 +28,26 @@ mod source;
 pub use source::{SignalSource, DEFAULT_DURATION, DEFAULT_FS};
 
 use crate::error::{positive, Error, Result};
+use gait::Stride;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
+use std::sync::{Arc, OnceLock};
 
-/// Largest number of samples a signal may hold (about 2.2 h at 128 Hz per
-/// million; the bound keeps a typo in `duration` from allocating gigabytes).
+/// Largest number of samples a signal may store (a recording or explicit
+/// samples: 24 bytes each, so 1.2 GB at the limit). Constant and
+/// synthesised signals store none; their length is bounded by the work
+/// limit [`MAX_RUN_STEPS`].
 pub const MAX_SAMPLES: usize = 50_000_000;
+
+/// Largest amount of work one simulation may ask for: runs × samples
+/// (10¹², about 2 h of one core at 8 ns per run-step); also the most
+/// samples a constant or synthesised signal may have.
+pub const MAX_RUN_STEPS: u64 = 1_000_000_000_000;
+
+/// Largest |ω| component a signal may have, rad/s (≈ 1.6·10⁵ turns per
+/// second): beyond it the half-angle increments of coarse sampling rates
+/// could overflow.
+pub const MAX_RATE: f64 = 1e6;
 
 /// A uniformly sampled angular-velocity signal: a rate and samples ω_k
 /// (rad/s, sensor frame). Opaque, so that a signal may hold its samples or
@@ -42,14 +63,20 @@ pub struct Signal {
 
 #[derive(Debug, Clone, PartialEq)]
 enum Samples {
-    /// Every sample, rad/s.
-    Stored(Vec<Vector3<f64>>),
+    /// Every sample, rad/s (shared by the clones of the signal).
+    Stored(Arc<Vec<Vector3<f64>>>),
     /// One ω (rad/s) held for `len` samples; every sample is made only when
     /// [`Signal::samples`] asks for them.
     Constant {
         omega: Vector3<f64>,
         len: usize,
-        made: std::sync::OnceLock<Vec<Vector3<f64>>>,
+        made: OnceLock<Vec<Vector3<f64>>>,
+    },
+    /// A typical stride repeated: sample k is ω(k/fs), made when read.
+    Synthesized {
+        stride: Arc<Stride>,
+        len: usize,
+        made: OnceLock<Vec<Vector3<f64>>>,
     },
 }
 
@@ -89,9 +116,15 @@ impl Signal {
                 w.x, w.y, w.z
             )));
         }
+        if let Some((k, w)) = omega.iter().enumerate().find(|(_, w)| w.amax() > MAX_RATE) {
+            return Err(Error::signal(format!(
+                "sample {k} = ({}, {}, {}) rad/s exceeds the limit of {MAX_RATE:e} rad/s per axis",
+                w.x, w.y, w.z
+            )));
+        }
         Ok(Signal {
             fs,
-            samples: Samples::Stored(omega),
+            samples: Samples::Stored(Arc::new(omega)),
         })
     }
 
@@ -102,6 +135,13 @@ impl Signal {
         positive("fs", fs)?;
         for (name, c) in ["omega.x", "omega.y", "omega.z"].iter().zip(omega.iter()) {
             crate::error::finite(name, *c)?;
+            if c.abs() > MAX_RATE {
+                return Err(Error::param(
+                    *name,
+                    c,
+                    format!("must be within ±{MAX_RATE:e} rad/s"),
+                ));
+            }
         }
         let len = sample_count(duration, fs)?;
         Ok(Signal {
@@ -114,6 +154,19 @@ impl Signal {
         })
     }
 
+    /// The typical stride `stride` repeated for `len` samples at `fs` (Hz);
+    /// stores only the stride's coefficients.
+    pub(crate) fn synthesized(stride: Stride, len: usize, fs: f64) -> Self {
+        Signal {
+            fs,
+            samples: Samples::Synthesized {
+                stride: Arc::new(stride),
+                len,
+                made: Default::default(),
+            },
+        }
+    }
+
     /// Sampling rate fs, Hz.
     pub fn fs(&self) -> f64 {
         self.fs
@@ -123,7 +176,7 @@ impl Signal {
     pub fn len(&self) -> usize {
         match &self.samples {
             Samples::Stored(w) => w.len(),
-            Samples::Constant { len, .. } => *len,
+            Samples::Constant { len, .. } | Samples::Synthesized { len, .. } => *len,
         }
     }
 
@@ -150,6 +203,10 @@ impl Signal {
                 assert!(k < *len, "sample {k} of a signal of {len} samples");
                 *omega
             }
+            Samples::Synthesized { stride, len, .. } => {
+                assert!(k < *len, "sample {k} of a signal of {len} samples");
+                stride.at(k as f64 / self.fs)
+            }
         }
     }
 
@@ -167,6 +224,12 @@ impl Signal {
                 assert!(start + out.len() <= *len, "block past the signal's end");
                 out.fill(*omega);
             }
+            Samples::Synthesized { stride, len, .. } => {
+                assert!(start + out.len() <= *len, "block past the signal's end");
+                for (i, w) in out.iter_mut().enumerate() {
+                    *w = stride.at((start + i) as f64 / self.fs);
+                }
+            }
         }
     }
 
@@ -177,6 +240,11 @@ impl Signal {
         match &self.samples {
             Samples::Stored(w) => w,
             Samples::Constant { omega, len, made } => made.get_or_init(|| vec![*omega; *len]),
+            Samples::Synthesized { len, made, .. } => made.get_or_init(|| {
+                let mut all = vec![Vector3::zeros(); *len];
+                self.block(0, &mut all);
+                all
+            }),
         }
     }
 
@@ -191,7 +259,9 @@ impl Signal {
                     made: Default::default(),
                 },
             }),
-            Samples::Stored(_) => Signal::from_samples(self.fs, self.iter().map(f).collect()),
+            Samples::Stored(_) | Samples::Synthesized { .. } => {
+                Signal::from_samples(self.fs, self.iter().map(f).collect())
+            }
         }
     }
 
@@ -213,7 +283,9 @@ fn check_len(n: usize) -> Result<()> {
     Ok(())
 }
 
-/// N = round(duration·fs), checked to be ≥ 1 and ≤ [`MAX_SAMPLES`].
+/// N = round(duration·fs), checked to be ≥ 1 and ≤ [`MAX_RUN_STEPS`] (a
+/// constant or synthesised signal stores no sample; the work it makes is
+/// bounded by the same limit, see `Scenario::check_work`).
 pub fn sample_count(duration: f64, fs: f64) -> Result<usize> {
     let n = (duration * fs).round();
     if n < 1.0 {
@@ -226,12 +298,26 @@ pub fn sample_count(duration: f64, fs: f64) -> Result<usize> {
             ),
         ));
     }
-    if n > MAX_SAMPLES as f64 {
+    if n > MAX_RUN_STEPS as f64 {
         return Err(Error::param(
             "duration",
             duration,
-            format!("duration × fs = {n} samples exceeds the limit of {MAX_SAMPLES}"),
+            format!("duration × fs = {n} samples exceeds the limit of {MAX_RUN_STEPS:e} run-steps"),
         ));
     }
     Ok(n as usize)
+}
+
+/// As [`sample_count`], for samples that will be stored (a resampled
+/// signal, simulated noise for an Allan deviation): also ≤ [`MAX_SAMPLES`].
+pub fn stored_sample_count(duration: f64, fs: f64) -> Result<usize> {
+    let n = sample_count(duration, fs)?;
+    if n > MAX_SAMPLES {
+        return Err(Error::param(
+            "duration",
+            duration,
+            format!("duration × fs = {n} samples to store exceeds the limit of {MAX_SAMPLES}"),
+        ));
+    }
+    Ok(n)
 }

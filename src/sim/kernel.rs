@@ -1,20 +1,26 @@
 //! The run-step loop: integrates one noisy signal per run against the
 //! shared ideal increments and measures the error angle at every step.
 //!
-//! Data flow per group of [`LANES`] runs, computed side by side in
-//! structure-of-arrays form so the compiler turns each operation into SIMD
-//! over runs and the CPU overlaps their serial quaternion chains:
+//! Runs go in groups of `L` side by side in structure-of-arrays form (`L`
+//! = 8 with AVX-512F, 4 with AVX2, simd128 or portable code), so the
+//! compiler turns each operation into SIMD over runs and the CPU overlaps
+//! their serial quaternion chains. A range's last runs that do not fill a
+//! group go in groups of 4, 2 and 1: no lane computes a run that is not
+//! asked for. Up to [`WAVE`] runs advance together, block by block, so
+//! each block of ideal increments is made once for all of them:
 //!
 //! ```text
 //! for each block of BLOCK samples:
-//!     LaneNoise::fill → additive noise a_k (rad/s) of all runs      (no allocation;
-//!                       their generators step together in SIMD lanes)
-//!     for each sample k, all runs at once:
-//!         h  = (1+s)⊙ω_kΔt/2 + (b_rb + a_k)·Δt/2                 half-angle vector
-//!              (the second term is formed while drawing the block)
-//!         δq ← conj(Δq_ideal,k) ⊗ δq ⊗ exp(h)                     error propagation
-//!         θ  = 2·atan2(|vec δq|, |w δq|)  → Σθ², max θ, curve point
-//!     renormalise δq
+//!     IdealIncrements::fill → ω_kΔt/2, (1+s)⊙ω_kΔt/2, conj(Δq_ideal,k)   (once per wave)
+//!     for each group of the wave:
+//!         LaneNoise::fill → additive noise a_k (rad/s) of all runs   (no allocation;
+//!                           their generators step together in SIMD lanes)
+//!         for each sample k, all runs at once:
+//!             h  = (1+s)⊙ω_kΔt/2 + (b_rb + a_k)·Δt/2             half-angle vector
+//!                  (the second term is formed while drawing the block)
+//!             δq ← conj(Δq_ideal,k) ⊗ δq ⊗ exp(h)                 error propagation
+//!             θ  = 2·atan2(|vec δq|, |w δq|)  → Σθ², max θ, curve point
+//!         renormalise δq
 //! ```
 //!
 //! With misalignment, saturation or quantisation in the model the same loop
@@ -27,26 +33,111 @@
 //! The fast path uses short series (exact to double precision, see
 //! [`super::quat`]) for every lane; a lane outside their range is redone
 //! with `libm`. A run's result depends only on the prepared signal, the
-//! noise model, the seed and the run index — never on its lane, its group
-//! or the instruction set chosen at run time — because every lane performs
-//! the same IEEE operations in the same order (Rust never fuses a·b + c).
+//! noise model, the seed and the run index — never on its lane, its group,
+//! the lane count or the instruction set chosen at run time ([`Isa`]) —
+//! because every lane performs the same IEEE operations in the same order
+//! (Rust never fuses a·b + c).
 
 use super::ideal::{IdealBlock, IdealIncrements};
+use super::lanes::V;
 use super::runs::RunMetrics;
 use crate::noise::{LaneNoise, MeasurementStage, NoiseModel};
 use crate::quat::{angle_from_parts, cos_sinc, SERIES_HALF_ANGLE, SERIES_TAN};
 
-/// Runs integrated side by side.
-pub const LANES: usize = super::lanes::N;
-/// Samples of noise drawn ahead per run (4 lanes × 128 × 24 B = 12 KiB, in L1).
+/// Samples of noise drawn ahead per run (8 lanes × 128 × 24 B = 24 KiB, in L1).
 pub const BLOCK: usize = 128;
+/// Most runs advanced block by block together, sharing each block of
+/// ideal increments (their state: ≈ 1.6 KB per run).
+pub const WAVE: usize = 256;
+/// Blocks between two progress reports.
+const REPORT_BLOCKS: usize = 16;
 
-type Lanes = [f64; LANES];
-use super::lanes::V;
+/// The instruction set the kernel runs with, and its lane count.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Isa {
+    /// x86_64 AVX-512F, 8 lanes.
+    Avx512,
+    /// x86_64 AVX2, 4 lanes.
+    Avx2,
+    /// wasm32 simd128, 4 lanes.
+    Simd128,
+    /// Whatever the compiler makes of the portable code, 4 lanes.
+    Portable,
+}
+
+impl Isa {
+    /// Every instruction set, widest first.
+    pub const ALL: [Isa; 4] = [Isa::Avx512, Isa::Avx2, Isa::Simd128, Isa::Portable];
+
+    /// The instruction set named `name` (`avx512`, `avx2`, `simd128`, `portable`).
+    pub fn from_name(name: &str) -> Option<Isa> {
+        Isa::ALL.into_iter().find(|i| i.name() == name)
+    }
+
+    /// Its short name, as [`from_name`](Isa::from_name) reads it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Isa::Avx512 => "avx512",
+            Isa::Avx2 => "avx2",
+            Isa::Simd128 => "simd128",
+            Isa::Portable => "portable",
+        }
+    }
+
+    /// The best this CPU (or wasm engine) has.
+    pub fn detect() -> Isa {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                return Isa::Avx512;
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                return Isa::Avx2;
+            }
+        }
+        if cfg!(all(target_arch = "wasm32", target_feature = "simd128")) {
+            return Isa::Simd128;
+        }
+        Isa::Portable
+    }
+
+    /// True when this CPU can run it.
+    pub fn available(self) -> bool {
+        match self {
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx512 => std::arch::is_x86_feature_detected!("avx512f"),
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2 => std::arch::is_x86_feature_detected!("avx2"),
+            Isa::Simd128 => cfg!(all(target_arch = "wasm32", target_feature = "simd128")),
+            Isa::Portable => true,
+            #[cfg(not(target_arch = "x86_64"))]
+            _ => false,
+        }
+    }
+
+    /// Runs integrated side by side.
+    pub fn lanes(self) -> usize {
+        match self {
+            Isa::Avx512 => super::lanes::WIDE,
+            _ => super::lanes::N,
+        }
+    }
+
+    /// Its name, e.g. `AVX-512F (8 lanes)`.
+    pub fn describe(self) -> String {
+        let name = match self {
+            Isa::Avx512 => "AVX-512F",
+            Isa::Avx2 => "AVX2",
+            Isa::Simd128 => "wasm simd128",
+            Isa::Portable => "portable",
+        };
+        format!("{name} ({} lanes)", self.lanes())
+    }
+}
 
 /// What every group of runs of one scenario shares.
 pub(crate) struct Group<'a> {
-    /// The signal's ideal increments, read a block at a time.
+    /// The signal's ideal increments, made a block at a time.
     pub ideal: &'a IdealIncrements,
     /// The validated noise model, simulation units.
     pub noise: &'a NoiseModel,
@@ -60,60 +151,242 @@ pub(crate) struct Group<'a> {
     pub measurement: Option<&'a MeasurementStage>,
 }
 
-/// Integrates runs `runs` (at most [`LANES`]); appends one [`RunMetrics`]
-/// per run and, per run, `group.curve_steps.len()` curve values (rad).
-pub(crate) fn run_group(
-    p: &Group,
-    runs: &[u64],
-    metrics: &mut Vec<RunMetrics>,
-    curves: &mut Vec<f64>,
-) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { run_group_avx2(p, runs, metrics, curves) };
-        }
+/// Where the results of a range of runs go: one [`RunMetrics`] per run and
+/// `curve_steps.len()` curve values (rad) per run, in run order, and
+/// `progress(run-steps done)`.
+pub(crate) struct Out<'a> {
+    pub metrics: &'a mut Vec<RunMetrics>,
+    pub curves: &'a mut Vec<f64>,
+    pub progress: &'a mut dyn FnMut(u64),
+}
+
+/// Integrates runs `runs` (any run indices, in order) with the
+/// instruction set `isa` (which must be available).
+pub(crate) fn simulate_on(isa: Isa, p: &Group, runs: &[u64], out: Out) {
+    assert!(isa.available(), "{isa:?} is not available on this CPU");
+    match isa {
+        // SAFETY: the CPU supports AVX-512F, checked just above.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => unsafe { simulate_avx512(p, runs, out) },
+        // SAFETY: the CPU supports AVX2, checked just above.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => unsafe { simulate_avx2(p, runs, out) },
+        _ => simulate_lanes::<4>(p, runs, out),
     }
-    if p.measurement.is_some() {
-        return run_group_generic::<true>(p, runs, metrics, curves);
-    }
-    run_group_generic::<false>(p, runs, metrics, curves)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn simulate_avx512(p: &Group, runs: &[u64], out: Out) {
+    simulate_lanes::<8>(p, runs, out)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-unsafe fn run_group_avx2(
-    p: &Group,
-    runs: &[u64],
-    metrics: &mut Vec<RunMetrics>,
-    curves: &mut Vec<f64>,
-) {
-    if p.measurement.is_some() {
-        return run_group_generic::<true>(p, runs, metrics, curves);
+unsafe fn simulate_avx2(p: &Group, runs: &[u64], out: Out) {
+    simulate_lanes::<4>(p, runs, out)
+}
+
+/// The runs in waves of at most [`WAVE`], each advanced block by block.
+#[inline(always)]
+fn simulate_lanes<const L: usize>(p: &Group, runs: &[u64], out: Out) {
+    let m = p.curve_steps.len();
+    let base = out.curves.len();
+    out.curves.resize(base + runs.len() * m, 0.0);
+    let n = p.ideal.len() as u64;
+    let mut ideal = Box::new(IdealBlock::new());
+    let mut done = 0u64;
+    for (w, wave) in runs.chunks(WAVE).enumerate() {
+        let rows = &mut out.curves[base + w * WAVE * m..base + (w * WAVE + wave.len()) * m];
+        let progress = &mut |steps: u64| (out.progress)(done + steps);
+        if p.measurement.is_some() {
+            run_wave::<L, true>(p, wave, &mut ideal, rows, out.metrics, progress);
+        } else {
+            run_wave::<L, false>(p, wave, &mut ideal, rows, out.metrics, progress);
+        }
+        done += wave.len() as u64 * n;
     }
-    run_group_generic::<false>(p, runs, metrics, curves)
+}
+
+/// The groups of one wave: as many full groups of `L` as fit, then groups
+/// of 4, 2 and 1 (smaller than `L`) for the rest.
+struct Wave<const L: usize> {
+    full: Vec<GroupRun<L>>,
+    four: Option<GroupRun<4>>,
+    two: Option<GroupRun<2>>,
+    one: Option<GroupRun<1>>,
+}
+
+impl<const L: usize> Wave<L> {
+    fn new(p: &Group, runs: &[u64]) -> Self {
+        let full = runs.len() / L * L;
+        let mut row = full;
+        let mut part = |size: usize| {
+            let rest = runs.len() - row;
+            (size < L && rest >= size).then(|| {
+                row += size;
+                (row - size, &runs[row - size..row])
+            })
+        };
+        let (four, two, one) = (part(4), part(2), part(1));
+        Wave {
+            full: (0..full / L)
+                .map(|g| GroupRun::new(p, &runs[g * L..(g + 1) * L], g * L))
+                .collect(),
+            four: four.map(|(r, ids)| GroupRun::new(p, ids, r)),
+            two: two.map(|(r, ids)| GroupRun::new(p, ids, r)),
+            one: one.map(|(r, ids)| GroupRun::new(p, ids, r)),
+        }
+    }
+}
+
+/// Noise of one block for each group size (so a block of the wave's
+/// groups shares these buffers).
+struct Buffers<const L: usize> {
+    full: BlockNoise<L>,
+    four: BlockNoise<4>,
+    two: BlockNoise<2>,
+    one: BlockNoise<1>,
 }
 
 #[inline(always)]
-fn lanes(f: impl FnMut(usize) -> f64) -> Lanes {
-    std::array::from_fn(f)
+fn run_wave<const L: usize, const MEASURED: bool>(
+    p: &Group,
+    runs: &[u64],
+    ideal: &mut IdealBlock,
+    rows: &mut [f64],
+    metrics: &mut Vec<RunMetrics>,
+    progress: &mut dyn FnMut(u64),
+) {
+    let mut wave = Wave::<L>::new(p, runs);
+    let mut buf = Box::new(Buffers::<L> {
+        full: [[[0.0; L]; BLOCK]; 3],
+        four: [[[0.0; 4]; BLOCK]; 3],
+        two: [[[0.0; 2]; BLOCK]; 3],
+        one: [[[0.0; 1]; BLOCK]; 3],
+    });
+    let (n, m) = (p.ideal.len(), p.curve_steps.len());
+    let mut start = 0usize;
+    let mut blocks = 0usize;
+    while start < n {
+        p.ideal.fill(start, ideal);
+        for g in wave.full.iter_mut() {
+            g.advance::<MEASURED>(p, ideal, &mut buf.full, rows, m);
+        }
+        if let Some(g) = &mut wave.four {
+            g.advance::<MEASURED>(p, ideal, &mut buf.four, rows, m);
+        }
+        if let Some(g) = &mut wave.two {
+            g.advance::<MEASURED>(p, ideal, &mut buf.two, rows, m);
+        }
+        if let Some(g) = &mut wave.one {
+            g.advance::<MEASURED>(p, ideal, &mut buf.one, rows, m);
+        }
+        start += ideal.len();
+        blocks += 1;
+        if blocks % REPORT_BLOCKS == 0 || start == n {
+            progress((start * runs.len()) as u64);
+        }
+    }
+    for g in wave.full {
+        g.state.finish(n, metrics);
+    }
+    if let Some(g) = wave.four {
+        g.state.finish(n, metrics);
+    }
+    if let Some(g) = wave.two {
+        g.state.finish(n, metrics);
+    }
+    if let Some(g) = wave.one {
+        g.state.finish(n, metrics);
+    }
 }
 
 /// Per block, per axis, per sample: (b_rb + a_k)·Δt/2 for every lane (rad)
 /// — or, with a measurement stage, the whole measured increment ω̃_kΔt/2 —
 /// laid out so one sample of all lanes is one SIMD load.
-type BlockNoise = [[Lanes; BLOCK]; 3];
+type BlockNoise<const L: usize> = [[[f64; L]; BLOCK]; 3];
 
-/// The error quaternion δq of every lane and the running metrics of θ.
-struct ErrorState {
-    q: [V; 4], // δq as (w, x, y, z)
-    sum_sq: V, // Σθ_k², rad²
-    max: V,    // max θ_k, rad
-    theta: V,  // θ_k, rad
+/// One group of `L` runs in a wave: their noise, their error state and
+/// where their curve points go.
+struct GroupRun<const L: usize> {
+    noise: LaneNoise<L>,
+    bias: [[f64; L]; 3], // residual bias per axis and lane, times Δt/2: rad
+    state: ErrorState<L>,
+    row: usize,  // the group's first run in the wave (curve rows)
+    next: usize, // index of the next curve point to keep
 }
 
-impl ErrorState {
+impl<const L: usize> GroupRun<L> {
+    fn new(p: &Group, runs: &[u64], row: usize) -> Self {
+        let noise = LaneNoise::<L>::scaled(
+            p.noise,
+            p.dt,
+            p.seed,
+            std::array::from_fn(|l| runs[l]),
+            0.5 * p.dt,
+        );
+        let bias = std::array::from_fn(|c| std::array::from_fn(|l| noise.constant_bias()[l][c]));
+        GroupRun {
+            noise,
+            bias,
+            state: ErrorState::new(),
+            row,
+            next: 0,
+        }
+    }
+
+    /// Integrates the block `ideal` (using `add` for its noise); keeps the
+    /// curve points (`m` per run) that fall in it in `rows`.
+    #[inline(always)]
+    fn advance<const MEASURED: bool>(
+        &mut self,
+        p: &Group,
+        ideal: &IdealBlock,
+        add: &mut BlockNoise<L>,
+        rows: &mut [f64],
+        m: usize,
+    ) {
+        if MEASURED {
+            measure_block(p, &mut self.noise, &self.bias, ideal, add);
+        } else if self.noise.varies() {
+            additive_block(&mut self.noise, &self.bias, ideal.len(), add);
+        } else {
+            for c in 0..3 {
+                add[c][..ideal.len()].fill(self.bias[c]);
+            }
+        }
+        let rows = &mut rows[self.row * m..(self.row + L) * m];
+        // The state in locals (registers) through the block.
+        let (mut state, mut next) = (self.state, self.next);
+        for i in 0..ideal.len() {
+            state.step(
+                noisy_half_angle::<L, MEASURED>(ideal, add, i),
+                ideal.inverse_increments[i],
+            );
+            let k = ideal.start + i + 1;
+            if next < m && p.curve_steps[next] == k {
+                for (l, row) in rows.chunks_exact_mut(m).enumerate() {
+                    row[next] = state.theta.0[l];
+                }
+                next += 1;
+            }
+        }
+        state.renormalise();
+        (self.state, self.next) = (state, next);
+    }
+}
+
+/// The error quaternion δq of every lane and the running metrics of θ.
+#[derive(Clone, Copy)]
+struct ErrorState<const L: usize> {
+    q: [V<L>; 4], // δq as (w, x, y, z)
+    sum_sq: V<L>, // Σθ_k², rad²
+    max: V<L>,    // max θ_k, rad
+    theta: V<L>,  // θ_k, rad
+}
+
+impl<const L: usize> ErrorState<L> {
     #[inline(always)]
     fn new() -> Self {
         let zero = V::splat(0.0);
@@ -127,7 +400,7 @@ impl ErrorState {
 
     /// δq ← conj(Δq_ideal) ⊗ δq ⊗ exp(h), then θ and its metrics.
     #[inline(always)]
-    fn step(&mut self, h: [V; 3], inverse_ideal: [f64; 4]) {
+    fn step(&mut self, h: [V<L>; 3], inverse_ideal: [f64; 4]) {
         let [hx, hy, hz] = h;
         let (c, s) = exp_parts(hx * hx + hy * hy + hz * hz);
         let (nw, nx, ny, nz) = (c, s * hx, s * hy, s * hz);
@@ -159,95 +432,23 @@ impl ErrorState {
         self.q = [qw / norm, qx / norm, qy / norm, qz / norm];
     }
 
-    /// Appends the metrics of the first `used` lanes after `n` steps.
-    fn finish(self, used: usize, n: usize, metrics: &mut Vec<RunMetrics>) {
-        let (sum_sq, max, theta) = (self.sum_sq.0, self.max.0, self.theta.0);
-        for l in 0..used {
-            metrics.push(RunMetrics {
-                rms: (sum_sq[l] / n as f64).sqrt(),
-                last: theta[l],
-                max: max[l],
-            });
-        }
+    /// Appends the metrics of every lane after `n` steps.
+    fn finish(&self, n: usize, metrics: &mut Vec<RunMetrics>) {
+        metrics.extend((0..L).map(|l| RunMetrics {
+            rms: (self.sum_sq.0[l] / n as f64).sqrt(),
+            last: self.theta.0[l],
+            max: self.max.0[l],
+        }));
     }
-}
-
-/// Where θ is kept for the curve: the steps, and the lanes' rows in `curves`.
-struct CurvePoints<'a> {
-    steps: &'a [usize], // k (1..=N) of each point
-    out: &'a mut [f64], // the group's rows: `steps.len()` values per used lane
-    next: usize,        // index of the next point to keep
-}
-
-impl CurvePoints<'_> {
-    /// Keeps θ of the used lanes when step `k` is the next curve point.
-    #[inline(always)]
-    fn keep(&mut self, k: usize, theta: V) {
-        let m = self.steps.len();
-        if self.next < m && self.steps[self.next] == k {
-            for (l, row) in self.out.chunks_exact_mut(m).enumerate() {
-                row[self.next] = theta.0[l];
-            }
-            self.next += 1;
-        }
-    }
-}
-
-#[inline(always)]
-fn run_group_generic<const MEASURED: bool>(
-    p: &Group,
-    runs: &[u64],
-    metrics: &mut Vec<RunMetrics>,
-    curves: &mut Vec<f64>,
-) {
-    debug_assert!(!runs.is_empty() && runs.len() <= LANES);
-    // Unused lanes repeat the last run; their results are dropped.
-    let mut noise = LaneNoise::<LANES>::scaled(
-        p.noise,
-        p.dt,
-        p.seed,
-        std::array::from_fn(|l| runs[l.min(runs.len() - 1)]),
-        0.5 * p.dt,
-    );
-    let bias: [Lanes; 3] = std::array::from_fn(|c| lanes(|l| noise.constant_bias()[l][c]));
-    let base = curves.len();
-    curves.resize(base + runs.len() * p.curve_steps.len(), 0.0);
-    let mut curve = CurvePoints {
-        steps: p.curve_steps,
-        out: &mut curves[base..],
-        next: 0,
-    };
-    let mut add: BlockNoise = std::array::from_fn(|c| [bias[c]; BLOCK]);
-    let mut state = ErrorState::new();
-    let n = p.ideal.len();
-    let mut start = 0usize;
-    while start < n {
-        let block = p.ideal.block(start, BLOCK);
-        if MEASURED {
-            measure_block(p, &mut noise, &bias, &block, &mut add);
-        } else if noise.varies() {
-            additive_block(&mut noise, &bias, block.len(), &mut add);
-        }
-        for i in 0..block.len() {
-            state.step(
-                noisy_half_angle::<MEASURED>(&block, &add, i),
-                block.inverse_increments[i],
-            );
-            curve.keep(start + i + 1, state.theta);
-        }
-        state.renormalise();
-        start += block.len();
-    }
-    state.finish(runs.len(), n, metrics);
 }
 
 /// The noisy half-angle vector of sample `i` of the block, all lanes.
 #[inline(always)]
-fn noisy_half_angle<const MEASURED: bool>(
+fn noisy_half_angle<const L: usize, const MEASURED: bool>(
     block: &IdealBlock,
-    add: &BlockNoise,
+    add: &BlockNoise<L>,
     i: usize,
-) -> [V; 3] {
+) -> [V<L>; 3] {
     if MEASURED {
         [V(add[0][i]), V(add[1][i]), V(add[2][i])]
     } else {
@@ -262,11 +463,11 @@ fn noisy_half_angle<const MEASURED: bool>(
 
 /// add ← (b_rb + a_k)·Δt/2 for the block's `len` samples.
 #[inline(always)]
-fn additive_block(
-    noise: &mut LaneNoise<LANES>,
-    bias: &[Lanes; 3],
+fn additive_block<const L: usize>(
+    noise: &mut LaneNoise<L>,
+    bias: &[[f64; L]; 3],
     len: usize,
-    add: &mut BlockNoise,
+    add: &mut BlockNoise<L>,
 ) {
     noise.fill(len, |i, a| {
         for c in 0..3 {
@@ -278,18 +479,18 @@ fn additive_block(
 /// add ← ω̃_kΔt/2, the whole measured increment: the measurement stage
 /// applied to the true increment and the additive noise of each lane.
 #[inline(always)]
-fn measure_block(
+fn measure_block<const L: usize>(
     p: &Group,
-    noise: &mut LaneNoise<LANES>,
-    bias: &[Lanes; 3],
+    noise: &mut LaneNoise<L>,
+    bias: &[[f64; L]; 3],
     block: &IdealBlock,
-    add: &mut BlockNoise,
+    add: &mut BlockNoise<L>,
 ) {
     let stage = p
         .measurement
         .expect("MEASURED runs have a measurement stage");
-    let mut put = |i: usize, a: [Lanes; 3]| {
-        for l in 0..LANES {
+    let mut put = |i: usize, a: [[f64; L]; 3]| {
+        for l in 0..L {
             let b = |c: usize| bias[c][l] + a[c][l];
             let m = stage.measure(block.half_angles[i], [b(0), b(1), b(2)]);
             for c in 0..3 {
@@ -300,7 +501,7 @@ fn measure_block(
     if noise.varies() {
         noise.fill(block.len(), put);
     } else {
-        (0..block.len()).for_each(|i| put(i, [[0.0; LANES]; 3]));
+        (0..block.len()).for_each(|i| put(i, [[0.0; L]; 3]));
     }
 }
 
@@ -309,7 +510,7 @@ fn measure_block(
 /// lane gets depends on that lane's value alone, never on its neighbours,
 /// so a run's bits do not depend on the runs it is grouped with.
 #[inline(always)]
-fn exp_parts(p2: V) -> (V, V) {
+fn exp_parts<const L: usize>(p2: V<L>) -> (V<L>, V<L>) {
     let mut c = 1.0
         - p2 * (1.0 / 2.0
             - p2 * (1.0 / 24.0
@@ -320,7 +521,7 @@ fn exp_parts(p2: V) -> (V, V) {
             - p2 * (1.0 / 120.0
                 - p2 * (1.0 / 5040.0 - p2 * (1.0 / 362880.0 - p2 * (1.0 / 39916800.0)))));
     if p2.any_ge(SERIES_HALF_ANGLE * SERIES_HALF_ANGLE) {
-        for l in 0..LANES {
+        for l in 0..L {
             if p2.0[l] >= SERIES_HALF_ANGLE * SERIES_HALF_ANGLE {
                 (c.0[l], s.0[l]) = cos_sinc(p2.0[l]);
             }
@@ -335,7 +536,7 @@ fn exp_parts(p2: V) -> (V, V) {
 /// series below t = 1/8 (θ < 0.5 rad), `libm` beyond — chosen per lane, as
 /// in [`exp_parts`].
 #[inline(always)]
-fn angle(qw: V, qx: V, qy: V, qz: V) -> V {
+fn angle<const L: usize>(qw: V<L>, qx: V<L>, qy: V<L>, qz: V<L>) -> V<L> {
     let s2 = qx * qx + qy * qy + qz * qz;
     let aw = qw.abs();
     let norm = 1.0 + 0.5 * ((s2 + aw * aw) - 1.0);
@@ -350,7 +551,7 @@ fn angle(qw: V, qx: V, qy: V, qz: V) -> V {
                             - t2 * (1.0 / 11.0
                                 - t2 * (1.0 / 13.0 - t2 * (1.0 / 15.0 - t2 * (1.0 / 17.0))))))))));
     if t.any_ge(SERIES_TAN) {
-        for l in 0..LANES {
+        for l in 0..L {
             if t.0[l] >= SERIES_TAN {
                 theta.0[l] = angle_from_parts(s2.0[l], aw.0[l]);
             }
@@ -366,10 +567,23 @@ mod tests {
     use crate::signal::Signal;
     use crate::sim::Prepared;
 
+    /// Runs `runs` of `p` with `isa`: (metrics, curves).
+    fn on(isa: Isa, p: &Prepared, runs: &[u64]) -> (Vec<RunMetrics>, Vec<f64>) {
+        let (mut m, mut c) = (vec![], vec![]);
+        let out = Out {
+            metrics: &mut m,
+            curves: &mut c,
+            progress: &mut |_| {},
+        };
+        simulate_on(isa, &p.group(), runs, out);
+        (m, c)
+    }
+
     #[test]
     fn a_run_does_not_depend_on_the_runs_beside_it() {
         // A calm run (θ < 0.5 rad: atan series throughout) computed alone and
-        // beside runs whose error passes 0.5 rad (libm atan2 in their lanes).
+        // beside runs whose error passes 0.5 rad (libm atan2 in their lanes),
+        // in a group of 4 and, where the CPU has AVX-512F, of 8.
         let signal = Signal::constant(nalgebra::Vector3::new(0.0, 0.0, 0.3), 20.0, 128.0).unwrap();
         let noise = NoiseModel {
             residual_bias: Some(ResidualBias::Drawn {
@@ -389,22 +603,28 @@ mod tests {
             calm.len() >= 2 && wild.len() >= 3,
             "calm {calm:?}, wild {wild:?}"
         );
+        let isa = Isa::detect();
         for &r in &calm {
-            let (mut m, mut c) = (vec![], vec![]);
-            run_group(&p.group(), &[r, wild[0], wild[1], wild[2]], &mut m, &mut c);
-            assert_eq!(m[0], all.metrics[r as usize], "run {r} beside wild runs");
-            assert_eq!(&c[..100], all.curve(r as usize));
-            let (mut m, mut c) = (vec![], vec![]);
-            run_group(&p.group(), &[r], &mut m, &mut c);
-            assert_eq!(m[0], all.metrics[r as usize], "run {r} alone");
-            assert_eq!(&c[..100], all.curve(r as usize));
+            let beside: Vec<u64> = std::iter::once(r)
+                .chain(wild.iter().copied().cycle().take(isa.lanes() - 1))
+                .collect();
+            for (runs, what) in [
+                (&[r, wild[0], wild[1], wild[2]][..], "beside wild runs"),
+                (&beside[..], "beside wild runs, a full group"),
+                (&[r][..], "alone"),
+            ] {
+                let (m, c) = on(isa, &p, runs);
+                assert_eq!(m[0], all.metrics[r as usize], "run {r} {what}");
+                assert_eq!(&c[..100], all.curve(r as usize));
+            }
         }
     }
 
     #[test]
     fn every_instruction_set_gives_the_same_bits() {
         // Rates across every series tier (|ω|Δt/2 below 1/32, below 1/4, beyond)
-        // and errors large enough to leave the short atan series.
+        // and errors large enough to leave the short atan series; 13 runs make
+        // a group of 8 (AVX-512F) or 4, then groups of 4, 1 or 1.
         let omega = (0..3000)
             .map(|k| {
                 let t = k as f64 / 128.0;
@@ -422,14 +642,18 @@ mod tests {
             ..Default::default()
         };
         let p = Prepared::new(&signal, &noise, 3, 100).unwrap();
-        let (mut m1, mut c1, mut m2, mut c2) = (vec![], vec![], vec![], vec![]);
-        run_group(&p.group(), &[0, 1, 2, 3], &mut m1, &mut c1);
-        run_group_generic::<false>(&p.group(), &[0, 1, 2, 3], &mut m2, &mut c2);
-        assert_eq!(m1, m2);
-        assert_eq!(c1, c2);
+        let runs: Vec<u64> = (0..13).collect();
+        let portable = on(Isa::Portable, &p, &runs);
         assert!(
-            m1.iter().any(|m| m.max > 0.5),
+            portable.0.iter().any(|m| m.max > 0.5),
             "the test reaches the libm angle path"
         );
+        for isa in [Isa::Avx2, Isa::Avx512, Isa::Simd128] {
+            if !isa.available() {
+                println!("SKIP {isa:?}: this CPU has no {}", isa.describe());
+                continue;
+            }
+            assert_eq!(on(isa, &p, &runs), portable, "{isa:?}");
+        }
     }
 }

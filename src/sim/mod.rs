@@ -36,7 +36,7 @@ pub mod workload;
 
 pub use crate::stats::Stats;
 pub use ideal::{IdealBlock, IdealIncrements};
-pub use kernel::{BLOCK, LANES};
+pub use kernel::{Isa, BLOCK, WAVE};
 pub use prepared::{Prepared, MAX_CURVE_POINTS};
 pub use runs::{RunMetrics, RunSet};
 pub use summary::{Curve, Summary};

@@ -1,6 +1,8 @@
-//! Native multi-threaded Monte Carlo (rayon). Runs are cut into fixed
-//! chunks, simulated on any thread, and merged in run order, so the result
-//! is bit-identical for every thread count.
+//! Native multi-threaded Monte Carlo (rayon). Runs are cut into chunks
+//! (about four per thread, at least [`CHUNK`] runs each, so each chunk's
+//! runs share the ideal increments it makes block by block), simulated on
+//! any thread, and merged in run order, so the result is bit-identical for
+//! every thread count and chunk size.
 //!
 //! ```
 //! use gyrodrift::{noise::NoiseModel, signal::Signal, sim::{Prepared, parallel}};
@@ -20,11 +22,12 @@ use rayon::prelude::*;
 use std::ops::Range;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-/// Runs per unit of parallel work.
+/// Fewest runs per unit of parallel work.
 pub const CHUNK: u64 = 16;
 
-/// Simulates `runs` on `threads` threads (0 = all cores); adds finished runs
-/// to `done` as they complete (for a progress bar).
+/// Simulates `runs` on `threads` threads (0 = all cores); adds to `done`
+/// the runs' worth of run-steps finished (run-steps / samples, for a
+/// progress bar in runs).
 pub fn simulate(
     p: &Prepared,
     runs: Range<u64>,
@@ -35,18 +38,24 @@ pub fn simulate(
         .num_threads(threads)
         .build()
         .map_err(|e| Error::resource(format!("cannot start {threads} threads: {e}")))?;
+    let count = runs.end.saturating_sub(runs.start);
+    let size = count
+        .div_ceil(4 * pool.current_num_threads() as u64)
+        .max(CHUNK);
     let chunks: Vec<Range<u64>> = (runs.start..runs.end)
-        .step_by(CHUNK as usize)
-        .map(|a| a..(a + CHUNK).min(runs.end))
+        .step_by(size as usize)
+        .map(|a| a..(a + size).min(runs.end))
         .collect();
+    let n = p.samples() as u64;
     let parts: Vec<RunSet> = pool.install(|| {
         chunks
             .into_par_iter()
             .map(|c| {
                 let mut last = 0;
-                p.simulate(c, &mut |n| {
-                    done.fetch_add(n - last, Ordering::Relaxed);
-                    last = n;
+                p.simulate(c, &mut |steps| {
+                    let runs = steps / n;
+                    done.fetch_add(runs - last, Ordering::Relaxed);
+                    last = runs;
                 })
             })
             .collect()

@@ -15,7 +15,7 @@
 //! ```
 
 use super::ideal::IdealIncrements;
-use super::kernel::{run_group, Group, LANES};
+use super::kernel::{Group, Isa, Out};
 use super::runs::RunSet;
 use super::summary::Summary;
 use crate::error::{Error, Result};
@@ -37,6 +37,7 @@ pub struct Prepared {
     /// Misalignment / saturation / quantisation, acting on half-angle
     /// increments (scaled by Δt/2); `None` on the fast path.
     measurement: Option<MeasurementStage>,
+    isa: Isa, // the kernel's instruction set (the numbers do not depend on it)
 }
 
 impl Prepared {
@@ -70,7 +71,27 @@ impl Prepared {
             noise: noise.clone(),
             seed,
             measurement: MeasurementStage::of(noise).map(|m| m.scaled(0.5 * signal.dt())),
+            isa: Isa::detect(),
         })
+    }
+
+    /// The same, simulated with instruction set `isa` (for benchmarks and
+    /// tests: every instruction set gives the same bits); an error when
+    /// this CPU lacks it.
+    pub fn with_isa(mut self, isa: Isa) -> Result<Self> {
+        if !isa.available() {
+            return Err(Error::resource(format!(
+                "this CPU cannot run the kernel's {} path",
+                isa.describe()
+            )));
+        }
+        self.isa = isa;
+        Ok(self)
+    }
+
+    /// The kernel's instruction set.
+    pub fn isa(&self) -> Isa {
+        self.isa
     }
 
     /// Sampling interval Δt, s.
@@ -100,18 +121,19 @@ impl Prepared {
         self.noise.effective_runs(requested)
     }
 
-    /// Simulates runs `runs`; calls `progress(done)` after each group of
-    /// runs with the number finished so far in this call.
+    /// Simulates runs `runs`; calls `progress(done)` now and then with the
+    /// run-steps finished so far in this call (runs × samples at the end).
     pub fn simulate(&self, runs: Range<u64>, progress: &mut dyn FnMut(u64)) -> RunSet {
         let count = runs.end.saturating_sub(runs.start) as usize;
         let mut metrics = Vec::with_capacity(count);
         let mut curves = Vec::with_capacity(count * self.curve_steps.len());
-        let group = self.group();
         let ids: Vec<u64> = runs.clone().collect();
-        for lanes in ids.chunks(LANES) {
-            run_group(&group, lanes, &mut metrics, &mut curves);
-            progress(metrics.len() as u64);
-        }
+        let out = Out {
+            metrics: &mut metrics,
+            curves: &mut curves,
+            progress,
+        };
+        super::kernel::simulate_on(self.isa, &self.group(), &ids, out);
         RunSet {
             first_run: runs.start,
             metrics,
@@ -137,10 +159,21 @@ impl Prepared {
     }
 }
 
+/// Sampling rates the simulation takes, Hz: with the rate limits of the
+/// signal and the noise model they keep every increment finite.
+pub const FS_RANGE: [f64; 2] = [1e-3, 1e9];
+
 fn check_signal(signal: &Signal) -> Result<()> {
     let fs = signal.fs();
     if !(fs.is_finite() && fs > 0.0) {
         return Err(Error::param("fs", fs, "must be > 0"));
+    }
+    if !(FS_RANGE[0]..=FS_RANGE[1]).contains(&fs) {
+        return Err(Error::param(
+            "fs",
+            fs,
+            format!("must be within {:e}..{:e} Hz", FS_RANGE[0], FS_RANGE[1]),
+        ));
     }
     if signal.is_empty() {
         return Err(Error::signal("the signal has no samples"));

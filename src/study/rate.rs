@@ -95,7 +95,7 @@ pub struct Table {
 /// `signal` at `fs` (Hz) over the same duration, by linear interpolation of ω.
 pub fn resample(signal: &Signal, fs: f64) -> Result<Signal> {
     crate::error::positive("fs", fs)?;
-    let n = crate::signal::sample_count(signal.duration(), fs)?;
+    let n = crate::signal::stored_sample_count(signal.duration(), fs)?;
     let last = signal.len() - 1;
     let omega = (0..n)
         .map(|j| {

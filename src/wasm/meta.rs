@@ -10,7 +10,7 @@ use crate::noise::NoiseKind;
 use serde_json::{json, Value};
 use wasm_bindgen::prelude::*;
 
-/// `{version, lanes, kinds, dimensions, spec_fields, gait_models, presets,
+/// `{version, kinds, dimensions, spec_fields, gait_models, presets,
 /// studies, defaults}` — see [`meta_json`].
 #[wasm_bindgen]
 pub fn meta() -> Result<JsValue, JsValue> {
@@ -26,13 +26,12 @@ pub fn meta() -> Result<JsValue, JsValue> {
 /// - `gait_models`: `[{name, description, mean_magnitude (rad/s), stride_time (s), harmonics}]`;
 /// - `presets`: as `presets()`;
 /// - `studies`: `[{name, about}]`;
-/// - `defaults`: `{duration (s), fs (Hz), runs, seed, max_runs, max_samples}`;
-/// - `lanes`: runs the kernel integrates side by side (a fact about
-///   speed only: results never depend on it).
+/// - `defaults`: `{duration (s), fs (Hz), runs, seed, max_runs,
+///   max_samples, max_run_steps}`: `max_samples` bounds a stored signal (a
+///   recording), `max_run_steps` the work of one part (runs × samples).
 pub fn meta_json() -> Value {
     json!({
         "version": env!("CARGO_PKG_VERSION"),
-        "lanes": crate::sim::LANES,
         "kinds": NoiseKind::ALL.map(|k| json!({"code": k.code(), "name": k.name(), "field": k})),
         "dimensions": dimensions(),
         "spec_fields": FIELDS,
@@ -49,6 +48,7 @@ pub fn meta_json() -> Value {
             "seed": crate::scenario::DEFAULT_SEED,
             "max_runs": crate::scenario::MAX_RUNS,
             "max_samples": crate::signal::MAX_SAMPLES,
+            "max_run_steps": crate::signal::MAX_RUN_STEPS,
         },
     })
 }

@@ -58,6 +58,7 @@ fn part(sc: &Scenario, index: usize) -> Result<Scenario, JsValue> {
 pub fn plan(scenario: JsValue) -> Result<JsValue, JsValue> {
     let sc = scenario_from(scenario)?;
     let signal = sc.build_signal().js()?;
+    sc.check_work(&signal).js()?;
     let mut parts = Vec::new();
     for (kind, s) in sc.breakdown().js()? {
         let model = s.noise_model(signal.fs()).js()?;
@@ -128,7 +129,8 @@ impl Simulation {
     }
 
     /// Simulates runs `start..end` (within the part's runs); calls
-    /// `progress(done)` after each group of runs when given. Returns
+    /// `progress(done)` now and then when given, `done` the runs' worth of
+    /// run-steps finished (fractional: the runs advance together). Returns
     /// `{first_run, count, curve_len, metrics, curves}` where `metrics`
     /// holds (rms, final, max) per run in rad and `curves` θ (rad) at the
     /// curve points, run-major.
@@ -145,9 +147,10 @@ impl Simulation {
                 self.runs
             )));
         }
-        let mut report = |done: u64| {
+        let n = self.prepared.samples() as f64;
+        let mut report = |steps: u64| {
             if let Some(f) = &progress {
-                let _ = f.call1(&JsValue::NULL, &JsValue::from_f64(done as f64));
+                let _ = f.call1(&JsValue::NULL, &JsValue::from_f64(steps as f64 / n));
             }
         };
         let set = self

@@ -94,7 +94,7 @@ impl Study {
 
     /// Simulates `tasks` (flat: job, start, end per task; runs start..end of
     /// that job) one after another; calls `progress(run_steps_done)` after
-    /// each group of runs when given. Returns `{metrics, curves}`: (rms,
+    /// each few blocks of samples when given. Returns `{metrics, curves}`: (rms,
     /// final, max) in rad and θ at the curve point per run, task order.
     pub fn run(&mut self, tasks: &[f64], progress: Option<Function>) -> Result<JsValue, JsValue> {
         let (mut metrics, mut curves) = (Vec::new(), Vec::new());
@@ -104,10 +104,7 @@ impl Study {
             let n = p.samples() as u64;
             let set = p.simulate(a..b, &mut |done| {
                 if let Some(f) = &progress {
-                    let _ = f.call1(
-                        &JsValue::NULL,
-                        &JsValue::from_f64((steps + done * n) as f64),
-                    );
+                    let _ = f.call1(&JsValue::NULL, &JsValue::from_f64((steps + done) as f64));
                 }
             });
             steps += (b - a) * n;

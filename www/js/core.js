@@ -22,8 +22,8 @@ import { wasmModule } from './pool.js';
  * @typedef {{name: string, label: string, dimensions: string[]}} SpecField a GyroSpec figure and the dimensions it takes
  * @typedef {{name: string, description: string, mean_magnitude: number, stride_time: number, harmonics: number}} GaitModel
  * @typedef {{id: string, name: string, source: string, revision: string, spec: Record<string, any>, notes: string[], missing: string[]}} Preset
- * @typedef {{duration: number, fs: number, runs: number, seed: number, max_runs: number, max_samples: number}} Defaults
- * @typedef {{version: string, lanes: number, kinds: Kind[], dimensions: Record<string, Dimension>,
+ * @typedef {{duration: number, fs: number, runs: number, seed: number, max_runs: number, max_samples: number, max_run_steps: number}} Defaults
+ * @typedef {{version: string, kinds: Kind[], dimensions: Record<string, Dimension>,
  *   spec_fields: SpecField[], gait_models: GaitModel[], presets: Preset[],
  *   studies: {name: string, about: string}[], defaults: Defaults}} Meta
  * @typedef {{si: number, dimension: string, si_unit: string}} Parsed

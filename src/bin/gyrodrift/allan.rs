@@ -154,7 +154,7 @@ pub fn main(a: AllanArgs) -> Result<()> {
             let p = presets::get(name)?;
             let fs = a.fs.unwrap_or(100.0);
             let model = GyroSpec::convert(&p.spec, fs)?.model;
-            let n = gyrodrift::signal::sample_count(a.duration, fs)?;
+            let n = gyrodrift::signal::stored_sample_count(a.duration, fs)?;
             let s = static_output(&model, fs, n, a.seed, 0)?;
             (
                 s,

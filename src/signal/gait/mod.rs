@@ -110,28 +110,19 @@ pub struct HarmonicModel {
 }
 
 impl HarmonicModel {
-    /// ω at time t (s), rad/s.
+    /// ω at time t (s), rad/s (as [`Stride::at`]; for many times, make the
+    /// [`Stride`] once).
     pub fn at(&self, t: f64) -> Vector3<f64> {
-        let f = 2.0 * PI * t / self.stride_time;
-        let mut w = Vector3::zeros();
-        for (a, ax) in self.axes.iter().enumerate() {
-            w[a] = ax.mean
-                + ax.amplitude
-                    .iter()
-                    .zip(&ax.phase)
-                    .enumerate()
-                    .map(|(h, (am, ph))| am * libm::cos((h + 1) as f64 * f + ph))
-                    .sum::<f64>();
-        }
-        w
+        Stride::new(self).at(t)
     }
 
-    /// The typical stride repeated for `duration` (s) at `fs` (Hz).
+    /// The typical stride repeated for `duration` (s) at `fs` (Hz): a signal
+    /// that stores only the coefficients and makes its samples as they are read.
     pub fn synthesize(&self, duration: f64, fs: f64) -> Result<Signal> {
         self.validate()?;
         let n = super::sample_count(duration, fs)?;
         crate::error::positive("fs", fs)?;
-        Signal::from_samples(fs, (0..n).map(|k| self.at(k as f64 / fs)).collect())
+        Ok(Signal::synthesized(Stride::new(self), n, fs))
     }
 
     /// Checks T > 0, finite coefficients and matching lengths.
@@ -150,14 +141,26 @@ impl HarmonicModel {
                     "amplitude and phase must be finite and of equal length",
                 ));
             }
+            let bound = ax.mean.abs() + ax.amplitude.iter().map(|a| a.abs()).sum::<f64>();
+            if bound > super::MAX_RATE {
+                return Err(Error::param(
+                    format!("axes[{a}]"),
+                    bound,
+                    format!(
+                        "|mean| + Σ|amplitude| must be within {:e} rad/s (the signal's rate limit)",
+                        super::MAX_RATE
+                    ),
+                ));
+            }
         }
         Ok(())
     }
 
     /// One stride sampled at `n` points.
     fn one_stride(&self, n: usize) -> Vec<Vector3<f64>> {
+        let stride = Stride::new(self);
         (0..n)
-            .map(|k| self.at(k as f64 * self.stride_time / n as f64))
+            .map(|k| stride.at(k as f64 * self.stride_time / n as f64))
             .collect()
     }
 
@@ -179,6 +182,57 @@ impl HarmonicModel {
         let r = m.norm();
         let c = if r > 0.0 { m / r } else { m };
         ([c.x, c.y, c.z], r)
+    }
+}
+
+/// A [`HarmonicModel`] ready to be evaluated at many times: per harmonic
+/// h and axis, (a_h·cos φ_h, a_h·sin φ_h), so that
+/// ω(t) = c_0 + Σ_h a_h cos φ_h·cos(h·f) − a_h sin φ_h·sin(h·f), f = 2πt/T,
+/// with cos(h·f) and sin(h·f) by the angle-addition recurrence from one
+/// `libm` cos and sin of f (about 3·H multiply–adds per axis instead of H
+/// cosines). What a synthesised [`Signal`] holds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stride {
+    stride_time: f64,          // T, s
+    mean: [f64; 3],            // c_0 per axis, rad/s
+    terms: Vec<[[f64; 2]; 3]>, // per harmonic, per axis: (a cos φ, a sin φ), rad/s
+}
+
+impl Stride {
+    /// The evaluator of `m` (axes with fewer harmonics get zero terms).
+    pub fn new(m: &HarmonicModel) -> Self {
+        let h = m.axes.iter().map(|a| a.amplitude.len()).max().unwrap_or(0);
+        let terms = (0..h)
+            .map(|i| {
+                std::array::from_fn(|a| {
+                    let ax = &m.axes[a];
+                    match (ax.amplitude.get(i), ax.phase.get(i)) {
+                        (Some(am), Some(ph)) => [am * libm::cos(*ph), am * libm::sin(*ph)],
+                        _ => [0.0, 0.0],
+                    }
+                })
+            })
+            .collect();
+        Stride {
+            stride_time: m.stride_time,
+            mean: std::array::from_fn(|a| m.axes[a].mean),
+            terms,
+        }
+    }
+
+    /// ω at time t (s), rad/s.
+    pub fn at(&self, t: f64) -> Vector3<f64> {
+        let f = 2.0 * PI * t / self.stride_time;
+        let (s1, c1) = (libm::sin(f), libm::cos(f));
+        let (mut c, mut s) = (c1, s1); // cos(h·f), sin(h·f)
+        let mut w = self.mean;
+        for term in &self.terms {
+            for a in 0..3 {
+                w[a] += term[a][0] * c - term[a][1] * s;
+            }
+            (c, s) = (c * c1 - s * s1, s * c1 + c * s1);
+        }
+        w.into()
     }
 }
 
