@@ -163,3 +163,89 @@ fn table_output_has_units() {
     );
     assert!(text.contains("49.62"), "{text}");
 }
+
+#[test]
+fn an_input_that_cannot_stay_finite_is_refused_naming_the_parameter_and_its_limit() {
+    // The issue's case: white noise 1e300 rad/s gave null statistics.
+    let dir = std::env::temp_dir().join(format!("gyrodrift-finite-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("huge.json");
+    std::fs::write(
+        &path,
+        r#"{"signal": {"constant": {"omega": [0.3, 0.2, 0.1]}}, "duration": 10, "fs": 128,
+            "noise": {"white_noise": 1e300}, "runs": 8}"#,
+    )
+    .unwrap();
+    let (ok, out, err) = gyrodrift(&["simulate", "--scenario", path.to_str().unwrap(), "--json"]);
+    assert!(!ok, "refused, not {out}");
+    assert!(err.contains("white_noise") && err.contains("1e6"), "{err}");
+    // Each rate-like parameter has its limit; at the limit the statistics are finite.
+    let base = r#""signal": {"constant": {"omega": [0.3, 0.2, 0.1]}}, "duration": 2, "fs": 128, "runs": 4"#;
+    for (noise, field) in [
+        (r#"{"white_noise": 1e300}"#, "white_noise[0]"),
+        (r#"{"residual_bias": [1e300, 0, 0]}"#, "residual_bias.x"),
+        (
+            r#"{"residual_bias": {"per_run_sigma": 1e7}}"#,
+            "residual_bias.per_run_sigma[0]",
+        ),
+        (r#"{"scale_factor": 1e300}"#, "scale_factor[0]"),
+        (
+            r#"{"bias_instability": {"random_walk": {"step": 1e300}}}"#,
+            "bias_instability.random_walk.step[0]",
+        ),
+        (
+            r#"{"bias_instability": {"gauss_markov": {"sigma": 1e300, "tau": 1}}}"#,
+            "bias_instability.gauss_markov.sigma[0]",
+        ),
+        (
+            r#"{"misalignment": [[1e300, 0, 0], [0, 1, 0], [0, 0, 1]]}"#,
+            "misalignment[0][0]",
+        ),
+        (r#"{"resolution": 1e-300}"#, "resolution[0]"),
+        (r#"{"full_scale": 1e300}"#, "full_scale[0]"),
+    ] {
+        let sc = gyrodrift::Scenario::from_json(&format!(r#"{{{base}, "noise": {noise}}}"#));
+        let e = sc.and_then(|s| s.run()).unwrap_err();
+        assert_eq!(e.field.as_deref(), Some(field), "{noise}: {e}");
+    }
+    for text in [
+        r#"{"signal": {"constant": {"omega": [1e300, 0, 0]}}, "noise": {"white_noise": 0.1}}"#,
+        r#"{"signal": {"constant": {"omega": [0, 0, 1]}}, "fs": 1e-300, "duration": 1e300, "noise": {"white_noise": 0.1}}"#,
+    ] {
+        let e = gyrodrift::Scenario::from_json(text)
+            .and_then(|s| s.run())
+            .unwrap_err();
+        assert!(e.field.is_some(), "{text}: {e}");
+    }
+    let at_limit = format!(
+        r#"{{{base}, "noise": {{"white_noise": 1e6, "residual_bias": [1e6, 1e6, 1e6], "scale_factor": 1000,
+             "bias_instability": {{"random_walk": {{"step": 1e6}}}}}}}}"#
+    );
+    let s = gyrodrift::Scenario::from_json(&at_limit)
+        .unwrap()
+        .run()
+        .unwrap();
+    for st in [&s.rms_deg, &s.final_deg, &s.max_deg] {
+        assert!(
+            st.mean.is_finite() && st.sd.is_finite() && st.max <= 180.0,
+            "{st:?}"
+        );
+    }
+}
+
+#[test]
+fn the_work_limit_is_stated() {
+    // 10¹² run-steps: 10 h at 1000 Hz is fine for 27 000 runs, not for 28 000.
+    let sc = |runs: u64| {
+        gyrodrift::Scenario::from_json(&format!(
+            r#"{{"signal": {{"constant": {{"omega": [0, 0, 1]}}}}, "duration": 36000, "fs": 1000,
+                "noise": {{"white_noise": 0.1}}, "runs": {runs}}}"#
+        ))
+        .unwrap()
+    };
+    let signal = sc(1).build_signal().unwrap();
+    sc(27_000).check_work(&signal).unwrap();
+    let e = sc(28_000).check_work(&signal).unwrap_err();
+    assert_eq!(e.field.as_deref(), Some("runs"));
+    assert!(e.to_string().contains("1e12"), "{e}");
+}

@@ -1,32 +1,41 @@
 //! Memory of a run does not grow with the signal: the step loop allocates
 //! nothing, and what `simulate` allocates (result vectors, the decimated
-//! curve) is the same for a 10 s and a 1000 s signal. Measured with a
-//! counting global allocator (this test binary only, see Cargo.toml).
+//! curve) is the same for a 10 s and a 1000 s signal. Nor does a whole
+//! scenario — building the signal, preparing it, simulating — for a
+//! constant signal or a built-in gait (which store no samples), or for a
+//! recording beyond its own samples. Measured with a counting global
+//! allocator (this test binary only, see Cargo.toml).
 //!
-//! The counters are global: any test of this binary running at the same
-//! time would add its allocations to a measurement. Every test here holds
-//! `SERIAL` for its whole body, so they never overlap, however many test
-//! threads the harness uses. (The harness itself may still allocate between
-//! two tests, e.g. to start the next one: a comparison that must be exact,
-//! like the one below, stays within one test.)
+//! The counters are per thread (every measured call runs on the test's own
+//! thread), so neither the other tests nor the harness starting them add
+//! to a measurement; the tests also hold `SERIAL`, so they never run side
+//! by side. A comparison that must be exact stays within one test.
 
 use gyrodrift::noise::{BiasInstability, NoiseModel};
-use gyrodrift::signal::Signal;
+use gyrodrift::signal::{Signal, SignalSource};
 use gyrodrift::sim::Prepared;
+use gyrodrift::Scenario;
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 use std::sync::{Mutex, MutexGuard};
 
 struct Counting;
-static BYTES: AtomicUsize = AtomicUsize::new(0);
-static CALLS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    /// Bytes and calls allocated by this thread (a const-initialised Cell:
+    /// reading it allocates nothing).
+    static MINE: Cell<(usize, usize)> = const { Cell::new((0, 0)) };
+}
 
 // SAFETY: every call is passed on unchanged to the system allocator; the
-// counters are atomics and never touch the memory handed out.
+// counters are thread-local cells and never touch the memory handed out.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        BYTES.fetch_add(layout.size(), Ordering::Relaxed);
-        CALLS.fetch_add(1, Ordering::Relaxed);
+        // (a thread being torn down has no counters left: not counted)
+        let _ = MINE.try_with(|c| {
+            let (b, n) = c.get();
+            c.set((b + layout.size(), n + 1));
+        });
         // SAFETY: the caller's contract for `alloc` is the system allocator's.
         unsafe { System.alloc(layout) }
     }
@@ -34,6 +43,11 @@ unsafe impl GlobalAlloc for Counting {
         // SAFETY: `ptr` came from `System.alloc` with this `layout` (above).
         unsafe { System.dealloc(ptr, layout) }
     }
+}
+
+/// (bytes, calls) allocated so far by this thread.
+fn counters() -> (usize, usize) {
+    MINE.with(|c| c.get())
 }
 
 #[global_allocator]
@@ -58,12 +72,10 @@ fn allocated_by_simulate(duration: f64) -> (usize, usize) {
         ..Default::default()
     };
     let p = Prepared::new(&signal, &noise, 1, 1000).unwrap();
-    let (b0, c0) = (BYTES.load(Ordering::SeqCst), CALLS.load(Ordering::SeqCst));
+    let (b0, c0) = counters();
     let set = p.simulate(0..8, &mut |_| {});
-    let out = (
-        BYTES.load(Ordering::SeqCst) - b0,
-        CALLS.load(Ordering::SeqCst) - c0,
-    );
+    let (b1, c1) = counters();
+    let out = (b1 - b0, c1 - c0);
     assert_eq!(set.len(), 8);
     out
 }
@@ -79,4 +91,79 @@ fn run_memory_is_independent_of_signal_length() {
     );
     // What is allocated is the results: 8 runs × (3 metrics + 1000 curve points) f64 and the run list.
     assert!(short.0 < 8 * (3 + 1000) * 8 + 4096, "{short:?}");
+}
+
+/// Bytes allocated (and not counting frees) by `f`.
+fn allocated_by<T>(f: impl FnOnce() -> T) -> (usize, T) {
+    let b0 = counters().0;
+    let out = f();
+    (counters().0 - b0, out)
+}
+
+/// Bytes a whole scenario allocates (signal, preparation, 8 runs of white
+/// noise with their results) from `source` for `duration` s at 128 Hz.
+fn allocated_by_scenario(source: SignalSource, duration: f64) -> usize {
+    // Once before measuring: what is parsed or built on first use (the
+    // shipped gait models, the normal tables) is not per scenario.
+    Scenario::new(source.clone()).build_signal().unwrap();
+    let mut sc = Scenario::new(source);
+    sc.duration = Some(duration);
+    sc.fs = Some(128.0);
+    sc.runs = 8;
+    sc.noise = NoiseModel {
+        white_noise: Some(0.05.into()),
+        ..Default::default()
+    }
+    .into();
+    let (bytes, runs) = allocated_by(|| {
+        let p = sc.prepare().unwrap();
+        p.simulate(0..8, &mut |_| {}).len()
+    });
+    assert_eq!(runs, 8);
+    bytes
+}
+
+#[test]
+fn a_constant_signal_or_a_gait_allocates_the_same_for_a_minute_or_ten_hours() {
+    let _serial = serial();
+    for source in [
+        SignalSource::Constant {
+            omega: [0.3, 0.2, 0.1].into(),
+        },
+        SignalSource::Gait {
+            model: "lower-back".into(),
+        },
+    ] {
+        let minute = allocated_by_scenario(source.clone(), 60.0); // 7 680 samples
+        let long = allocated_by_scenario(source.clone(), 36_000.0); // 4.6 M samples
+        assert_eq!(minute, long, "{source:?}: bytes for 1 min vs 10 h");
+        // Results (8 × (3 + 1000) f64), the waves' state and one ideal block.
+        assert!(minute < 300_000, "{source:?}: {minute} bytes");
+    }
+}
+
+#[test]
+fn a_recording_costs_its_samples_and_nothing_per_sample_beyond() {
+    let _serial = serial();
+    let noise = NoiseModel {
+        white_noise: Some(0.05.into()),
+        ..Default::default()
+    };
+    let beyond = |n: usize| {
+        let omega = (0..n)
+            .map(|k| [0.3 * (k as f64 * 0.01).sin(), 0.2, 0.1].into())
+            .collect();
+        let signal = Signal::from_samples(128.0, omega).unwrap();
+        let (bytes, _) = allocated_by(|| {
+            let p = Prepared::new(&signal, &noise, 1, 1000).unwrap();
+            p.simulate(0..8, &mut |_| {}).len()
+        });
+        bytes
+    };
+    let short = beyond(10_000);
+    let long = beyond(1_000_000);
+    assert_eq!(
+        short, long,
+        "bytes beyond the recording's samples, 10⁴ vs 10⁶ samples"
+    );
 }

@@ -188,9 +188,23 @@ pub struct LaneNoise<const L: usize> {
     white: Option<(LaneDraws<L>, [[f64; L]; 3])>,
     /// Bias instability: draws, (a, c) and state b_k of each run.
     instability: Option<(LaneDraws<L>, Recursion<[[f64; L]; 3]>)>,
-    /// Normals drawn ahead: row 3k + c holds component c of sample k.
-    n_white: [[f64; L]; LANE_DRAWS],
-    n_bi: [[f64; L]; LANE_DRAWS],
+}
+
+/// The normals [`LaneNoise::fill`] draws ahead (white noise, bias
+/// instability): row 3k + c holds component c of sample k. Scratch space,
+/// shared by every group of runs a thread advances (2 × 96 × L × 8 bytes).
+pub struct LaneNormals<const L: usize> {
+    white: [[f64; L]; LANE_DRAWS],
+    bi: [[f64; L]; LANE_DRAWS],
+}
+
+impl<const L: usize> Default for LaneNormals<L> {
+    fn default() -> Self {
+        LaneNormals {
+            white: [[0.0; L]; LANE_DRAWS],
+            bi: [[0.0; L]; LANE_DRAWS],
+        }
+    }
 }
 
 impl<const L: usize> LaneNoise<L> {
@@ -225,8 +239,6 @@ impl<const L: usize> LaneNoise<L> {
             bias: r.map(|r| r.bias),
             white,
             instability,
-            n_white: [[0.0; L]; LANE_DRAWS],
-            n_bi: [[0.0; L]; LANE_DRAWS],
         }
     }
 
@@ -241,25 +253,31 @@ impl<const L: usize> LaneNoise<L> {
     }
 
     /// The time-varying additive noise (rad/s) of the next `len` samples:
-    /// `put(k, a)` with `a[c][l]` component c of run (lane) l at sample k.
+    /// `put(k, a)` with `a[c][l]` component c of run (lane) l at sample k;
+    /// `n` is scratch space for the normals.
     #[inline(always)]
-    pub fn fill(&mut self, len: usize, mut put: impl FnMut(usize, [[f64; L]; 3])) {
+    pub fn fill(
+        &mut self,
+        n: &mut LaneNormals<L>,
+        len: usize,
+        mut put: impl FnMut(usize, [[f64; L]; 3]),
+    ) {
         let t = tables();
         let mut start = 0;
         while start < len {
             let m = CHUNK.min(len - start);
             if let Some((d, _)) = &mut self.white {
-                sample_lanes(t, &mut d.main, &mut d.aux, &mut self.n_white[..3 * m]);
+                sample_lanes(t, &mut d.main, &mut d.aux, &mut n.white[..3 * m]);
             }
             if let Some((d, ..)) = &mut self.instability {
-                sample_lanes(t, &mut d.main, &mut d.aux, &mut self.n_bi[..3 * m]);
+                sample_lanes(t, &mut d.main, &mut d.aux, &mut n.bi[..3 * m]);
             }
             for k in 0..m {
                 let mut a = [[0.0; L]; 3];
                 if let Some((_, s)) = &self.white {
                     for c in 0..3 {
                         for l in 0..L {
-                            a[c][l] = s[c][l] * self.n_white[3 * k + c][l];
+                            a[c][l] = s[c][l] * n.white[3 * k + c][l];
                         }
                     }
                 }
@@ -267,7 +285,7 @@ impl<const L: usize> LaneNoise<L> {
                     for c in 0..3 {
                         for l in 0..L {
                             a[c][l] += b[c][l];
-                            b[c][l] = ar[c][l] * b[c][l] + cr[c][l] * self.n_bi[3 * k + c][l];
+                            b[c][l] = ar[c][l] * b[c][l] + cr[c][l] * n.bi[3 * k + c][l];
                         }
                     }
                 }
@@ -331,11 +349,12 @@ mod tests {
         for model in models {
             let runs = [3, 0, 17, 5];
             let mut together = LaneNoise::scaled(&model, 0.01, 8, runs, 0.5);
+            let mut normals = LaneNormals::default();
             let mut alone = runs.map(|r| RunNoise::scaled(&model, 0.01, 8, r, 0.5));
             // Blocks of uneven length, so chunks end mid-block.
             for len in [1, 31, 32, 33, 128, 7, 500] {
                 let mut a = vec![[[0.0; 4]; 3]; len];
-                together.fill(len, |k, v| a[k] = v);
+                together.fill(&mut normals, len, |k, v| a[k] = v);
                 for (l, run) in alone.iter_mut().enumerate() {
                     let mut b = vec![[0.0; 3]; len];
                     run.fill(&mut b);

@@ -47,7 +47,7 @@ pub mod presets;
 pub mod spec;
 pub mod units;
 
-pub use generators::{static_output, LaneNoise, RunNoise};
+pub use generators::{static_output, LaneNoise, LaneNormals, RunNoise};
 pub use measurement::MeasurementStage;
 pub use per_axis::PerAxis;
 

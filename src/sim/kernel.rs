@@ -41,7 +41,7 @@
 use super::ideal::{IdealBlock, IdealIncrements};
 use super::lanes::V;
 use super::runs::RunMetrics;
-use crate::noise::{LaneNoise, MeasurementStage, NoiseModel};
+use crate::noise::{LaneNoise, LaneNormals, MeasurementStage, NoiseModel};
 use crate::quat::{angle_from_parts, cos_sinc, SERIES_HALF_ANGLE, SERIES_TAN};
 
 /// Samples of noise drawn ahead per run (8 lanes × 128 × 24 B = 24 KiB, in L1).
@@ -194,7 +194,7 @@ fn simulate_lanes<const L: usize>(p: &Group, runs: &[u64], out: Out) {
     let base = out.curves.len();
     out.curves.resize(base + runs.len() * m, 0.0);
     let n = p.ideal.len() as u64;
-    let mut ideal = Box::new(IdealBlock::new());
+    let mut ideal = IdealBlock::new();
     let mut done = 0u64;
     for (w, wave) in runs.chunks(WAVE).enumerate() {
         let rows = &mut out.curves[base + w * WAVE * m..base + (w * WAVE + wave.len()) * m];
@@ -241,12 +241,23 @@ impl<const L: usize> Wave<L> {
 }
 
 /// Noise of one block for each group size (so a block of the wave's
-/// groups shares these buffers).
+/// groups shares these buffers), and the normals drawn for it.
 struct Buffers<const L: usize> {
-    full: BlockNoise<L>,
-    four: BlockNoise<4>,
-    two: BlockNoise<2>,
-    one: BlockNoise<1>,
+    full: (BlockNoise<L>, LaneNormals<L>),
+    four: (BlockNoise<4>, LaneNormals<4>),
+    two: (BlockNoise<2>, LaneNormals<2>),
+    one: (BlockNoise<1>, LaneNormals<1>),
+}
+
+impl<const L: usize> Buffers<L> {
+    fn new() -> Self {
+        Buffers {
+            full: ([[[0.0; L]; BLOCK]; 3], LaneNormals::default()),
+            four: ([[[0.0; 4]; BLOCK]; 3], LaneNormals::default()),
+            two: ([[[0.0; 2]; BLOCK]; 3], LaneNormals::default()),
+            one: ([[[0.0; 1]; BLOCK]; 3], LaneNormals::default()),
+        }
+    }
 }
 
 #[inline(always)]
@@ -259,12 +270,8 @@ fn run_wave<const L: usize, const MEASURED: bool>(
     progress: &mut dyn FnMut(u64),
 ) {
     let mut wave = Wave::<L>::new(p, runs);
-    let mut buf = Box::new(Buffers::<L> {
-        full: [[[0.0; L]; BLOCK]; 3],
-        four: [[[0.0; 4]; BLOCK]; 3],
-        two: [[[0.0; 2]; BLOCK]; 3],
-        one: [[[0.0; 1]; BLOCK]; 3],
-    });
+    // On the stack (≈ 60 KB with the ideal block): the heap holds results only.
+    let mut buf = Buffers::<L>::new();
     let (n, m) = (p.ideal.len(), p.curve_steps.len());
     let mut start = 0usize;
     let mut blocks = 0usize;
@@ -343,14 +350,14 @@ impl<const L: usize> GroupRun<L> {
         &mut self,
         p: &Group,
         ideal: &IdealBlock,
-        add: &mut BlockNoise<L>,
+        (add, normals): &mut (BlockNoise<L>, LaneNormals<L>),
         rows: &mut [f64],
         m: usize,
     ) {
         if MEASURED {
-            measure_block(p, &mut self.noise, &self.bias, ideal, add);
+            measure_block(p, &mut self.noise, normals, &self.bias, ideal, add);
         } else if self.noise.varies() {
-            additive_block(&mut self.noise, &self.bias, ideal.len(), add);
+            additive_block(&mut self.noise, normals, &self.bias, ideal.len(), add);
         } else {
             for c in 0..3 {
                 add[c][..ideal.len()].fill(self.bias[c]);
@@ -465,11 +472,12 @@ fn noisy_half_angle<const L: usize, const MEASURED: bool>(
 #[inline(always)]
 fn additive_block<const L: usize>(
     noise: &mut LaneNoise<L>,
+    normals: &mut LaneNormals<L>,
     bias: &[[f64; L]; 3],
     len: usize,
     add: &mut BlockNoise<L>,
 ) {
-    noise.fill(len, |i, a| {
+    noise.fill(normals, len, |i, a| {
         for c in 0..3 {
             add[c][i] = (V(bias[c]) + V(a[c])).0;
         }
@@ -482,6 +490,7 @@ fn additive_block<const L: usize>(
 fn measure_block<const L: usize>(
     p: &Group,
     noise: &mut LaneNoise<L>,
+    normals: &mut LaneNormals<L>,
     bias: &[[f64; L]; 3],
     block: &IdealBlock,
     add: &mut BlockNoise<L>,
@@ -499,7 +508,7 @@ fn measure_block<const L: usize>(
         }
     };
     if noise.varies() {
-        noise.fill(block.len(), put);
+        noise.fill(normals, block.len(), put);
     } else {
         (0..block.len()).for_each(|i| put(i, [[0.0; L]; 3]));
     }
