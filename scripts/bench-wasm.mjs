@@ -2,9 +2,11 @@
 // same run: ns per run-step for each error type on the `gyrodrift bench`
 // signal (constant ω = (0.3, 0.2, 0.1) rad/s, 60 s at 128 Hz), one thread,
 // best of --repeat, native and wasm alternating. Native figures come from
-// `gyrodrift bench --json --repeat 1` (its one-thread column).
+// `gyrodrift bench --json --repeat 1 --isa avx2` (its one-thread column):
+// wasm's simd128 path is 4 lanes, so it is compared with the 4-lane AVX2
+// path, not with AVX-512 (--native-isa avx512 to see that one).
 //
-//   node scripts/bench-wasm.mjs [--runs 500] [--repeat 5] [--no-native]
+//   node scripts/bench-wasm.mjs [--runs 500] [--repeat 5] [--no-native] [--native-isa avx2]
 //
 // Needs www/pkg (built by scripts/run.sh or `wasm-pack build --release
 // --target web --out-dir www/pkg --no-typescript --no-pack`) and
@@ -21,6 +23,7 @@ const opt = (name, def) => {
   return i >= 0 ? Number(args[i + 1]) : def;
 };
 const runs = opt('--runs', 500);
+const nativeIsa = args.includes('--native-isa') ? args[args.indexOf('--native-isa') + 1] : 'avx2';
 const repeat = opt('--repeat', 5);
 
 const gd = await import(path.join(root, 'www/pkg/gyrodrift.js'));
@@ -48,7 +51,7 @@ for (let r = 0; r < repeat; r++) {
   if (!args.includes('--no-native')) {
     const out = execFileSync(
       path.join(root, 'target/release/gyrodrift'),
-      ['bench', '--json', '--runs', String(runs), '--repeat', '1'],
+      ['bench', '--json', '--runs', String(runs), '--repeat', '1', '--isa', nativeIsa],
       { encoding: 'utf8' },
     );
     for (const row of JSON.parse(out))
@@ -79,7 +82,7 @@ const rows = Object.keys(models).map((name) => ({
 if (args.includes('--json')) console.log(JSON.stringify(rows, null, 2));
 else {
   console.log(
-    `run-step cost, 60 s at 128 Hz, ${runs} runs, best of ${repeat}, one thread (Node ${process.version})`,
+    `run-step cost, 60 s at 128 Hz, ${runs} runs, best of ${repeat}, one thread (Node ${process.version}; native: ${nativeIsa})`,
   );
   console.log(
     'noise'.padEnd(18) +

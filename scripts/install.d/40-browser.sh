@@ -3,7 +3,8 @@
 # must equal the `wasm-bindgen = "=X"` pin in Cargo.toml; it also provides
 # wasm-bindgen-test-runner), Debian's Chromium + chromedriver (headless
 # tests), Node + npm and the npm packages of package-lock.json
-# (playwright-core, uplot, and the JS lint's typescript and prettier). Each
+# (playwright-core, uplot, the JS lint's typescript and prettier, and
+# binaryen, whose wasm-opt scripts/build-web.sh runs). Each
 # step skips itself when already done.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -42,7 +43,7 @@ fi
 
 if [ ! -f node_modules/.package-lock.json ] || [ package-lock.json -nt node_modules/.package-lock.json ] ||
    [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/uplot ] ||
-   [ ! -d node_modules/typescript ] || [ ! -d node_modules/prettier ]; then
+   [ ! -d node_modules/typescript ] || [ ! -d node_modules/prettier ] || [ ! -d node_modules/binaryen ]; then
   echo "== npm ci" >&2
   npm ci --no-audit --no-fund
 fi

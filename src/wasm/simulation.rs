@@ -7,7 +7,12 @@
 //! worker:      new Simulation(scenario, part) (once per part) ─► simulate(a, b, progress)
 //!              ─► {first_run, count, curve_len, metrics: Float64Array, curves: Float64Array}
 //! one worker:  summarize(scenario, part, [partials…]) ─► RunSet::merge ─► Summary (degrees)
+//! (while the rest run: estimate(scenario, part, [partials of runs 0..r]) ─► Summary of r runs)
 //! ```
+//!
+//! Runs are summarised in run order, so the runs 0..r are themselves a
+//! Monte Carlo estimate (standard error sd/√r), and the final summary is
+//! the same bits as a one-shot run however the runs were cut.
 
 use super::marshal::{from_js, get_f64s, get_num, to_js, usage, Obj, OrJs};
 use crate::noise::NoiseKind;
@@ -230,6 +235,23 @@ fn partial_from_js(v: &JsValue) -> Result<RunSet, JsValue> {
 /// CLI does.
 #[wasm_bindgen]
 pub fn summarize(scenario: JsValue, index: usize, partials: Array) -> Result<JsValue, JsValue> {
+    summarize_prefix(scenario, index, partials, true)
+}
+
+/// As [`summarize`] for the first runs 0..r (r ≤ the part's runs): a
+/// progressive estimate, whose `runs` is r (standard error of a mean:
+/// sd/√r).
+#[wasm_bindgen]
+pub fn estimate(scenario: JsValue, index: usize, partials: Array) -> Result<JsValue, JsValue> {
+    summarize_prefix(scenario, index, partials, false)
+}
+
+fn summarize_prefix(
+    scenario: JsValue,
+    index: usize,
+    partials: Array,
+    all: bool,
+) -> Result<JsValue, JsValue> {
     let s = part(&scenario_from(scenario)?, index)?;
     let p = s.prepare().js()?;
     let runs = p.effective_runs(s.runs);
@@ -238,11 +260,13 @@ pub fn summarize(scenario: JsValue, index: usize, partials: Array) -> Result<JsV
         .map(|v| partial_from_js(&v))
         .collect::<Result<Vec<_>, _>>()?;
     let set = RunSet::merge(parts).js()?;
-    if set.first_run != 0 || set.len() as u64 != runs {
+    let n = set.len() as u64;
+    if set.first_run != 0 || n > runs || (all && n != runs) {
         return Err(usage(format!(
-            "partial results cover runs {}..{}, expected 0..{runs}",
+            "partial results cover runs {}..{}, expected 0..{}",
             set.first_run,
-            set.first_run + set.len() as u64
+            set.first_run + n,
+            if all { runs.to_string() } else { format!("r with r ≤ {runs}") }
         )));
     }
     to_js(&p.summarize(&set))
@@ -347,6 +371,26 @@ mod tests {
         let e = sim.simulate(0.0, 38.0, None).err().unwrap();
         assert!(message(e).contains("0..37"));
         assert!(Simulation::new(js(&scenario()), 5).is_err());
+    }
+
+    /// An estimate from runs 0..r is the summary of a one-shot run of r
+    /// runs (the same bits), and the final summary does not depend on it.
+    #[wasm_bindgen_test]
+    fn an_estimate_is_the_summary_of_its_first_runs() {
+        let sc = scenario();
+        let sim = Simulation::new(js(&sc), 2).unwrap();
+        let parts = Array::new();
+        parts.push(&sim.simulate(0.0, 12.0, None).unwrap());
+        let got: Summary =
+            serde_wasm_bindgen::from_value(estimate(js(&sc), 2, parts).unwrap()).unwrap();
+        let mut first = sc.breakdown().unwrap().swap_remove(2).1;
+        first.runs = 12;
+        assert_eq!(got, first.run().unwrap());
+        assert_eq!(got.runs, 12);
+        let parts = Array::new();
+        parts.push(&sim.simulate(0.0, 38.0 - 1.0, None).unwrap());
+        parts.push(&sim.simulate(0.0, 1.0, None).unwrap());
+        assert!(estimate(js(&sc), 2, parts).is_err(), "overlapping runs");
     }
 
     /// Partial results that do not tile the runs are refused.

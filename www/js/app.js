@@ -313,19 +313,77 @@ const controls = new F.RunControls(form);
  */
 /** @type {Result | null} */
 let lastResult = null;
+/**
+ * The estimates of the last run as they came (the test hooks read them):
+ * part, runs summarised of the part's total, and whether it was the final answer.
+ * @type {{part: number, runs: number, total: number, final: boolean, rms_mean: number}[]}
+ */
+let estimates = [];
+
+/**
+ * Shows part `i`'s estimate from its first runs while the rest run: the
+ * table's row with the Monte Carlo standard error of the RMS mean (sd/√r).
+ * @param {import('./pool.js').Plan} plan
+ * @param {any[]} shown the latest summary of each part so far
+ */
+function showEstimates(plan, shown) {
+  const tbody = F.byId('table', HTMLTableElement).tBodies[0];
+  tbody.replaceChildren();
+  plan.parts.forEach((p, i) => {
+    const s = shown[i];
+    const tr = document.createElement('tr');
+    const cells = s
+      ? [
+          `${s.runs} of ${p.runs}`,
+          `${fmt(s.rms_deg.mean)} ± ${fmt(s.rms_deg.sd / Math.sqrt(s.runs))}`,
+          fmt(s.rms_deg.sd),
+          `${fmt(s.rms_deg.p5)} – ${fmt(s.rms_deg.p95)}`,
+          `${fmt(s.final_deg.mean)} ± ${fmt(s.final_deg.sd)}`,
+          `${fmt(s.max_deg.mean)} ± ${fmt(s.max_deg.sd)}`,
+        ]
+      : [`0 of ${p.runs}`, '…', '', '', '', ''];
+    const th = document.createElement('th');
+    th.scope = 'row';
+    th.textContent = p.name;
+    tr.append(
+      th,
+      ...cells.map((c) => Object.assign(document.createElement('td'), { textContent: c })),
+    );
+    tbody.append(tr);
+  });
+  const runs = shown.filter(Boolean).map((s) => s.runs);
+  $('results-caption').textContent =
+    `Estimate from the first runs (${runs.length ? Math.min(...runs) : 0} or more of each part so far), refined as runs complete; RMS mean ± its Monte Carlo standard error (SD/√runs), degrees.`;
+  $('results').hidden = false;
+}
 
 async function run() {
   if (controls.busy) return;
   const sc = controls.input(scenario);
   if (!sc) return;
   const p = thePool(true);
+  estimates = [];
   const done = await controls.run(async (progress, signal) => {
     /** @type {import('./pool.js').Plan} */
     const plan = await p.one({ op: 'plan', scenario: sc }, { signal });
     const previewP = p.one({ op: 'preview', scenario: sc, points: 2000 }, { signal });
+    /** @type {any[]} */
+    const shown = plan.parts.map(() => null);
     const summaries = await p.simulate(sc, plan, {
       signal,
       onProgress: (d, total) => progress(d, total),
+      onEstimate: (i, s, final) => {
+        estimates.push({
+          part: i,
+          runs: s.runs,
+          total: plan.parts[i].runs,
+          final,
+          rms_mean: s.rms_deg.mean,
+        });
+        shown[i] = s;
+        if (!final || shown.some((x, j) => !x || x.runs < plan.parts[j].runs))
+          showEstimates(plan, shown);
+      },
     });
     return { plan, summaries, preview: await previewP };
   });
@@ -536,6 +594,7 @@ function init() {
       convert: spec.convert,
       panic: (/** @type {string} */ m) => thePool().panic(m),
       result: () => lastResult,
+      estimates: () => estimates,
     };
   }
   document.documentElement.dataset.ready = '1';

@@ -8,8 +8,16 @@
 // for a scenario, Study::reduce for a study), so the numbers equal the
 // CLI's for any number of workers.
 //
-//   simulate: 'load' in every worker → 'simulate' per range → 'summarize' per part
+//   simulate: 'load' in every worker → 'simulate' per range (the first FIRST_RUNS runs of
+//             every part first) → 'estimate' as a part's first runs come in → 'summarize' per part
 //   study:    'studyLoad' in every worker → 'studyRun' per batch of ranges → 'studyReduce' once
+//
+// Progressive answers: runs are summarised in run order, so the runs 0..r
+// of a part are a Monte Carlo estimate of it (standard error sd/√r); the
+// pool reports one as soon as a part's first runs are in, and again as the
+// done prefix doubles, and the final summary is the same bits as a one-shot
+// run. A part's final summary is kept under its scenario's JSON (runs and
+// seed included), so a change of inputs recomputes only the parts it changed.
 //
 // Cancel: callers pass {signal} (an AbortSignal); aborting terminates every
 // worker at once (requests in flight reject with the signal's reason, an
@@ -30,12 +38,22 @@
 /**
  * One message of the scheduler: `steps` run-steps of work, `scale`
  * run-steps per unit of the worker's progress reports, `onDone` called
- * when its answer is in.
- * @typedef {{message: Record<string, any>, transfer?: Transferable[], steps?: number, scale?: number, onDone?: () => void}} Batch
+ * with its answer when it is in.
+ * @typedef {{message: Record<string, any>, transfer?: Transferable[], steps?: number, scale?: number, onDone?: (answer: any) => void}} Batch
+ */
+
+/**
+ * A progressive answer: part `part`'s summary from its first `summary.runs`
+ * runs (`final` when they are all of them).
+ * @typedef {(part: number, summary: any, final: boolean) => void} Estimate
  */
 
 /** A range has at least this many runs (or its whole job): smaller ones cost more in messages than they gain in balance. */
 const MIN_RUNS = 16;
+/** Runs of every part simulated first, for the first estimate. */
+export const FIRST_RUNS = 32;
+/** Final summaries kept by part scenario (JSON), most recent last. */
+const CACHE_SIZE = 64;
 
 /** @type {Promise<WebAssembly.Module> | null} */
 let compiled = null;
@@ -54,19 +72,21 @@ const abortError = () => new DOMException('cancelled', 'AbortError');
 
 /**
  * Cuts `jobs` into ranges of runs: about 3 per worker per job (load
- * balance), at least MIN_RUNS runs each. A range may start at any run: a
- * run's numbers do not depend on the runs that share its SIMD group in the
- * kernel (src/sim/kernel.rs, test a_run_does_not_depend_on_the_runs_beside_it).
+ * balance), at least MIN_RUNS runs each, from run `from` of each job. A
+ * range may start at any run: a run's numbers do not depend on the runs
+ * that share its SIMD group in the kernel, nor on how many runs share it
+ * (src/sim/kernel.rs, test a_run_does_not_depend_on_the_runs_beside_it).
  * @param {Job[]} jobs
  * @param {number} workers
+ * @param {number} [from]
  * @returns {Task[]}
  */
-function cut(jobs, workers) {
+function cut(jobs, workers, from = 0) {
   /** @type {Task[]} */
   const tasks = [];
   jobs.forEach((job, index) => {
     const chunk = Math.max(MIN_RUNS, Math.ceil(job.runs / (3 * workers)));
-    for (let a = 0; a < job.runs; a += chunk) {
+    for (let a = Math.min(from, job.runs); a < job.runs; a += chunk) {
       const end = Math.min(job.runs, a + chunk);
       tasks.push({ job: index, start: a, end, steps: (end - a) * job.samples });
     }
@@ -171,6 +191,8 @@ export class Pool {
     /** @type {Member[]} */
     this.members = [];
     this.loads = 0; // keys of the scenarios and studies loaded into the workers
+    /** Final summaries by part scenario (JSON). @type {Map<string, any>} */
+    this.cache = new Map();
   }
 
   /**
@@ -273,7 +295,7 @@ export class Pool {
         }
         running.delete(i);
         finished += b.steps || 0;
-        b.onDone?.();
+        b.onDone?.(answers[i]);
         report();
       }
     };
@@ -300,38 +322,109 @@ export class Pool {
 
   /**
    * Simulates every part of `plan` (the 'plan' answer for `scenario`).
+   * Parts whose scenario was simulated before come from the cache.
+   * `onEstimate` hears each part's progressive estimates and its final
+   * summary.
    * @param {any} scenario
    * @param {Plan} plan
-   * @param {RunOptions} [options]
+   * @param {RunOptions & {onEstimate?: Estimate}} [options]
    * @returns {Promise<any[]>} the summaries, one per part, in plan order
    */
-  simulate(scenario, plan, { signal, onProgress } = {}) {
+  simulate(scenario, plan, { signal, onProgress, onEstimate } = {}) {
     return this.#abortable(signal, async () => {
-      const members = await this.start(signal);
-      const key = `scenario ${++this.loads}`;
-      // The scenario goes to each worker once (a recording can be large).
-      await Promise.all(members.map((m) => m.request({ op: 'load', key, scenario })));
-      const jobs = plan.parts.map((p) => ({ runs: p.runs, samples: plan.samples }));
-      const tasks = cut(jobs, members.length);
-      /** @type {Partial[]} */
-      const partials = await this.#schedule(
-        members,
-        tasks.map((t) => ({
-          message: { op: 'simulate', key, part: t.job, start: t.start, end: t.end },
-          steps: t.steps,
-          scale: plan.samples, // the worker reports runs done
-        })),
-        onProgress,
-      );
-      const byPart = plan.parts.map((_, i) => partials.filter((_, k) => tasks[k].job === i));
-      return this.#schedule(
-        members,
-        byPart.map((parts, i) => ({
-          message: { op: 'summarize', key, part: i, partials: parts },
-          transfer: parts.flatMap((p) => [p.metrics.buffer, p.curves.buffer]),
-        })),
-      );
+      const keys = plan.parts.map((p) => JSON.stringify(p.scenario));
+      /** @type {any[]} */
+      const out = keys.map((k) => this.cache.get(k));
+      out.forEach((s, i) => s && onEstimate?.(i, s, true));
+      const todo = plan.parts.flatMap((p, i) => (out[i] ? [] : [i]));
+      if (todo.length) {
+        const members = await this.start(signal);
+        const key = `scenario ${++this.loads}`;
+        // The scenario goes to each worker once (a recording can be large).
+        await Promise.all(members.map((m) => m.request({ op: 'load', key, scenario })));
+        const done = await this.#parts(members, key, plan, todo, { onProgress, onEstimate });
+        todo.forEach((i, j) => {
+          out[i] = done[j];
+          this.#keep(keys[i], done[j]);
+          onEstimate?.(i, done[j], true);
+        });
+      }
+      return out;
     });
+  }
+
+  /** @param {string} key @param {any} summary */
+  #keep(key, summary) {
+    this.cache.delete(key);
+    this.cache.set(key, summary);
+    for (const old of this.cache.keys()) {
+      if (this.cache.size <= CACHE_SIZE) break;
+      this.cache.delete(old);
+    }
+  }
+
+  /**
+   * Simulates parts `todo` of `plan`: the first FIRST_RUNS runs of every
+   * part, then the rest; an estimate of a part each time its done prefix of
+   * runs has doubled; one final summary per part.
+   * @param {Member[]} members
+   * @param {string} key
+   * @param {Plan} plan
+   * @param {number[]} todo
+   * @param {{onProgress?: Progress, onEstimate?: Estimate}} options
+   * @returns {Promise<any[]>} the final summaries, in `todo` order
+   */
+  async #parts(members, key, plan, todo, { onProgress, onEstimate }) {
+    const jobs = todo.map((i) => ({ runs: plan.parts[i].runs, samples: plan.samples }));
+    const first = jobs.map((j, job) => {
+      const end = Math.min(FIRST_RUNS, j.runs);
+      return { job, start: 0, end, steps: end * j.samples };
+    });
+    const tasks = [...first, ...cut(jobs, members.length, FIRST_RUNS)];
+    /** @type {Partial[][]} per job, the partials in */
+    const got = jobs.map(() => []);
+    const shown = jobs.map(() => 0); // runs of the last estimate asked for
+    /** @type {Promise<void>[]} */
+    const estimates = [];
+    /** @param {number} job */
+    const progress = (job) => {
+      const parts = got[job].slice().sort((a, b) => a.first_run - b.first_run);
+      let r = 0;
+      for (const p of parts) if (p.first_run === r) r += p.count;
+      if (!onEstimate || r < 2 * shown[job] || r === 0 || r === jobs[job].runs) return;
+      shown[job] = r;
+      const prefix = parts.filter((p) => p.first_run < r);
+      const m = members[job % members.length];
+      estimates.push(
+        m.request({ op: 'estimate', key, part: todo[job], partials: prefix }).then(
+          (s) => onEstimate(todo[job], s, false),
+          () => {}, // an estimate lost to a cancel or a failure: the final answer reports it
+        ),
+      );
+    };
+    /** @type {Partial[]} */
+    const partials = await this.#schedule(
+      members,
+      tasks.map((t) => ({
+        message: { op: 'simulate', key, part: todo[t.job], start: t.start, end: t.end },
+        steps: t.steps,
+        scale: plan.samples, // the worker reports runs done
+        onDone: (/** @type {Partial} */ p) => {
+          got[t.job].push(p);
+          progress(t.job);
+        },
+      })),
+      onProgress,
+    );
+    await Promise.all(estimates);
+    const byJob = jobs.map((_, j) => partials.filter((_, k) => tasks[k].job === j));
+    return this.#schedule(
+      members,
+      byJob.map((parts, j) => ({
+        message: { op: 'summarize', key, part: todo[j], partials: parts },
+        transfer: parts.flatMap((p) => [p.metrics.buffer, p.curves.buffer]),
+      })),
+    );
   }
 
   /**

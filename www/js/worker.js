@@ -7,6 +7,7 @@
 //   {id, op: 'load',      key, scenario}                → keeps the scenario under `key`
 //   {id, op: 'simulate',  key, part, start, end}        → partial runs (Float64Arrays, transferred)
 //   {id, op: 'summarize', key, part, partials}          → summary of one part (degrees)
+//   {id, op: 'estimate',  key, part, partials}          → summary of the runs 0..r the partials cover
 //   {id, op: 'import',    bytes, options}               → a CSV recording: {report, fs, omega (Float64Array)}
 //   {id, op: 'spec',      request}                      → convertSpec (JSON string → parsed): {preset, conversion}
 //   {id, op: 'checkSpec', request}                      → checkSpec: {conversion, report} (ADEV of the spec's simulated noise)
@@ -91,6 +92,9 @@ function handle(m) {
     case 'summarize':
       if (loaded.key !== m.key) throw new Error(`scenario ${m.key} was not loaded`);
       return [gd.summarize(loaded.scenario, m.part, m.partials), []];
+    case 'estimate':
+      if (loaded.key !== m.key) throw new Error(`scenario ${m.key} was not loaded`);
+      return [gd.estimate(loaded.scenario, m.part, m.partials), []];
     case 'import': {
       const r = gd.importCsv(m.bytes, m.options);
       return [r, [r.omega.buffer]];
