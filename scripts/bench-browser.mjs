@@ -1,17 +1,27 @@
-// Times the default scenario (four error types and combined, 500 runs,
-// 60 s at 128 Hz) in headless Chromium with 1 and 2 workers, from Run to
-// results (as the page reports it), best of --repeat after one warm-up run.
+// Times the page's scenario in headless Chromium with 1 and 2 workers, from
+// Run to the first estimate (every part's first runs summarised) and to the
+// final results (as the page reports it), best of --repeat after one
+// warm-up run. Each repetition has a new seed, so the page's part cache
+// cannot answer. The scenario is the page's default form, which must be
+// examples/scenarios/page-bench.json (the script stops if the default has
+// moved away from it; --any takes whatever the default is).
 //
-//   node scripts/bench-browser.mjs [--repeat 3] [--workers 1,2]
+//   node scripts/bench-browser.mjs [--repeat 5] [--workers 1,2] [--any]
 //
 // Needs www/pkg (scripts/run.sh builds it) and Debian's /usr/bin/chromium.
-// Pages are opened with `?test` (open() adds it): window.gyrodrift gives the time.
-import { serve, launch, open, runAndWait } from '../tests/e2e/browser.js';
+// Pages are opened with `?test` (open() adds it): window.gyrodrift gives the times.
+import { readFileSync } from 'node:fs';
+import path from 'node:path';
+import { serve, launch, open, runAndWait, root } from '../tests/e2e/browser.js';
 
 const args = process.argv.slice(2);
 const opt = (n, d) => (args.includes(n) ? args[args.indexOf(n) + 1] : d);
-const repeat = Number(opt('--repeat', 3));
+const repeat = Number(opt('--repeat', 5));
 const counts = opt('--workers', '1,2').split(',').map(Number);
+const bench = JSON.parse(
+  readFileSync(path.join(root, 'examples/scenarios/page-bench.json'), 'utf8'),
+);
+const withoutSeed = (sc) => JSON.stringify({ ...sc, seed: undefined });
 
 const server = await serve();
 const { context, stop } = await launch();
@@ -19,23 +29,43 @@ const rows = [];
 try {
   for (const w of counts) {
     const { page } = await open(context, `${server.url}#workers=${w}`);
-    await runAndWait(page); // warm-up: compiles, starts the workers
-    let best = Infinity;
-    for (let r = 0; r < repeat; r++) {
+    const sc = await page.evaluate(() => window.gyrodrift.scenario());
+    if (!args.includes('--any') && withoutSeed(sc) !== withoutSeed(bench))
+      throw new Error(
+        `the page's default scenario is not examples/scenarios/page-bench.json: ${JSON.stringify(sc)}`,
+      );
+    let seed = 1000;
+    const time = async () => {
+      await page.fill('[name=seed]', String(seed++));
       await runAndWait(page);
-      best = Math.min(best, await page.evaluate(() => window.gyrodrift.result().seconds));
+      return page.evaluate(() => {
+        const e = window.gyrodrift.estimates();
+        const first = Math.max(
+          ...e
+            .map((x) => x.part)
+            .map((p) => Math.min(...e.filter((x) => x.part === p).map((x) => x.ms))),
+        );
+        return { first, final: window.gyrodrift.result().seconds * 1000 };
+      });
+    };
+    await time(); // warm-up: compiles, starts the workers
+    let best = { first: Infinity, final: Infinity };
+    for (let r = 0; r < repeat; r++) {
+      const t = await time();
+      best = { first: Math.min(best.first, t.first), final: Math.min(best.final, t.final) };
     }
-    rows.push({ workers: w, seconds: best });
+    rows.push({ workers: w, ...best });
     await page.close();
   }
 } finally {
   await stop();
   server.stop();
 }
-const one = rows.find((r) => r.workers === 1);
-console.log(`default scenario in headless Chromium, best of ${repeat}`);
+console.log(
+  `examples/scenarios/page-bench.json in headless Chromium, best of ${repeat} (new seed each time)`,
+);
+console.log('workers  first estimate (every part), ms  final results, ms');
 for (const r of rows)
   console.log(
-    `${String(r.workers).padStart(2)} worker(s): ${r.seconds.toFixed(3)} s` +
-      (one && r !== one ? `  (speed-up ${(one.seconds / r.seconds).toFixed(2)}×)` : ''),
+    `${String(r.workers).padStart(7)}  ${r.first.toFixed(0).padStart(31)}  ${r.final.toFixed(0).padStart(17)}`,
   );

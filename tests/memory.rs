@@ -126,20 +126,30 @@ fn allocated_by_scenario(source: SignalSource, duration: f64) -> usize {
 #[test]
 fn a_constant_signal_or_a_gait_allocates_the_same_for_a_minute_or_ten_hours() {
     let _serial = serial();
-    for source in [
-        SignalSource::Constant {
-            omega: [0.3, 0.2, 0.1].into(),
-        },
-        SignalSource::Gait {
-            model: "lower-back".into(),
-        },
-    ] {
-        let minute = allocated_by_scenario(source.clone(), 60.0); // 7 680 samples
-        let long = allocated_by_scenario(source.clone(), 36_000.0); // 4.6 M samples
-        assert_eq!(minute, long, "{source:?}: bytes for 1 min vs 10 h");
-        // Results (8 × (3 + 1000) f64), the waves' state and one ideal block.
-        assert!(minute < 300_000, "{source:?}: {minute} bytes");
-    }
+    let constant = SignalSource::Constant {
+        omega: [0.3, 0.2, 0.1].into(),
+    };
+    let minute = allocated_by_scenario(constant.clone(), 60.0); // 7 680 samples
+    let long = allocated_by_scenario(constant, 36_000.0); // 4.6 M samples
+    assert_eq!(minute, long, "constant: bytes for 1 min vs 10 h");
+    // Results (8 × (3 + 1000) f64), the wave's state.
+    assert!(minute < 80_000, "constant: {minute} bytes");
+    // A gait keeps its samples up to KEEP_SYNTHESIZED (2^18: 34 min at
+    // 128 Hz) and makes them block by block beyond: 1 h costs what 10 h costs.
+    let gait = SignalSource::Gait {
+        model: "lower-back".into(),
+    };
+    let minute = allocated_by_scenario(gait.clone(), 60.0);
+    let hour = allocated_by_scenario(gait.clone(), 3_600.0); // 460 800 samples
+    let long = allocated_by_scenario(gait, 36_000.0);
+    assert_eq!(hour, long, "gait: bytes for 1 h vs 10 h");
+    assert!(hour < 80_000, "gait: {hour} bytes");
+    let kept = 7680 * 24;
+    assert!(
+        minute >= kept && minute < kept + 80_000,
+        "gait, 1 min: {minute} bytes"
+    );
+    assert!(gyrodrift::signal::KEEP_SYNTHESIZED * 24 <= 6_300_000);
 }
 
 #[test]

@@ -1,6 +1,6 @@
 //! Fuzz target for the recording importer: any bytes, with options chosen
 //! by the first byte, must give a signal or an error — never a panic.
-//! Run: RUSTC_BOOTSTRAP=1 cargo fuzz run import -- -max_total_time=600
+//! Run: bash scripts/fuzz.sh import 1800 (installs cargo-fuzz if missing).
 #![no_main]
 
 use gyrodrift::signal::gait::{typical_stride, StrideOptions};
@@ -33,12 +33,8 @@ fuzz_target!(|data: &[u8]| {
         opts.time_col = Some(ColumnRef::Index(1));
     }
     if let Ok(im) = import_bytes(body, &opts) {
-        assert!(im
-            .signal
-            .omega
-            .iter()
-            .all(|w| w.iter().all(|c| c.is_finite())));
-        assert!(im.signal.fs > 0.0 && im.signal.fs.is_finite());
+        assert!(im.signal.iter().all(|w| w.iter().all(|c| c.is_finite())));
+        assert!(im.signal.fs() > 0.0 && im.signal.fs().is_finite());
         if flags & 32 != 0 && im.signal.len() < 20_000 {
             let _ = typical_stride(&im.signal, &StrideOptions::default());
         }

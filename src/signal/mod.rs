@@ -44,6 +44,13 @@ pub const MAX_SAMPLES: usize = 50_000_000;
 /// samples a constant or synthesised signal may have.
 pub const MAX_RUN_STEPS: u64 = 1_000_000_000_000;
 
+/// A synthesised signal of at most this many samples keeps them once read
+/// (≤ 6.3 MB): a sample costs a few hundred ns to make (≈ 3·H multiply–adds
+/// per axis), and a short signal is read again by every wave of runs.
+/// Longer signals are made block by block each time, so memory stays
+/// bounded whatever the duration.
+pub const KEEP_SYNTHESIZED: usize = 1 << 18;
+
 /// Largest |ω| component a signal may have, rad/s (≈ 1.6·10⁵ turns per
 /// second): beyond it the half-angle increments of coarse sampling rates
 /// could overflow.
@@ -224,11 +231,12 @@ impl Signal {
                 assert!(start + out.len() <= *len, "block past the signal's end");
                 out.fill(*omega);
             }
+            Samples::Synthesized { len, .. } if *len <= KEEP_SYNTHESIZED => {
+                out.copy_from_slice(&self.samples()[start..start + out.len()]);
+            }
             Samples::Synthesized { stride, len, .. } => {
                 assert!(start + out.len() <= *len, "block past the signal's end");
-                for (i, w) in out.iter_mut().enumerate() {
-                    *w = stride.at((start + i) as f64 / self.fs);
-                }
+                make_block(stride, self.fs, start, out);
             }
         }
     }
@@ -240,9 +248,9 @@ impl Signal {
         match &self.samples {
             Samples::Stored(w) => w,
             Samples::Constant { omega, len, made } => made.get_or_init(|| vec![*omega; *len]),
-            Samples::Synthesized { len, made, .. } => made.get_or_init(|| {
+            Samples::Synthesized { stride, len, made } => made.get_or_init(|| {
                 let mut all = vec![Vector3::zeros(); *len];
-                self.block(0, &mut all);
+                make_block(stride, self.fs, 0, &mut all);
                 all
             }),
         }
@@ -268,6 +276,13 @@ impl Signal {
     /// Mean |ω| over the samples, rad/s.
     pub fn mean_magnitude(&self) -> f64 {
         self.iter().map(|w| w.norm()).sum::<f64>() / self.len() as f64
+    }
+}
+
+/// ω_start.. of a typical stride repeated at `fs` (Hz), rad/s.
+fn make_block(stride: &Stride, fs: f64, start: usize, out: &mut [Vector3<f64>]) {
+    for (i, w) in out.iter_mut().enumerate() {
+        *w = stride.at((start + i) as f64 / fs);
     }
 }
 

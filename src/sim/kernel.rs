@@ -47,7 +47,7 @@ use crate::quat::{angle_from_parts, cos_sinc, SERIES_HALF_ANGLE, SERIES_TAN};
 /// Samples of noise drawn ahead per run (8 lanes × 128 × 24 B = 24 KiB, in L1).
 pub const BLOCK: usize = 128;
 /// Most runs advanced block by block together, sharing each block of
-/// ideal increments (their state: ≈ 1.6 KB per run).
+/// ideal increments (their state: ≈ 0.35 KB per run, 2.7 KB per group of 8).
 pub const WAVE: usize = 256;
 /// Blocks between two progress reports.
 const REPORT_BLOCKS: usize = 16;

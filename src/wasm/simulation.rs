@@ -266,7 +266,11 @@ fn summarize_prefix(
             "partial results cover runs {}..{}, expected 0..{}",
             set.first_run,
             set.first_run + n,
-            if all { runs.to_string() } else { format!("r with r ≤ {runs}") }
+            if all {
+                runs.to_string()
+            } else {
+                format!("r with r ≤ {runs}")
+            }
         )));
     }
     to_js(&p.summarize(&set))

@@ -314,9 +314,10 @@ const controls = new F.RunControls(form);
 /** @type {Result | null} */
 let lastResult = null;
 /**
- * The estimates of the last run as they came (the test hooks read them):
- * part, runs summarised of the part's total, and whether it was the final answer.
- * @type {{part: number, runs: number, total: number, final: boolean, rms_mean: number}[]}
+ * The estimates of the last run as they came (the test hooks and
+ * scripts/bench-browser.mjs read them): part, runs summarised of the part's
+ * total, whether it was the final answer, and when it came (ms after Run).
+ * @type {{part: number, runs: number, total: number, final: boolean, rms_mean: number, ms: number}[]}
  */
 let estimates = [];
 
@@ -363,6 +364,7 @@ async function run() {
   if (!sc) return;
   const p = thePool(true);
   estimates = [];
+  const t0 = performance.now();
   const done = await controls.run(async (progress, signal) => {
     /** @type {import('./pool.js').Plan} */
     const plan = await p.one({ op: 'plan', scenario: sc }, { signal });
@@ -379,6 +381,7 @@ async function run() {
           total: plan.parts[i].runs,
           final,
           rms_mean: s.rms_deg.mean,
+          ms: performance.now() - t0,
         });
         shown[i] = s;
         if (!final || shown.some((x, j) => !x || x.runs < plan.parts[j].runs))

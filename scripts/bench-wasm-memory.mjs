@@ -1,0 +1,58 @@
+// Peak memory of the wasm core in a long simulation, as a page worker runs
+// it: 10 h at 1000 Hz (3.6·10⁷ samples), white noise only, runs 0..--runs
+// of one part through `new Simulation(scenario, part).simulate(0, runs)`,
+// for a constant signal and for the built-in gait `lower-back`. A wasm
+// instance's linear memory only grows, so its size after the run is the
+// module's peak (the worker's JavaScript heap adds the results' arrays:
+// 8 KB per run).
+//
+//   node scripts/bench-wasm-memory.mjs [--runs 16] [--duration 36000]
+//
+// Needs www/pkg (scripts/build-web.sh).
+import { readFileSync } from 'node:fs';
+import { execFileSync } from 'node:child_process';
+import { fileURLToPath } from 'node:url';
+import path from 'node:path';
+
+const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
+const args = process.argv.slice(2);
+const opt = (name, def) => (args.includes(name) ? Number(args[args.indexOf(name) + 1]) : def);
+const runs = opt('--runs', 16);
+const duration = opt('--duration', 36000);
+const bytes = readFileSync(path.join(root, 'www/pkg/gyrodrift_bg.wasm'));
+const gd = await import(path.join(root, 'www/pkg/gyrodrift.js'));
+
+const signals = {
+  constant: { constant: { omega: [0.3, 0.2, 0.1] } },
+  gait: { gait: { model: 'lower-back' } },
+};
+const which = args.includes('--signal') ? args[args.indexOf('--signal') + 1] : null;
+if (!which) {
+  // One process per signal: a fresh instance, as a fresh worker.
+  for (const name of Object.keys(signals))
+    process.stdout.write(
+      execFileSync(process.execPath, [fileURLToPath(import.meta.url), ...args, '--signal', name], {
+        encoding: 'utf8',
+      }),
+    );
+} else {
+  const wasm = gd.initSync({ module: bytes });
+  const before = wasm.memory.buffer.byteLength;
+  const sc = {
+    signal: signals[which],
+    duration,
+    fs: 1000,
+    noise: { white_noise: 0.05 },
+    runs,
+    seed: 1,
+  };
+  const t0 = performance.now();
+  const sim = new gd.Simulation(sc, 0);
+  const r = sim.simulate(0, runs);
+  const s = (performance.now() - t0) / 1000;
+  const peak = wasm.memory.buffer.byteLength;
+  console.log(
+    `${which}: ${duration} s at 1000 Hz, ${runs} runs: wasm memory ${(before / 1e6).toFixed(1)} MB at start, ` +
+      `${(peak / 1e6).toFixed(1)} MB after (peak); results ${((r.metrics.byteLength + r.curves.byteLength) / 1e6).toFixed(2)} MB; ${s.toFixed(1)} s`,
+  );
+}
