@@ -10,8 +10,14 @@
 //! ```
 //! Error types: wn (white noise), rb (residual bias), sf (scale factor),
 //! bi (bias instability), all (combined) — the models of `gyrodrift bench`.
+//! A third argument names the kernel's instruction set (avx512, avx2,
+//! portable; default: the best this CPU has). Callgrind cannot run AVX-512
+//! code: use `avx2` or `portable` under it. On a loaded machine the
+//! process's CPU time (`/usr/bin/time -f %U`) of 520 runs minus 8 runs,
+//! over 512 × 7680, is the run-step cost without the other processes'
+//! share of the cores.
 
-use gyrodrift::sim::{workload, Prepared};
+use gyrodrift::sim::{workload, Isa, Prepared};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -23,7 +29,13 @@ fn main() {
         .unwrap_or_else(|| panic!("unknown error type {kind:?}: expected wn, rb, sf, bi or all"))
         .noise;
     let signal = workload::signal();
-    let p = Prepared::new(&signal, &model, 1, 1000).expect("model");
+    let isa = match args.get(3) {
+        Some(name) => Isa::from_name(name).unwrap_or_else(|| panic!("unknown isa {name:?}")),
+        None => Isa::detect(),
+    };
+    let p = Prepared::new(&signal, &model, 1, 1000)
+        .and_then(|p| p.with_isa(isa))
+        .expect("model");
     let set = std::hint::black_box(p.simulate(0..runs, &mut |_| {}));
     println!(
         "{kind}: {} runs × {} samples, first rms {:e} rad",

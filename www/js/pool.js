@@ -391,7 +391,9 @@ export class Pool {
       const parts = got[job].slice().sort((a, b) => a.first_run - b.first_run);
       let r = 0;
       for (const p of parts) if (p.first_run === r) r += p.count;
-      if (!onEstimate || r < 2 * shown[job] || r === 0 || r === jobs[job].runs) return;
+      // (a part done in its first runs, like a deterministic one, is estimated
+      // from all of them: its final summary comes with the others')
+      if (!onEstimate || r < 2 * shown[job] || r === 0) return;
       shown[job] = r;
       const prefix = parts.filter((p) => p.first_run < r);
       const m = members[job % members.length];
