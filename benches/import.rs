@@ -7,31 +7,11 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use gyrodrift::signal::import::{import_bytes, ImportOptions};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
-struct Counting;
-static NOW: AtomicUsize = AtomicUsize::new(0);
-static PEAK: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: every call is passed on unchanged to the system allocator; the
-// counters are atomics and never touch the memory handed out.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        let n = NOW.fetch_add(l.size(), Ordering::Relaxed) + l.size();
-        PEAK.fetch_max(n, Ordering::Relaxed);
-        // SAFETY: the caller's contract for `alloc` is the system allocator's.
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        NOW.fetch_sub(l.size(), Ordering::Relaxed);
-        // SAFETY: `p` came from `System.alloc` with this layout (above).
-        unsafe { System.dealloc(p, l) }
-    }
-}
+mod peak;
 
 #[global_allocator]
-static A: Counting = Counting;
+static A: peak::Counting = peak::Counting;
 
 fn file(rows: usize) -> Vec<u8> {
     let mut s = String::with_capacity(rows * 90);
@@ -50,10 +30,7 @@ fn file(rows: usize) -> Vec<u8> {
 
 fn import(c: &mut Criterion) {
     let bytes = file(1_000_000);
-    let base = NOW.load(Ordering::Relaxed);
-    PEAK.store(base, Ordering::Relaxed);
-    let im = import_bytes(&bytes, &ImportOptions::default()).unwrap();
-    let peak = PEAK.load(Ordering::Relaxed) - base;
+    let (peak, im) = peak::peak_of(|| import_bytes(&bytes, &ImportOptions::default()).unwrap());
     println!(
         "import of {} rows, {:.1} MB: peak allocation {:.1} MB = {:.2}× the file (target ≤ 3×)",
         im.signal.len(),

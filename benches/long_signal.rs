@@ -17,31 +17,11 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use gyrodrift::noise::NoiseModel;
 use gyrodrift::signal::SignalSource;
 use gyrodrift::Scenario;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
-struct Counting;
-static NOW: AtomicUsize = AtomicUsize::new(0);
-static PEAK: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: every call is passed on unchanged to the system allocator; the
-// counters are atomics and never touch the memory handed out.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        let n = NOW.fetch_add(l.size(), Ordering::Relaxed) + l.size();
-        PEAK.fetch_max(n, Ordering::Relaxed);
-        // SAFETY: the caller's contract for `alloc` is the system allocator's.
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        NOW.fetch_sub(l.size(), Ordering::Relaxed);
-        // SAFETY: `p` came from `System.alloc` with this layout (above).
-        unsafe { System.dealloc(p, l) }
-    }
-}
+mod peak;
 
 #[global_allocator]
-static A: Counting = Counting;
+static A: peak::Counting = peak::Counting;
 
 fn scenario(source: SignalSource, duration: f64, runs: u64) -> Scenario {
     let mut sc = Scenario::new(source);
@@ -79,11 +59,11 @@ fn long_signal(c: &mut Criterion) {
     let runs = 16;
     for (name, source) in sources() {
         let sc = scenario(source, duration, runs);
-        let base = NOW.load(Ordering::Relaxed);
-        PEAK.store(base, Ordering::Relaxed);
-        let p = sc.prepare().unwrap();
-        let set = p.simulate(0..runs, &mut |_| {});
-        let peak = PEAK.load(Ordering::Relaxed) - base;
+        let (peak, (p, set)) = peak::peak_of(|| {
+            let p = sc.prepare().unwrap();
+            let set = p.simulate(0..runs, &mut |_| {});
+            (p, set)
+        });
         println!(
             "{name}, {duration} s at 1000 Hz ({} samples), {runs} runs of white noise: \
              peak allocation {:.2} MB ({:.1} KB per run; RMS of run 0 {:.4}°)",
