@@ -410,7 +410,7 @@ fn best_run(p: &[AllanPoint], mu: f64) -> Option<(usize, usize)> {
             i += 1;
         }
         let dof: f64 = p[lo..=i + 1].iter().map(|q| q.edf).sum();
-        if best.map_or(true, |b| dof > b.2) {
+        if best.is_none_or(|b| dof > b.2) {
             best = Some((lo, i, dof));
         }
         i += 1;

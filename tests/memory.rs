@@ -149,7 +149,7 @@ fn a_constant_signal_or_a_gait_allocates_the_same_for_a_minute_or_ten_hours() {
         minute >= kept && minute < kept + 80_000,
         "gait, 1 min: {minute} bytes"
     );
-    assert!(gyrodrift::signal::KEEP_SYNTHESIZED * 24 <= 6_300_000);
+    const { assert!(gyrodrift::signal::KEEP_SYNTHESIZED * 24 <= 6_300_000) };
 }
 
 #[test]

@@ -210,6 +210,19 @@ pub struct NoiseModel {
 impl NoiseModel {
     /// Checks every parameter; the error names the first bad one.
     pub fn validate(&self) -> Result<()> {
+        self.validate_bias_and_scale()?;
+        if let Some(s) = &self.white_noise {
+            s.validate_level("white_noise", "rad/s")?;
+        }
+        if let Some(b) = &self.bias_instability {
+            b.validate()?;
+        }
+        self.validate_misalignment()?;
+        self.validate_measurement()
+    }
+
+    /// The residual bias and the scale factor (finite, within their limits).
+    fn validate_bias_and_scale(&self) -> Result<()> {
         match &self.residual_bias {
             Some(ResidualBias::Fixed(b)) => {
                 for (name, v) in ["residual_bias.x", "residual_bias.y", "residual_bias.z"]
@@ -239,12 +252,11 @@ impl NoiseModel {
                 }
             }
         }
-        if let Some(s) = &self.white_noise {
-            s.validate_level("white_noise", "rad/s")?;
-        }
-        if let Some(b) = &self.bias_instability {
-            b.validate()?;
-        }
+        Ok(())
+    }
+
+    /// The misalignment matrix: finite entries within ±MAX_MISALIGNMENT, determinant > 0.
+    fn validate_misalignment(&self) -> Result<()> {
         if let Some(m) = &self.misalignment {
             for (i, row) in m.iter().enumerate() {
                 for (j, v) in row.iter().enumerate() {
@@ -272,6 +284,11 @@ impl NoiseModel {
                 ));
             }
         }
+        Ok(())
+    }
+
+    /// Full scale and resolution: positive, within their limits, resolution ≤ full scale.
+    fn validate_measurement(&self) -> Result<()> {
         for (name, v) in [
             ("full_scale", &self.full_scale),
             ("resolution", &self.resolution),

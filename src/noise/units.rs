@@ -166,9 +166,19 @@ impl Unit {
             exp: self.exp.map(|e| -e),
         }
     }
-    /// self^(half/2).
+    /// self^(half/2). A resulting exponent beyond ±MAX_EXPONENT is refused
+    /// (no physical unit has one; it keeps the integer arithmetic exact).
     fn pow_halves(self, half: i32) -> Result<Unit, String> {
-        let exp = self.exp.map(|e| e * half);
+        let exp = self.exp.map(|e| {
+            e.checked_mul(half)
+                .filter(|x| x.abs() <= 2 * MAX_EXPONENT && half.abs() <= 2 * MAX_EXPONENT)
+        });
+        let Some(exp) = exp.into_iter().collect::<Option<Vec<i32>>>() else {
+            return Err(format!(
+                "a power gives an exponent beyond ±{MAX_EXPONENT}: no unit has one"
+            ));
+        };
+        let exp = [exp[0], exp[1], exp[2]];
         if exp.iter().any(|e| e % 2 != 0) {
             return Err("a power gives a fractional exponent other than ½ (only √ of time units is meaningful)".into());
         }
@@ -178,6 +188,9 @@ impl Unit {
         })
     }
 }
+
+/// The largest exponent of a base unit (angle, time, LSB) a power may give.
+const MAX_EXPONENT: i32 = 100;
 
 const DEG: f64 = PI / 180.0;
 
@@ -645,6 +658,12 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("has no unit"), "{e}");
+        // The fuzzer's find: a huge power overflowed the exponent arithmetic.
+        for text in ["7 hz^62212222222222222", "1 (s^64)^64 deg", "1 %^1e300"] {
+            let e = parse(text, &Dimension::ALL).unwrap_err();
+            assert!(e.contains("beyond ±100"), "{text}: {e}");
+        }
+        assert!(parse("0.1 deg/h^(1/2)", &Dimension::ALL).is_ok());
     }
 
     #[test]

@@ -291,7 +291,7 @@ fn run_wave<const L: usize, const MEASURED: bool>(
         }
         start += ideal.len();
         blocks += 1;
-        if blocks % REPORT_BLOCKS == 0 || start == n {
+        if blocks.is_multiple_of(REPORT_BLOCKS) || start == n {
             progress((start * runs.len()) as u64);
         }
     }

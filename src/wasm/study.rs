@@ -209,7 +209,7 @@ impl Study {
 
     /// Checks flat (job, start, end) triples against the plan.
     fn tasks(&self, flat: &[f64]) -> Result<Vec<Task>, JsValue> {
-        if flat.len() % 3 != 0 {
+        if !flat.len().is_multiple_of(3) {
             return Err(usage(format!(
                 "tasks: {} numbers is not a list of (job, start, end) triples",
                 flat.len()

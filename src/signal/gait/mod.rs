@@ -839,7 +839,7 @@ fn closest_model(
         let m = average_strides(segments, stride_time, h);
         let mm = m.mean_magnitude();
         let off = (mm / strides_mean - 1.0).abs();
-        if best.as_ref().map_or(true, |b| off < b.2) {
+        if best.as_ref().is_none_or(|b| off < b.2) {
             best = Some((m, mm, off));
         }
         if off <= MAGNITUDE_TOLERANCE {

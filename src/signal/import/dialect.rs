@@ -264,7 +264,7 @@ fn data_start(lines: &[Line], usable_idx: &[usize], delim: char, dc: bool) -> Op
         is_numeric_row(lines[usable_idx[p]].text, delim, dc)
             && usable_idx
                 .get(p + 1)
-                .map_or(true, |&q| is_numeric_row(lines[q].text, delim, dc))
+                .is_none_or(|&q| is_numeric_row(lines[q].text, delim, dc))
     })
 }
 
