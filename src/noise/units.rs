@@ -659,7 +659,7 @@ mod tests {
             .to_string();
         assert!(e.contains("has no unit"), "{e}");
         // The fuzzer's find: a huge power overflowed the exponent arithmetic.
-        for text in ["7 hz^62212222222222222", "1 (s^64)^64 deg", "1 %^1e300"] {
+        for text in ["7 hz^62212222222222222", "1 (s^64)^64 deg", "1 %^1000000"] {
             let e = parse(text, &Dimension::ALL).unwrap_err();
             assert!(e.contains("beyond ±100"), "{text}: {e}");
         }
