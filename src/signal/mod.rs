@@ -16,9 +16,9 @@
 //! let s = Signal::constant([0.0, 0.0, 1.0].into(), 60.0, 128.0).unwrap();
 //! assert_eq!(s.len(), 7680);
 //! assert_eq!(s.duration(), 60.0); // s
-//! let mut block = [Default::default(); 4];
+//! let mut block = [nalgebra::Vector3::zeros(); 4];
 //! s.block(7676, &mut block);
-//! assert_eq!(block[3], [0.0, 0.0, 1.0].into()); // rad/s
+//! assert_eq!(block[3], nalgebra::Vector3::new(0.0, 0.0, 1.0)); // rad/s
 //! ```
 
 pub mod gait;
