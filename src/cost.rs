@@ -9,18 +9,24 @@
 //!          ─ peak_bytes(copies), seconds(workers, ns per run-step)
 //! ```
 //!
-//! **Memory**, following the layout of `sim::prepared` and `sim::ideal`:
+//! **Memory**, following the layout of `sim::prepared`, `sim::ideal` and
+//! `sim::kernel`:
 //!
-//! - one part made ready (a `Prepared`) holds the ideal increments, 80 B per
-//!   sample (ω_kΔt/2 and (1+s)⊙ω_kΔt/2, 3 × f64 each, and conj(Δq_k), 4 ×
-//!   f64), while its signal is alive beside it: 24 B per sample when the
-//!   signal stores its samples (a gait, a recording), 0 for a constant ω —
-//!   `prepared_bytes = (80 + 24·stored) · N`;
+//! - one part made ready (a `Prepared`) keeps its signal's samples only when
+//!   they are stored: 24 B per sample (3 × f64) for a recording, and for a
+//!   synthesised gait of at most [`KEEP_SYNTHESIZED`] samples (kept once
+//!   made); nothing per sample for a constant ω or a longer gait, which is
+//!   synthesised block by block. The ideal increments are made a block of
+//!   [`BLOCK`] samples at a time and shared by a wave of [`WAVE`] runs, so a
+//!   working copy needs a fixed [`WORKING_SET_BYTES`] (the wave's run states
+//!   and the block's increments and noise draws, ≈ 0.5 KB per run plus 80 KB;
+//!   read from the struct sizes, approximate) —
+//!   `prepared_bytes = 24 · N_kept + WORKING_SET_BYTES`;
 //! - each run keeps its metrics (3 × f64) and its curve (curve points ×
 //!   f64): `results_bytes = Σ_parts runs · (24 + 8·min(curve_points, N))`;
 //! - the peak holds `copies` prepared parts at once (the page: one per
-//!   worker plus the one that summarises; the CLI: 1, shared by its
-//!   threads) and the results twice (the partial results and their merge):
+//!   worker plus the one that summarises; the CLI: 1 per thread) and the
+//!   results twice (the partial results and their merge):
 //!   `peak_bytes(copies) = copies · prepared_bytes + 2 · results_bytes`.
 //!
 //! **Time** = Σ_parts run_steps · ns per run-step / workers. Without a
@@ -38,19 +44,23 @@
 //! let c = sc.cost().unwrap();
 //! assert_eq!(c.samples, 36_000_000);
 //! assert_eq!(c.run_steps, 360_000_000);
-//! assert_eq!(c.prepared_bytes, 104 * 36_000_000); // the 10 h at 1000 Hz of the issue: 3.7 GB per copy
+//! // The 10 h at 1000 Hz of the issue: the gait is synthesised block by block.
+//! assert_eq!(c.prepared_bytes, gyrodrift::cost::WORKING_SET_BYTES);
 //! ```
 
 use crate::error::Result;
 use crate::noise::{NoiseKind, NoiseModel};
 use crate::scenario::Scenario;
-use crate::signal::{sample_count, SignalSource, DEFAULT_DURATION, DEFAULT_FS};
+use crate::signal::{sample_count, SignalSource, DEFAULT_DURATION, DEFAULT_FS, KEEP_SYNTHESIZED};
+use crate::sim::{BLOCK, WAVE};
 use serde::Serialize;
 
-/// Bytes per sample of the ideal increments of one prepared part.
-pub const IDEAL_BYTES_PER_SAMPLE: u64 = 80;
-/// Bytes per sample of a signal that stores its samples.
+/// Bytes per sample of a signal that keeps its samples.
 pub const SIGNAL_BYTES_PER_SAMPLE: u64 = 24;
+/// Bytes of one working copy of a part beside its signal: a wave's run
+/// states (≈ 0.5 KB per run) and one block's ideal increments and noise
+/// draws (≈ 80 KB); approximate.
+pub const WORKING_SET_BYTES: u64 = WAVE as u64 * 512 + 80 * 1024;
 /// Bytes per run of its metrics (RMS, final, max θ).
 pub const METRICS_BYTES_PER_RUN: u64 = 24;
 /// Bytes per curve point per run.
@@ -80,7 +90,7 @@ pub struct Cost {
     pub parts: Vec<PartCost>,
     /// Run-steps of every part.
     pub run_steps: u64,
-    /// One prepared part: ideal increments and the signal beside them, bytes.
+    /// One prepared part: the samples it keeps and its working set, bytes.
     pub prepared_bytes: u64,
     /// Every run's metrics and curve, every part, bytes.
     pub results_bytes: u64,
@@ -108,7 +118,7 @@ impl Scenario {
     /// building its signal (a recording file is read, natively).
     pub fn cost(&self) -> Result<Cost> {
         self.validate()?;
-        let (samples, fs, stored) = self.extent()?;
+        let (samples, fs, kept) = self.extent()?;
         let model = self.noise_model(fs)?;
         let parts = part_costs(&model, self.runs, samples);
         let points = self.curve_points.min(samples) as u64;
@@ -116,30 +126,31 @@ impl Scenario {
             .iter()
             .map(|p| p.runs * (METRICS_BYTES_PER_RUN + CURVE_BYTES_PER_POINT * points))
             .sum();
-        let per_sample = IDEAL_BYTES_PER_SAMPLE + if stored { SIGNAL_BYTES_PER_SAMPLE } else { 0 };
         Ok(Cost {
             samples,
             fs,
             run_steps: parts.iter().map(|p| p.run_steps).sum(),
             parts,
-            prepared_bytes: per_sample * samples as u64,
+            prepared_bytes: SIGNAL_BYTES_PER_SAMPLE * kept as u64 + WORKING_SET_BYTES,
             results_bytes,
         })
     }
 
-    /// (samples N, fs in Hz, whether the signal stores its samples).
-    fn extent(&self) -> Result<(usize, f64, bool)> {
-        let synthetic = |stored| {
+    /// (samples N, fs in Hz, samples the signal keeps).
+    fn extent(&self) -> Result<(usize, f64, usize)> {
+        let synthetic = |constant: bool| {
             let fs = self.fs.unwrap_or(DEFAULT_FS);
-            Ok((
-                sample_count(self.duration.unwrap_or(DEFAULT_DURATION), fs)?,
-                fs,
-                stored,
-            ))
+            let n = sample_count(self.duration.unwrap_or(DEFAULT_DURATION), fs)?;
+            let kept = if constant || n > KEEP_SYNTHESIZED {
+                0
+            } else {
+                n
+            };
+            Ok((n, fs, kept))
         };
         match &self.signal {
-            SignalSource::Constant { .. } => synthetic(false),
-            SignalSource::Gait { .. } | SignalSource::Harmonics(_) => synthetic(true),
+            SignalSource::Constant { .. } => synthetic(true),
+            SignalSource::Gait { .. } | SignalSource::Harmonics(_) => synthetic(false),
             SignalSource::Csv {
                 stride_average: true,
                 ..
@@ -147,11 +158,11 @@ impl Scenario {
             | SignalSource::Samples {
                 stride_average: true,
                 ..
-            } => synthetic(true),
-            SignalSource::Samples { fs, omega, .. } => Ok((omega.len(), *fs, true)),
+            } => synthetic(false),
+            SignalSource::Samples { fs, omega, .. } => Ok((omega.len(), *fs, omega.len())),
             SignalSource::Csv { .. } => {
                 let s = self.build_signal()?;
-                Ok((s.len(), s.fs(), true))
+                Ok((s.len(), s.fs(), s.len()))
             }
         }
     }
@@ -224,21 +235,25 @@ mod tests {
         // rb is deterministic (1 run), wn, bi and combined 13: 1 + 3·13 runs of 630 samples.
         assert_eq!(c.run_steps, 40 * 630);
         assert_eq!(c.results_bytes, 40 * (24 + 8 * 630));
-        assert_eq!(c.prepared_bytes, 104 * 630);
-        assert_eq!(c.peak_bytes(3), 3 * 104 * 630 + 2 * 40 * (24 + 8 * 630));
+        // A short gait is kept once synthesised.
+        assert_eq!(c.prepared_bytes, 24 * 630 + WORKING_SET_BYTES);
+        assert_eq!(
+            c.peak_bytes(3),
+            3 * (24 * 630 + WORKING_SET_BYTES) + 2 * 40 * (24 + 8 * 630)
+        );
     }
 
-    /// A constant ω stores no samples; a single type has no combined part;
+    /// A constant ω keeps no samples; a single type has no combined part;
     /// time scales with the workers.
     #[test]
-    fn a_constant_signal_costs_its_ideal_increments_only() {
+    fn a_constant_signal_costs_its_working_set_only() {
         let sc = scenario(
             r#"{"signal": {"constant": {"omega": [0, 0, 1]}}, "duration": 100, "fs": 100,
                 "noise": {"white_noise": 0.01}, "runs": 8, "curve_points": 50}"#,
         );
         let c = sc.cost().unwrap();
         assert_eq!(c.parts.len(), 1);
-        assert_eq!(c.prepared_bytes, 80 * 10_000);
+        assert_eq!(c.prepared_bytes, WORKING_SET_BYTES);
         assert_eq!(c.results_bytes, 8 * (24 + 8 * 50));
         assert!((c.seconds(1) - 80_000.0 * 43e-9).abs() < 1e-12);
         assert!((c.seconds(4) - c.seconds(1) / 4.0).abs() < 1e-15);

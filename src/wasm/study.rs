@@ -102,7 +102,7 @@ impl Study {
 
     /// Simulates `tasks` (flat: job, start, end per task; runs start..end of
     /// that job) one after another; calls `progress(run_steps_done)` after
-    /// each group of runs when given. Returns `{metrics, curves}`: (rms,
+    /// each few blocks of samples when given. Returns `{metrics, curves}`: (rms,
     /// final, max) in rad and θ at the curve point per run, task order.
     pub fn run(&mut self, tasks: &[f64], progress: Option<Function>) -> Result<JsValue, JsValue> {
         let (mut metrics, mut curves) = (Vec::new(), Vec::new());
@@ -112,10 +112,7 @@ impl Study {
             let n = p.samples() as u64;
             let set = p.simulate(a..b, &mut |done| {
                 if let Some(f) = &progress {
-                    let _ = f.call1(
-                        &JsValue::NULL,
-                        &JsValue::from_f64((steps + done * n) as f64),
-                    );
+                    let _ = f.call1(&JsValue::NULL, &JsValue::from_f64((steps + done) as f64));
                 }
             });
             steps += (b - a) * n;
@@ -220,7 +217,7 @@ impl Study {
 
     /// Checks flat (job, start, end) triples against the plan.
     fn tasks(&self, flat: &[f64]) -> Result<Vec<Task>, JsValue> {
-        if flat.len() % 3 != 0 {
+        if !flat.len().is_multiple_of(3) {
             return Err(usage(format!(
                 "tasks: {} numbers is not a list of (job, start, end) triples",
                 flat.len()

@@ -264,19 +264,23 @@ test('cost: the estimate counts the plan’s run-steps; above the limits the pag
     const plan = await page.evaluate(() => window.gyrodrift.result().plan);
     const steps = plan.parts.reduce((a, p) => a + p.runs * plan.samples, 0);
     assert.equal(before, steps, 'run-steps = Σ runs × samples over the parts');
-    // 10 h at 1000 Hz: 3.6·10⁷ samples — above 1 GB and 10 s: the page asks first.
+    // 10 h at 1000 Hz: 3.6·10⁷ samples — above 10 s: the page asks first. The
+    // gait is synthesised block by block, so memory stays under the 150 MB
+    // the layout promises for 10 h (the per-run curves are most of it).
     await page.locator('[name=duration]').fill('36000');
     await page.locator('[name=fs]').fill('1000');
     await page.locator('[name=runs]').fill('500');
     await page.getByTestId('cost-memory').waitFor();
-    assert.ok(Number(await page.getByTestId('cost-memory').getAttribute('data-value')) > 1e9);
+    const memory = Number(await page.getByTestId('cost-memory').getAttribute('data-value'));
+    assert.ok(memory > 0 && memory < 150e6, `${memory} B`);
+    assert.ok(Number(await page.getByTestId('cost-seconds').getAttribute('data-value')) > 10);
     const progress = () =>
       page.evaluate(() => document.querySelector('[data-testid=progress]').value);
     const progressBefore = await progress();
     await page.getByTestId('run').click();
     const dialog = page.getByTestId('confirm');
     await dialog.waitFor();
-    assert.match(await dialog.textContent(), /run-steps.*GB/s);
+    assert.match(await dialog.textContent(), /run-steps.*\d s .*[kMG]B/s);
     await page.getByTestId('confirm-cancel').click();
     await page.waitForFunction(() => !document.querySelector('[data-testid=confirm]').open);
     assert.match(await page.locator('#status').textContent(), /not run/);

@@ -388,6 +388,50 @@ const controls = new F.RunControls(form);
  */
 /** @type {Result | null} */
 let lastResult = null;
+/**
+ * The estimates of the last run as they came (the test hooks and
+ * scripts/bench-browser.mjs read them): part, runs summarised of the part's
+ * total, whether it was the final answer, and when it came (ms after Run).
+ * @type {{part: number, runs: number, total: number, final: boolean, rms_mean: number, ms: number}[]}
+ */
+let estimates = [];
+
+/**
+ * Shows part `i`'s estimate from its first runs while the rest run: the
+ * table's row with the Monte Carlo standard error of the RMS mean (sd/√r).
+ * @param {import('./pool.js').Plan} plan
+ * @param {any[]} shown the latest summary of each part so far
+ */
+function showEstimates(plan, shown) {
+  const tbody = F.byId('table', HTMLTableElement).tBodies[0];
+  tbody.replaceChildren();
+  plan.parts.forEach((p, i) => {
+    const s = shown[i];
+    const tr = document.createElement('tr');
+    const cells = s
+      ? [
+          `${s.runs} of ${p.runs}`,
+          `${fmt(s.rms_deg.mean)} ± ${fmt(s.rms_deg.sd / Math.sqrt(s.runs))}`,
+          fmt(s.rms_deg.sd),
+          `${fmt(s.rms_deg.p5)} – ${fmt(s.rms_deg.p95)}`,
+          `${fmt(s.final_deg.mean)} ± ${fmt(s.final_deg.sd)}`,
+          `${fmt(s.max_deg.mean)} ± ${fmt(s.max_deg.sd)}`,
+        ]
+      : [`0 of ${p.runs}`, '…', '', '', '', ''];
+    const th = document.createElement('th');
+    th.scope = 'row';
+    th.textContent = p.name;
+    tr.append(
+      th,
+      ...cells.map((c) => Object.assign(document.createElement('td'), { textContent: c })),
+    );
+    tbody.append(tr);
+  });
+  const runs = shown.filter(Boolean).map((s) => s.runs);
+  $('results-caption').textContent =
+    `Estimate from the first runs (${runs.length ? Math.min(...runs) : 0} or more of each part so far), refined as runs complete; RMS mean ± its Monte Carlo standard error (SD/√runs), degrees.`;
+  $('results').hidden = false;
+}
 
 /** Shows the cost of running the form's scenario (nothing when the form is not valid yet). */
 function showCost() {
@@ -421,6 +465,8 @@ async function run() {
   const sc = await confirmedScenario();
   if (!sc) return;
   const p = thePool(true);
+  estimates = [];
+  const t0 = performance.now();
   const done = await controls.run(async (progress, signal) => {
     controls.phase('planning: the signal and the parts');
     /** @type {import('./pool.js').Plan} */
@@ -429,9 +475,24 @@ async function run() {
     controls.phase(
       `preparing ${plan.parts.length} part${plan.parts.length > 1 ? 's' : ''} of ${plan.samples} samples in ${p.size} worker${p.size > 1 ? 's' : ''}`,
     );
+    /** @type {any[]} */
+    const shown = plan.parts.map(() => null);
     const summaries = await p.simulate(sc, plan, {
       signal,
       onProgress: (d, total) => progress(d, total),
+      onEstimate: (i, s, final) => {
+        estimates.push({
+          part: i,
+          runs: s.runs,
+          total: plan.parts[i].runs,
+          final,
+          rms_mean: s.rms_deg.mean,
+          ms: performance.now() - t0,
+        });
+        shown[i] = s;
+        if (!final || shown.some((x, j) => !x || x.runs < plan.parts[j].runs))
+          showEstimates(plan, shown);
+      },
     });
     return { plan, summaries, preview: await previewP };
   });
@@ -655,6 +716,7 @@ function init() {
       convert: spec.convert,
       panic: (/** @type {string} */ m) => thePool().panic(m),
       result: () => lastResult,
+      estimates: () => estimates,
       runs: compare.kept,
     };
   }

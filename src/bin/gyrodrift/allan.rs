@@ -185,7 +185,7 @@ pub fn main(a: AllanArgs) -> Result<()> {
             // The preset as every front end simulates it (its default calibration).
             let spec = presets::with_overrides(name, None, presets::Calibration::default())?;
             let model = GyroSpec::convert(&spec, fs)?.model;
-            let n = gyrodrift::signal::sample_count(a.duration, fs)?;
+            let n = gyrodrift::signal::stored_sample_count(a.duration, fs)?;
             let s = static_output(&model, fs, n, a.seed, 0)?;
             (
                 s,
