@@ -1,7 +1,7 @@
 //! The `gyrodrift` binary: the acceptance commands of issue 2, error
 //! reporting and units in `--help`.
 
-use crate::util::gyrodrift;
+use crate::util::{self, assert_close, gyrodrift};
 
 fn json(args: &[&str]) -> serde_json::Value {
     let (ok, out, err) = gyrodrift(args);
@@ -162,4 +162,67 @@ fn table_output_has_units() {
         "{text}"
     );
     assert!(text.contains("49.62"), "{text}");
+}
+
+/// `gyrodrift signal`: the CSV is the built-in model synthesised (the
+/// library's samples, to the printed digits), the JSON carries the same
+/// samples and Fig. 2's quantities, which agree with the samples over
+/// whole strides (mean |ω| to 0.5 %, peak-to-peak to 2 %: the synthesised
+/// samples hit the stride's peak only to within a sample).
+#[test]
+fn signal_writes_a_built_in_and_its_fig2_quantities() {
+    use gyrodrift::signal::gait::{models, StrideShape};
+    let (ok, out, err) =
+        util::gyrodrift(&["signal", "gait:foot", "--duration", "10", "--fs", "100"]);
+    assert!(ok, "{err}");
+    let lib = models::builtin("foot")
+        .unwrap()
+        .synthesize(10.0, 100.0)
+        .unwrap();
+    let rows: Vec<Vec<f64>> = out
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 1000);
+    for (k, r) in rows.iter().enumerate() {
+        let w = lib.sample(k);
+        assert_eq!((r[0], r[1], r[2], r[3]), (k as f64 / 100.0, w.x, w.y, w.z));
+    }
+    assert!(err.contains("mean |ω|") && err.contains("rad/s"), "{err}");
+    let (ok, out, err) = util::gyrodrift(&[
+        "signal",
+        "gait:foot",
+        "--duration",
+        "10",
+        "--fs",
+        "100",
+        "--format",
+        "json",
+    ]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["samples"].as_array().unwrap().len(), 1000);
+    assert_eq!(v["samples"][7][2].as_f64().unwrap(), rows[7][2]);
+    let t = models::builtin("foot").unwrap().stride_time;
+    let whole = ((10.0 / t).floor() * t * 100.0) as usize;
+    let s = StrideShape::of(&lib.samples()[..whole]);
+    let f = &v["fig2"];
+    assert_close!(
+        f["mean_magnitude"].as_f64().unwrap(),
+        s.mean_magnitude,
+        rel = 5e-3
+    );
+    assert_close!(
+        f["peak_to_peak_magnitude"].as_f64().unwrap(),
+        s.peak_to_peak_magnitude,
+        rel = 2e-2
+    );
+    assert_close!(
+        f["centroid_norm"].as_f64().unwrap(),
+        s.centroid_norm,
+        rel = 2e-2
+    );
+    let (ok, _, err) = util::gyrodrift(&["signal", "lower-back"]);
+    assert!(!ok && err.contains("expected gait:NAME"), "{err}");
 }

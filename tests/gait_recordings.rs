@@ -1,4 +1,4 @@
-//! Real recordings (../shared/data/gait-ipol, not in a fresh clone: every
+//! Real recordings (../shared/data/gait-ipol and gait-movingreality, not in a fresh clone: every
 //! test here is `#[ignore = "needs ../shared/data"]`, and
 //! scripts/test.d/10-native.sh runs them with `--include-ignored` when the
 //! folder exists): the importer's detection with no options, residual-bias and
@@ -20,6 +20,17 @@ fn data() -> PathBuf {
     let d = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data/gait-ipol");
     assert!(
         d.join("1-1_lb.txt").exists(),
+        "{} is absent: this test needs the shared gait recordings beside the repo",
+        d.display()
+    );
+    d
+}
+
+/// The Moving Reality MT Manager exports (shank and lumbar of one walk).
+fn movingreality_data() -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data/gait-movingreality");
+    assert!(
+        d.join("pp12_1Reg_rightshank.txt").exists(),
         "{} is absent: this test needs the shared gait recordings beside the repo",
         d.display()
     );
@@ -208,7 +219,59 @@ fn shipped_models_match_a_fresh_derivation() {
     let d = data();
     // through JSON text, as the shipped file was (serde_json's float parsing
     // may differ from the computed value in the last bit)
+    let fresh = models::derive(&d, &movingreality_data()).unwrap();
     let fresh: models::ModelFile =
-        serde_json::from_str(&serde_json::to_string(&ipol::derive(&d).unwrap()).unwrap()).unwrap();
-    assert_eq!(&fresh, models::shipped(), "src/signal/gait/models.json is stale: run `gyrodrift gait-model --data ../shared/data/gait-ipol --out src/signal/gait/models.json`");
+        serde_json::from_str(&serde_json::to_string(&fresh).unwrap()).unwrap();
+    let names: Vec<&str> = fresh.models.keys().map(|k| k.as_str()).collect();
+    assert_eq!(names, ["foot", "lower-back", "lumbar", "shank"]);
+    assert_eq!(
+        &fresh,
+        models::shipped(),
+        "src/signal/gait/models.json is stale: run `{}`",
+        models::REGENERATE
+    );
+}
+
+/// Parses `gyrodrift signal … --format csv` output: t,wx,wy,wz rows.
+fn signal_csv(out: &str) -> Vec<[f64; 4]> {
+    let mut lines = out.lines();
+    assert_eq!(lines.next(), Some("t,wx,wy,wz"));
+    lines
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            [v[0], v[1], v[2], v[3]]
+        })
+        .collect()
+}
+
+/// `gyrodrift signal gait:shank` and `gait:lumbar` write 60 s at 128 Hz
+/// whose mean |ω| is within 5 % of the raw recording's from 15 s on (the
+/// recording read here by the importer, not through the stride pipeline).
+#[test]
+#[ignore = "needs ../shared/data"]
+fn shank_and_lumbar_signals_keep_the_recordings_mean_rate() {
+    let d = movingreality_data();
+    for (name, site) in [("gait:shank", "rightshank"), ("gait:lumbar", "lumbar")] {
+        let (ok, out, err) = util::gyrodrift(&["signal", name, "--format", "csv"]);
+        assert!(ok, "{err}");
+        let rows = signal_csv(&out);
+        assert_eq!(rows.len(), 7680, "{name}: 60 s at 128 Hz");
+        assert_close!(rows[1][0] - rows[0][0], 1.0 / 128.0, rel = 1e-12);
+        let mean = rows
+            .iter()
+            .map(|r| (r[1] * r[1] + r[2] * r[2] + r[3] * r[3]).sqrt())
+            .sum::<f64>()
+            / rows.len() as f64;
+        let raw = models::movingreality::read_signal(&d, site).unwrap();
+        assert_eq!(raw.fs(), 100.0);
+        let from15 = &raw.samples()[1500..];
+        let raw_mean = from15.iter().map(|w| w.norm()).sum::<f64>() / from15.len() as f64;
+        eprintln!("{name}: signal {mean:.4} rad/s, recording from 15 s {raw_mean:.4} rad/s");
+        assert_close!(mean, raw_mean, rel = 0.05);
+    }
+    // the README's figures of the recording
+    let raw = models::movingreality::read_signal(&d, "rightshank").unwrap();
+    let from15 = &raw.samples()[1500..];
+    let m = from15.iter().map(|w| w.norm()).sum::<f64>() / from15.len() as f64;
+    assert_close!(m, 2.22, abs = 0.005);
 }

@@ -23,7 +23,7 @@ pub fn meta() -> Result<JsValue, JsValue> {
 ///   `kinds` (`white_noise`), and the first part of an error's `field`;
 /// - `dimensions`: `{NAME: {si_unit, describe, units: [spellings]}}`;
 /// - `spec_fields`: `[{name, label, dimensions}]` of `GyroSpec`;
-/// - `gait_models`: `[{name, description, mean_magnitude (rad/s), stride_time (s), harmonics}]`;
+/// - `gait_models`: `[{name, description, attribution, mean_magnitude (rad/s), stride_time (s), harmonics}]`;
 /// - `presets`: as `presets()`;
 /// - `studies`: `[{name, about}]`;
 /// - `defaults`: `{duration (s), fs (Hz), runs, seed, max_runs, max_samples}`;
@@ -77,6 +77,7 @@ fn gait_models() -> Vec<Value> {
             json!({
                 "name": name,
                 "description": b.description,
+                "attribution": b.attribution,
                 "mean_magnitude": b.report.mean_magnitude,
                 "stride_time": b.model.stride_time,
                 "harmonics": b.report.harmonics,

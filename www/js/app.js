@@ -301,7 +301,7 @@ function conversions() {
 function gaitHelp() {
   const g = facts.gait_models.find((m) => m.name === fields.gait.value);
   $('gait-help').textContent = g
-    ? `${g.description}; stride ${fmt(g.stride_time)} s, mean |ω| ${fmt(g.mean_magnitude)} rad/s; repeated for the duration at the chosen fs.`
+    ? `${g.description}; stride ${fmt(g.stride_time)} s, mean |ω| ${fmt(g.mean_magnitude)} rad/s; repeated for the duration at the chosen fs. ${g.attribution}`
     : '';
 }
 

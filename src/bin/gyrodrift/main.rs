@@ -9,6 +9,7 @@
 //! gyrodrift simulate --omega 0,0,0 --rb 0.0023094011,0.0023094011,0.0023094011 --json
 //! gyrodrift bench
 //! gyrodrift inspect recording.csv --json
+//! gyrodrift signal gait:shank --format csv
 //! gyrodrift simulate --csv recording.csv --rb 0.002,0,0
 //! gyrodrift simulate --signal gait:foot --wn 0.05
 //! gyrodrift spec --device mpu-6050
@@ -24,6 +25,7 @@ mod inspect;
 mod output;
 mod plots;
 mod reproduce;
+mod signal;
 mod simulate;
 mod spec;
 mod study;
@@ -58,7 +60,9 @@ enum Command {
     Reproduce(reproduce::ReproduceArgs),
     /// Show what a recording contains: columns, units, rate, duration, strides.
     Inspect(inspect::InspectArgs),
-    /// Regenerate the built-in gait models from the IPOL recordings.
+    /// Write a signal's samples (t,wx,wy,wz) and its Fig. 2 quantities (mean, peak-to-peak |ω|, direction centroid).
+    Signal(signal::SignalArgs),
+    /// Regenerate the built-in gait models from the IPOL and Moving Reality recordings.
     GaitModel(gait_model::GaitModelArgs),
 }
 
@@ -79,6 +83,7 @@ fn main() -> ExitCode {
         Command::Study(a) => study::main(a),
         Command::Reproduce(a) => reproduce::main(a),
         Command::Inspect(a) => inspect::main(a),
+        Command::Signal(a) => signal::main(a),
         Command::GaitModel(a) => gait_model::main(a),
     };
     match result {

@@ -180,6 +180,54 @@ impl HarmonicModel {
         let c = if r > 0.0 { m / r } else { m };
         ([c.x, c.y, c.z], r)
     }
+
+    /// The paper's Fig. 2 quantities over one stride (2000 points).
+    pub fn shape(&self) -> StrideShape {
+        StrideShape::of(&self.one_stride(2000))
+    }
+}
+
+/// The paper's Fig. 2 quantities of a signal: how fast and how steadily
+/// directed it turns.
+///
+/// ```
+/// use gyrodrift::signal::gait::StrideShape;
+/// let s = StrideShape::of(&[[1.0, 0.0, 0.0].into(), [0.0, 3.0, 0.0].into()]);
+/// assert_eq!((s.mean_magnitude, s.peak_to_peak_magnitude), (2.0, 2.0)); // rad/s
+/// assert!((s.centroid_norm - 0.5f64.sqrt()).abs() < 1e-15);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StrideShape {
+    /// Mean |ω|, rad/s.
+    pub mean_magnitude: f64,
+    /// max |ω| − min |ω|, rad/s.
+    pub peak_to_peak_magnitude: f64,
+    /// The unweighted mean of the unit vectors ω/|ω| (samples with ω = 0
+    /// count as zero vectors), sensor frame, dimensionless.
+    pub centroid: [f64; 3],
+    /// Norm of `centroid` (0–1: 1 is one direction throughout).
+    pub centroid_norm: f64,
+}
+
+impl StrideShape {
+    /// The quantities over the samples `w` (rad/s); all zero without samples.
+    pub fn of(w: &[Vector3<f64>]) -> StrideShape {
+        let n = w.len().max(1) as f64;
+        let norms = || w.iter().map(|v| v.norm());
+        let (lo, hi) = norms().fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(x), b.max(x)));
+        let m: Vector3<f64> = w
+            .iter()
+            .filter(|v| v.norm() > 0.0)
+            .map(|v| v.normalize())
+            .sum::<Vector3<f64>>()
+            / n;
+        StrideShape {
+            mean_magnitude: norms().sum::<f64>() / n,
+            peak_to_peak_magnitude: if w.is_empty() { 0.0 } else { hi - lo },
+            centroid: [m.x, m.y, m.z],
+            centroid_norm: m.norm(),
+        }
+    }
 }
 
 /// The paper's Fig. 2 quantities and how the strides were found.

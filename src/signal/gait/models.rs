@@ -1,18 +1,28 @@
 //! Built-in gait signals: typical strides shipped only as harmonic
 //! coefficients (`models.json` beside this file), derived by
-//! [`super::typical_stride_pooled`] from the six trials of the IPOL gait data
-//! set — Voisard et al., "A Reference Data Set for the Study of Healthy
-//! Subject Gait with Inertial Measurement Units", IPOL 2023,
-//! <https://www.ipol.im/pub/art/2023/497/>; data under the AGPL-3.0. Only
-//! these derived figures are shipped, with that attribution; no recording is.
+//! [`super::typical_stride_pooled`] from two public data sets. Only these
+//! derived figures are shipped, each with its attribution; no recording is.
+//!
+//! From the six trials of the IPOL gait data set — Voisard et al., "A
+//! Reference Data Set for the Study of Healthy Subject Gait with Inertial
+//! Measurement Units", IPOL 2023, <https://www.ipol.im/pub/art/2023/497/>;
+//! data under the AGPL-3.0 ([`ipol`]; each pools the straight-walking strides
+//! of all six trials, trial boundaries without the U-turn):
 //!
 //! - `lower-back`: sensor at the fifth lumbar vertebra (the paper's pelvis site);
 //! - `foot`: sensor on the right foot.
 //!
-//! Each pools the straight-walking strides of all six trials (trial
-//! boundaries without the U-turn, from the data set's JSON files).
-//! Regenerate with `gyrodrift gait-model --data ../shared/data/gait-ipol
-//! --out src/signal/gait/models.json` ([`ipol::derive`]).
+//! From one treadmill walk of the Moving Reality study (participant pp12,
+//! after stroke, symmetric gait) — Ensink et al., Sensors 2024, 24, 710;
+//! data under the MIT licence ([`movingreality`]; MT Manager exports at
+//! 100 Hz, the treadmill's start-up before [`movingreality::START`] left out):
+//!
+//! - `shank`: sensor on the right shank (the paper's shank site);
+//! - `lumbar`: sensor at the lower back, worn in the same walk.
+//!
+//! `shank` and `lumbar` are two sensors of one walk, as the paper's pelvis
+//! and shank were. Regenerate with `gyrodrift gait-model --out
+//! src/signal/gait/models.json` ([`derive`]).
 //!
 //! ```
 //! use gyrodrift::signal::gait::models;
@@ -48,6 +58,8 @@ pub struct ModelFile {
 pub struct BuiltIn {
     /// What it is.
     pub description: String,
+    /// Where its figures come from (the recordings' authors and licence).
+    pub attribution: String,
     /// The harmonics.
     pub model: HarmonicModel,
     /// Strides, stride time, mean |ω|, direction centroid.
@@ -66,7 +78,7 @@ pub fn names() -> Vec<String> {
     shipped().models.keys().cloned().collect()
 }
 
-/// A built-in model by name (`lower-back`, `foot`).
+/// A built-in model by name (`lower-back`, `foot`, `shank`, `lumbar`).
 pub fn builtin(name: &str) -> Result<HarmonicModel> {
     let f = shipped();
     f.models.get(name).map(|b| b.model.clone()).ok_or_else(|| {
@@ -153,8 +165,14 @@ pub mod ipol {
         .signal)
     }
 
-    /// Derives the built-in models from the data set in `dir`.
-    pub fn derive(dir: &Path) -> Result<ModelFile> {
+    /// The data set's attribution, as shipped beside each model.
+    pub const ATTRIBUTION: &str = "Derived from the IPOL gait data set: C. Voisard et al., \
+        \"A Reference Data Set for the Study of Healthy Subject Gait with Inertial Measurement Units\", \
+        Image Processing On Line (2023), https://www.ipol.im/pub/art/2023/497/ (data under the AGPL-3.0). \
+        Xsens MTw Awinda, 100 Hz. Only harmonic coefficients are shipped.";
+
+    /// Derives `foot` and `lower-back` from the data set in `dir`.
+    pub fn derive(dir: &Path) -> Result<BTreeMap<String, BuiltIn>> {
         let names = trials(dir)?;
         if names.is_empty() {
             return Err(Error::input(format!(
@@ -182,23 +200,109 @@ pub mod ipol {
                 key.to_string(),
                 BuiltIn {
                     description: format!(
-                        "typical stride, {what}, straight-walking strides of trials {} pooled; first {} harmonics",
+                        "typical stride of healthy over-ground walking, {what}, straight-walking strides of IPOL trials {} pooled; first {} harmonics",
                         names.join(", "),
                         ts.report.harmonics
                     ),
+                    attribution: ATTRIBUTION.into(),
                     model: ts.model,
                     report: ts.report,
                 },
             );
         }
-        Ok(ModelFile {
-            attribution: "Derived from the IPOL gait data set: C. Voisard et al., \
-                \"A Reference Data Set for the Study of Healthy Subject Gait with Inertial Measurement Units\", \
-                Image Processing On Line (2023), https://www.ipol.im/pub/art/2023/497/ (data under the AGPL-3.0). \
-                Xsens MTw Awinda, 100 Hz. Only harmonic coefficients are shipped."
-                .into(),
-            regenerate: "gyrodrift gait-model --data ../shared/data/gait-ipol --out src/signal/gait/models.json".into(),
-            models,
-        })
+        Ok(models)
     }
 }
+
+/// Reading the Moving Reality MT Manager exports (native only: it reads files).
+#[cfg(not(target_arch = "wasm32"))]
+pub mod movingreality {
+    use super::*;
+    use crate::signal::gait::{typical_stride, StrideOptions};
+    use crate::signal::import::{import_file, ImportOptions};
+    use crate::signal::Signal;
+    use std::path::Path;
+
+    /// Sampling rate of the exports, Hz (not in the files: VelInc / Acc = 0.01 s).
+    pub const FS: f64 = 100.0;
+    /// Start of the steady walk, s: the treadmill starts up before it.
+    pub const START: f64 = 15.0;
+    /// The recordings' attribution, as shipped beside each model.
+    pub const ATTRIBUTION: &str = "Derived from the Moving Reality data set \
+        (github.com/SintMaartenskliniek/MovingReality, commit a7d943f, participant pp12, trial 1Reg; MIT licence): \
+        B. Ensink, C. Hofstad, M. Theunissen, N. Keijsers, \"Assessment of Foot Strike Angle and Forward Propulsion \
+        with Wearable Sensors in People with Stroke\", Sensors 24 (2024) 710, doi 10.3390/s24020710. \
+        Xsens MTw Awinda, 100 Hz. Only harmonic coefficients are shipped.";
+
+    /// The export of `site` (`rightshank`, `leftshank`, `lumbar`) in `dir`, at [`FS`].
+    pub fn read_signal(dir: &Path, site: &str) -> Result<Signal> {
+        let opts = ImportOptions {
+            fs: Some(FS),
+            ..ImportOptions::default()
+        };
+        Ok(import_file(&dir.join(format!("pp12_1Reg_{site}.txt")), &opts)?.signal)
+    }
+
+    /// The steady walk of a recording: from [`START`] to its end, samples.
+    pub fn walking(s: &Signal) -> Vec<[usize; 2]> {
+        vec![[(START * FS) as usize, s.len()]]
+    }
+
+    /// Derives `shank` (right shank) and `lumbar` from the exports in `dir`.
+    pub fn derive(dir: &Path) -> Result<BTreeMap<String, BuiltIn>> {
+        let mut models = BTreeMap::new();
+        for (key, site, what) in [
+            (
+                "shank",
+                "rightshank",
+                "right shank (the paper's shank site)",
+            ),
+            (
+                "lumbar",
+                "lumbar",
+                "lower back (lumbar; the pelvis of the same walk as `shank`)",
+            ),
+        ] {
+            let s = read_signal(dir, site)?;
+            let opts = StrideOptions {
+                walking: Some(walking(&s)),
+                ..StrideOptions::default()
+            };
+            let ts = typical_stride(&s, &opts)?;
+            models.insert(
+                key.to_string(),
+                BuiltIn {
+                    description: format!(
+                        "typical stride of treadmill walking after stroke (symmetric gait; Moving Reality participant pp12, trial 1Reg), {what}, \
+                         strides from {START} s on (treadmill start-up left out); first {} harmonics",
+                        ts.report.harmonics
+                    ),
+                    attribution: ATTRIBUTION.into(),
+                    model: ts.model,
+                    report: ts.report,
+                },
+            );
+        }
+        Ok(models)
+    }
+}
+
+/// Derives every built-in model: [`ipol`] from `ipol_dir`, [`movingreality`] from `mr_dir`.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn derive(ipol_dir: &std::path::Path, mr_dir: &std::path::Path) -> Result<ModelFile> {
+    let mut models = ipol::derive(ipol_dir)?;
+    models.extend(movingreality::derive(mr_dir)?);
+    Ok(ModelFile {
+        attribution:
+            "Each model carries its source: `foot` and `lower-back` the IPOL gait data set \
+            (Voisard et al. 2023, AGPL-3.0), `shank` and `lumbar` the Moving Reality data set \
+            (Ensink et al. 2024, MIT). Only harmonic coefficients are shipped."
+                .into(),
+        regenerate: REGENERATE.into(),
+        models,
+    })
+}
+
+/// The command that regenerates `models.json`.
+pub const REGENERATE: &str = "gyrodrift gait-model --ipol ../shared/data/gait-ipol \
+    --movingreality ../shared/data/gait-movingreality --out src/signal/gait/models.json";
