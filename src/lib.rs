@@ -26,6 +26,7 @@
 pub mod allan;
 pub mod error;
 pub mod noise;
+pub mod paper;
 pub mod quat;
 pub mod rng;
 pub mod scenario;

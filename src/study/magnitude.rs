@@ -4,7 +4,8 @@
 //! (β = 0), orthogonal (90°) and in between (30°, 60° by default), with the
 //! exact closed form and eq. A9 beside it; scale factor, white noise and
 //! bias instability do not depend on the direction of ω (isotropic models),
-//! so they are swept along one direction (β column left empty).
+//! so they are swept along one direction (β column left empty) unless
+//! `all_directions` asks for every type along every β (the paper's design).
 //!
 //! Summaries per curve: the value at |ω| = 0 and at the largest |ω|, a
 //! straight-line fit (R²; the scale-factor error is linear in |ω|) and,
@@ -44,6 +45,10 @@ pub struct Params {
     pub kinds: Vec<NoiseKind>,
     /// Residual-bias direction, sensor frame (default equal components).
     pub bias_direction: Vector3<f64>,
+    /// Sweep every type (not only the residual bias) along each β of
+    /// `betas_deg`, as the paper's Fig. 5 does (default: the isotropic
+    /// types along one direction).
+    pub all_directions: bool,
     /// How the bias-instability level is read.
     pub bi: BiReading,
     /// Duration, s.
@@ -63,6 +68,7 @@ impl Default for Params {
             betas_deg: vec![0.0, 30.0, 60.0, 90.0],
             kinds: NoiseKind::ALL.to_vec(),
             bias_direction: homogeneous(),
+            all_directions: false,
             bi: BiReading::default(),
             duration: 60.0,
             fs: 128.0,
@@ -144,7 +150,7 @@ pub fn direction_at(bias_direction: Vector3<f64>, beta: f64) -> Vector3<f64> {
 fn curves(p: &Params) -> Vec<(NoiseKind, Option<f64>)> {
     let mut c = Vec::new();
     for &k in &p.kinds {
-        if k == NoiseKind::ResidualBias {
+        if k == NoiseKind::ResidualBias || p.all_directions {
             c.extend(p.betas_deg.iter().map(|b| (k, Some(*b))));
         } else {
             c.push((k, None));

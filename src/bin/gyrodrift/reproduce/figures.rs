@@ -1,122 +1,17 @@
-//! The paper's figures: the studies behind Fig. 3–7 ([`compute`]) and
-//! their CSV data and SVG plots ([`write`]).
+//! The paper's figures: the CSV data and SVG plots of Fig. 3–7 and eq. A9
+//! ([`write`]) from the library's [`Tables`].
 
-use super::{write as write_file, Runner};
+use super::write as write_file;
 use crate::plots::{figure, sphere_map, Panel, Series, Style};
 use anyhow::Result;
 use gyrodrift::noise::NoiseKind;
+use gyrodrift::paper::Tables;
 use gyrodrift::study::grid::sensor_angles;
-use gyrodrift::study::levels::{FitRow, Levels};
-use gyrodrift::study::magnitude::Magnitude;
-use gyrodrift::study::sphere::Sphere;
-use gyrodrift::study::{self, homogeneous, levels, magnitude, max_level, sphere, SignalSpec};
+use gyrodrift::study::levels::FitRow;
+use gyrodrift::study::{self, homogeneous, magnitude, max_level, sphere};
 use nalgebra::Vector3;
 use plotters::chart::SeriesLabelPosition;
 use std::path::Path;
-
-/// Ring and equator spacing of the deterministic sphere grids, degrees: 881
-/// directions, the paper's ≈ 900, with rings at β = 0, 90° and 180°.
-pub const FINE_STEP: f64 = 6.8;
-
-/// Every study of the reproduction, with its parameters.
-pub struct Tables {
-    pub runs: u64,
-    pub seed: u64,
-    pub p3: levels::Params,
-    pub t3: levels::Table,
-    pub t4d: sphere::Table, // RB, SF on the fine grid
-    pub t4s: sphere::Table, // WN, BI on a 30° grid
-    pub p5d: magnitude::Params,
-    pub t5d: magnitude::Table, // RB, SF
-    pub t5s: magnitude::Table, // WN, BI
-    pub p6: magnitude::Params,
-    pub t6: magnitude::Table, // RB vs β beside eq. A9
-    pub t7: sphere::Table,    // RB along x
-}
-
-/// The gait signals of Fig. 3: the built-in typical strides `gait:lower-back`
-/// (the paper's pelvis site) and `gait:foot`, 60 s at 128 Hz.
-fn gait_signals() -> Vec<SignalSpec> {
-    ["lower-back", "foot"]
-        .into_iter()
-        .map(|m| SignalSpec {
-            name: format!("gait:{m}"),
-            source: gyrodrift::signal::SignalSource::Gait { model: m.into() },
-            duration: Some(60.0),
-            fs: Some(128.0),
-        })
-        .collect()
-}
-
-const DETERMINISTIC: [NoiseKind; 2] = [NoiseKind::ResidualBias, NoiseKind::ScaleFactor];
-const STOCHASTIC: [NoiseKind; 2] = [NoiseKind::WhiteNoise, NoiseKind::BiasInstability];
-
-/// Runs every study of Fig. 3–7 with `runs` Monte Carlo runs per
-/// stochastic scenario; each study has its own seed derived from `seed`.
-pub fn compute(r: &mut Runner, runs: u64, seed: u64) -> Result<Tables> {
-    let p3 = levels::Params {
-        signals: gait_signals(),
-        runs,
-        seed,
-        ..Default::default()
-    };
-    let t3 = r.study::<Levels>("fig3 levels", &p3)?;
-    let sphere_of = |kinds: &[NoiseKind], step: f64, seed: u64| sphere::Params {
-        kinds: kinds.to_vec(),
-        ring_step_deg: step,
-        equator_step_deg: step,
-        runs,
-        seed,
-        ..Default::default()
-    };
-    let t4d = r.study::<Sphere>(
-        "fig4 sphere rb,sf",
-        &sphere_of(&DETERMINISTIC, FINE_STEP, seed),
-    )?;
-    let t4s = r.study::<Sphere>("fig4 sphere wn,bi", &sphere_of(&STOCHASTIC, 30.0, seed + 1))?;
-    let p5d = magnitude::Params {
-        kinds: DETERMINISTIC.to_vec(),
-        runs,
-        seed: seed + 2,
-        ..Default::default()
-    };
-    let t5d = r.study::<Magnitude>("fig5 magnitude rb,sf", &p5d)?;
-    let p5s = magnitude::Params {
-        kinds: STOCHASTIC.to_vec(),
-        magnitudes: vec![0.0, 0.5, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0],
-        runs,
-        seed: seed + 3,
-        ..Default::default()
-    };
-    let t5s = r.study::<Magnitude>("fig5 magnitude wn,bi", &p5s)?;
-    let p6 = magnitude::Params {
-        kinds: vec![NoiseKind::ResidualBias],
-        betas_deg: (0..=18).map(|i| i as f64 * 10.0).collect(),
-        magnitudes: vec![0.5, 1.0, 2.0, 5.0, 10.0],
-        seed,
-        ..Default::default()
-    };
-    let t6 = r.study::<Magnitude>("fig6 eq. A9", &p6)?;
-    let p7 = sphere::Params {
-        bias_direction: Vector3::x(),
-        ..sphere_of(&[NoiseKind::ResidualBias], FINE_STEP, seed)
-    };
-    let t7 = r.study::<Sphere>("fig7 sphere rb along x", &p7)?;
-    Ok(Tables {
-        runs,
-        seed,
-        p3,
-        t3,
-        t4d,
-        t4s,
-        p5d,
-        t5d,
-        t5s,
-        p6,
-        t6,
-        t7,
-    })
-}
 
 fn csv<R: serde::Serialize>(rows: &[R]) -> Result<String> {
     Ok(study::rows_csv(rows)?)
@@ -128,7 +23,13 @@ pub fn write(dir: &Path, t: &Tables) -> Result<()> {
     fig4(dir, t)?;
     fig5(dir, t)?;
     fig6(dir, t)?;
+    appendix_a9(dir, t)?;
     fig7(dir, t)
+}
+
+/// Fig. 6: residual bias along the shank's direction centroid on the site signals.
+fn fig6(dir: &Path, t: &Tables) -> Result<()> {
+    write_file(dir, "fig6_sites.csv", &csv(&t.t6.rows)?)
 }
 
 /// Fig. 3: error vs noise level on the gait signals, and the fits.
@@ -257,9 +158,12 @@ fn fig5(dir: &Path, t: &Tables) -> Result<()> {
         NoiseKind::WhiteNoise,
         NoiseKind::BiasInstability,
     ] {
-        let r: Vec<_> = rows.iter().filter(|r| r.kind == k.code()).collect();
+        let r: Vec<_> = rows
+            .iter()
+            .filter(|r| r.kind == k.code() && r.beta_deg == Some(0.0))
+            .collect();
         panels.push(Panel {
-            title: format!("{} (level {})", k.name(), max_level(k)),
+            title: format!("{} (level {}, β = 0°)", k.name(), max_level(k)),
             x_label: "|ω| (rad/s)".into(),
             y_label: "RMS error (deg)".into(),
             series: band(&r),
@@ -275,17 +179,17 @@ fn fig5(dir: &Path, t: &Tables) -> Result<()> {
 }
 
 /// Eq. A9 beside the simulation: residual bias vs β.
-fn fig6(dir: &Path, t: &Tables) -> Result<()> {
-    write_file(dir, "fig6_a9.csv", &csv(&t.t6.rows)?)?;
+fn appendix_a9(dir: &Path, t: &Tables) -> Result<()> {
+    write_file(dir, "appendix_a9.csv", &csv(&t.ta9.rows)?)?;
     let mut series = Vec::new();
-    for (i, m) in t.p6.magnitudes.iter().enumerate() {
-        let r: Vec<_> = t.t6.rows.iter().filter(|r| r.magnitude == *m).collect();
+    for (i, m) in t.pa9.magnitudes.iter().enumerate() {
+        let r: Vec<_> = t.ta9.rows.iter().filter(|r| r.magnitude == *m).collect();
         let beta = |r: &magnitude::Row| r.beta_deg.unwrap_or(f64::NAN);
         series.extend(with_a9(&format!("|ω| = {m} rad/s"), &r, beta, i));
     }
     figure(
-        &dir.join("fig6_a9.svg"),
-        "Fig. 6: residual bias vs β (angle ω–b), simulation and eq. A9",
+        &dir.join("appendix_a9.svg"),
+        "Eq. A9: residual bias vs β (angle ω–b), simulation and first order",
         1,
         &[Panel {
             title: "|b| = 0.004 rad/s, 60 s at 128 Hz".into(),

@@ -1,35 +1,33 @@
-//! `gyrodrift reproduce --out DIR`: regenerates the data of the paper's
-//! Fig. 3–7 (CSV), draws them (SVG) and writes `report.md`, which sets each
-//! of the paper's stated findings beside the numbers computed here and marks
-//! it reproduced or not.
+//! `gyrodrift reproduce --out DIR`: runs the paper's design (the library's
+//! [`gyrodrift::paper`]), writes each figure's data (CSV) and plot (SVG),
+//! `findings.json` (every quantitative statement of the Results beside
+//! ours, with its rule and verdict), `report.md` (the same table) and the
+//! per-run samples behind each test (`samples_<id>.csv`).
 //!
 //! ```text
-//! ReproduceArgs ─► Runner (each study: plan, run with progress, reduce; timed)
-//!   ─► figures::compute ─► Tables (fig3 … fig7)   ─► figures::write (CSV, SVG)
-//!   ─► findings::all(&Tables) ─► [Finding]        ─► report::write (report.md)
+//! ReproduceArgs ─► Design ─► paper::parts ─► each part: plan, run with progress (timed)
+//!   ─► paper::Tables::reduce ─► figures::write (CSV, SVG)
+//!   ─► paper::findings ─► findings.json, report::markdown (report.md), samples_*.csv
 //! ```
 //!
-//! Sizing (the whole run must stay ≤ 60 s on two cores with 500 runs for
-//! the stochastic types): residual bias and scale factor are deterministic
-//! (one run per scenario), so they get the fine grids (881 sphere directions,
-//! |ω| every 0.25 rad/s); white noise and bias instability get 500 runs on
-//! coarser grids (a 30° sphere of 46 directions, 12 magnitudes), enough for
-//! the rank tests that decide direction and |ω| independence.
+//! Sizing: residual bias and scale factor are deterministic (one run per
+//! scenario), so they get the fine grids (881 sphere directions, |ω| every
+//! 0.25 rad/s); white noise and bias instability get 500 runs on a 30°
+//! sphere of 46 directions (`--paper-scale`: the fine sphere too, ≈ 7·10⁹
+//! run-steps) and 11 magnitudes × 4 directions.
 //!
 //! Bias instability is read as a rate random walk, level = K in rad/s/√s
 //! (σ_step = K·√Δt): DESIGN.md notes the paper does not state its
 //! discretisation; K is the datasheet's own figure, independent of the
 //! sampling rate, and keeps the largest level's error below the π where the
-//! error angle saturates (read per sample, 0.002 rad/s per step over 7680
-//! steps wanders by ≈ 0.18 rad/s and the error wraps past 180°).
+//! error angle saturates.
 
 mod figures;
-mod findings;
 mod report;
 
 use crate::study::run_with_progress;
 use anyhow::{Context, Result};
-use gyrodrift::study::Study;
+use gyrodrift::paper::{self, Design, Tables};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -50,6 +48,9 @@ pub struct ReproduceArgs {
     /// Print the time and run-steps of each part on stderr.
     #[arg(long)]
     timing: bool,
+    /// The paper's scale: white noise and bias instability on the ≈ 900-direction sphere too.
+    #[arg(long)]
+    paper_scale: bool,
 }
 
 /// Runs studies on the CLI's threads and keeps each one's time and run-steps.
@@ -59,16 +60,37 @@ struct Runner {
 }
 
 impl Runner {
-    /// Plans, runs (with a progress bar) and reduces study `S`.
-    fn study<S: Study>(&mut self, name: &str, params: &S::Params) -> Result<S::Table> {
-        let plan = S::plan(params)?;
-        let steps = plan.run_steps()?;
-        let t0 = Instant::now();
-        let out = run_with_progress(&plan, self.threads, name)?;
-        self.parts
-            .push((name.to_string(), t0.elapsed().as_secs_f64(), steps));
-        Ok(S::reduce(params, &plan, &out)?)
+    /// Plans, runs (with a progress bar) and reduces every part of `d`.
+    fn paper(&mut self, d: &Design) -> Result<Tables> {
+        let (mut plans, mut outs) = (vec![], vec![]);
+        for (name, part) in paper::parts(d) {
+            let plan = part.plan()?;
+            let steps = plan.run_steps()?;
+            let t0 = Instant::now();
+            outs.push(run_with_progress(&plan, self.threads, name)?);
+            self.parts
+                .push((name.to_string(), t0.elapsed().as_secs_f64(), steps));
+            plans.push(plan);
+        }
+        Ok(Tables::reduce(d, &plans, &outs)?)
     }
+}
+
+/// One CSV per test: group, run, rms_deg.
+fn write_samples(dir: &Path, t: &Tables) -> Result<()> {
+    let mut files: std::collections::BTreeMap<&str, String> = Default::default();
+    for s in &t.samples {
+        let f = files
+            .entry(&s.test)
+            .or_insert_with(|| "group,run,rms_deg\n".to_string());
+        for (r, v) in s.rms_deg.iter().enumerate() {
+            f.push_str(&format!("{},{r},{v}\n", s.group));
+        }
+    }
+    for (test, text) in files {
+        write(dir, &format!("samples_{test}.csv"), &text)?;
+    }
+    Ok(())
 }
 
 fn write(dir: &Path, name: &str, text: &str) -> Result<()> {
@@ -84,9 +106,20 @@ pub fn main(a: ReproduceArgs) -> Result<()> {
         threads: a.threads,
         parts: vec![],
     };
-    let t = figures::compute(&mut runner, a.runs, a.seed)?;
+    let design = Design {
+        runs: a.runs,
+        seed: a.seed,
+        paper_scale: a.paper_scale,
+    };
+    let t = runner.paper(&design)?;
     figures::write(&a.out, &t)?;
-    let f = findings::all(&t)?;
+    write_samples(&a.out, &t)?;
+    let f = paper::findings(&t)?;
+    write(
+        &a.out,
+        "findings.json",
+        &(serde_json::to_string_pretty(&f).expect("findings serialise") + "\n"),
+    )?;
     let total = t_all.elapsed().as_secs_f64();
     write(
         &a.out,
