@@ -8,6 +8,14 @@ fixed seeds, rounded to a few decimals (rounding also creates the ties the
 rank tests must handle).
 
     pip install scipy numpy && python3 scripts/scipy_reference.py
+
+With `--paper DIR` it reads instead the output of a `gyrodrift reproduce`
+run in DIR (findings.json and the per-run samples_<id>.csv) and writes
+DIR/scipy.json: scipy's statistic and p of every test of the findings, on
+those samples (tests/reproduce_cli.rs compares):
+
+    gyrodrift reproduce --out tests/fixtures/paper50 --runs 50
+    python3 scripts/scipy_reference.py --paper tests/fixtures/paper50
 """
 import json
 import os
@@ -144,7 +152,43 @@ def polyfit():
     dump("polyfit", cases)
 
 
-if __name__ == "__main__":
+def paper(directory):
+    """scipy's values of every test in DIR/findings.json, on DIR's samples."""
+    import csv
+    import sys
+    with open(os.path.join(directory, "findings.json")) as f:
+        findings = json.load(f)
+    tests = {}
+    for x in findings + [x["second_reading"] for x in findings if x.get("second_reading")]:
+        t = x.get("test")
+        if not t:
+            continue
+        groups = {}
+        with open(os.path.join(directory, f"samples_{x['id']}.csv")) as f:
+            for row in csv.DictReader(f):
+                groups.setdefault(row["group"], []).append(float(row["rms_deg"]))
+        g = [np.array(groups[name]) for name in t["groups"]]
+        if t["name"] == "student_t":
+            r = stats.ttest_ind(g[0], g[1], equal_var=True)
+        elif t["name"] == "mann_whitney_u":
+            r = stats.mannwhitneyu(g[0], g[1], alternative="two-sided", method="asymptotic", use_continuity=True)
+        elif t["name"] == "kruskal_wallis":
+            r = stats.kruskal(*g)
+        else:
+            sys.exit(f"unknown test {t['name']}")
+        key = x["id"] + " " + json.dumps(t["groups"], separators=(",", ":"), ensure_ascii=False)
+        tests[key] = {"name": t["name"], "statistic": float(r.statistic), "p": float(r.pvalue)}
+    doc = {"generator": "scripts/scipy_reference.py --paper", "scipy": scipy.__version__,
+           "numpy": np.__version__, "tests": tests}
+    with open(os.path.join(directory, "scipy.json"), "w") as f:
+        json.dump(doc, f, indent=1, ensure_ascii=False)
+        f.write("\n")
+    print("wrote", os.path.join(directory, "scipy.json"), len(tests), "tests")
+
+
+if __name__ == "__main__" and len(os.sys.argv) == 3 and os.sys.argv[1] == "--paper":
+    paper(os.sys.argv[2])
+elif __name__ == "__main__":
     shapiro()
     mannwhitney()
     ttests()

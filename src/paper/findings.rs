@@ -323,27 +323,7 @@ fn sites_for(t: &Tables, pel: usize) -> Result<Vec<Finding>> {
         vec![level_group(ps, 10), level_group(ss, 10)],
     )
     .verdict(r.p_value < 0.01 && mx > my);
-    let rms_diff = |k: NoiseKind, paper: &str, shank_larger: bool| {
-        let (a, b) = (level_means(t, ps, k), level_means(t, ss, k));
-        let d: Vec<f64> = b.iter().zip(&a).map(|(s, p)| s - p).collect();
-        let rms = (d.iter().map(|x| x * x).sum::<f64>() / d.len() as f64).sqrt();
-        let order = d.iter().enumerate().filter(|(i, _)| *i != 5).all(|(_, x)| {
-            if shank_larger {
-                *x > 0.0
-            } else {
-                *x < 0.0
-            }
-        });
-        let who = if shank_larger {
-            "shank > pelvis"
-        } else {
-            "pelvis > shank"
-        };
-        finding(&format!("f3.{}.sites", k.code()), &format!("{}: the sites differ, {who}", k.name()), paper, &format!("ordering: {who} at every nonzero level (the RMS over the 11 levels of shank − pelvis mean RMS is reported beside the paper's)"))
-            .with(&[("rms_difference_deg", rms)])
-            .text(format!("RMS difference {rms:.3}° over the 11 levels; {who} at every nonzero level: {order}"))
-            .verdict(order)
-    };
+    let rms_diff = |k, paper, larger| site_gap(t, ps, ss, k, paper, larger);
     Ok(vec![
         wn,
         bi,
@@ -358,6 +338,37 @@ fn sites_for(t: &Tables, pel: usize) -> Result<Vec<Finding>> {
             false,
         ),
     ])
+}
+
+/// A site ordering of `k` (shank > pelvis when `shank_larger`), pelvis `ps`, shank `ss`.
+fn site_gap(
+    t: &Tables,
+    ps: &str,
+    ss: &str,
+    k: NoiseKind,
+    paper: &str,
+    shank_larger: bool,
+) -> Finding {
+    let (a, b) = (level_means(t, ps, k), level_means(t, ss, k));
+    let d: Vec<f64> = b.iter().zip(&a).map(|(s, p)| s - p).collect();
+    let rms = (d.iter().map(|x| x * x).sum::<f64>() / d.len() as f64).sqrt();
+    let sign = if shank_larger { 1.0 } else { -1.0 };
+    // the zero level (index 5) has no error at either site
+    let gap = d
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| *i != 5)
+        .map(|(_, x)| sign * x)
+        .fold(f64::INFINITY, f64::min);
+    let who = if shank_larger {
+        "shank > pelvis"
+    } else {
+        "pelvis > shank"
+    };
+    finding(&format!("f3.{}.sites", k.code()), &format!("{}: the sites differ, {who}", k.name()), paper, &format!("ordering: {who} at every nonzero level (the smallest gap over the nonzero levels > 0); the RMS over the 11 levels of shank − pelvis mean RMS is reported beside the paper's"))
+        .with(&[("rms_difference_deg", rms), ("smallest_gap_deg", gap)])
+        .text(format!("RMS difference {rms:.3}° over the 11 levels; {who} at every nonzero level (smallest gap {gap:.4}°): {}", gap > 0.0))
+        .verdict(gap > 0.0)
 }
 
 fn mean(x: &[f64]) -> f64 {

@@ -124,19 +124,24 @@ fn sphere_of(d: &Design, kinds: &[NoiseKind], step: f64, seed: u64) -> sphere::P
     }
 }
 
-/// The parts, in order, by name.
-pub fn parts(d: &Design) -> Vec<(&'static str, Part)> {
-    let (runs, seed) = (d.runs, d.seed);
-    let sites: Vec<SignalSpec> = SITES.iter().map(|s| gait(s)).collect();
-    let p5 = |kinds: &[NoiseKind], magnitudes: Vec<f64>, seed| magnitude::Params {
+/// Fig. 5's design: every type in `kinds` on the four directions, 500 runs.
+fn fig5(d: &Design, kinds: &[NoiseKind], magnitudes: Vec<f64>, seed: u64) -> magnitude::Params {
+    magnitude::Params {
         kinds: kinds.to_vec(),
         magnitudes,
         betas_deg: BETAS.to_vec(),
         all_directions: true,
-        runs,
+        runs: d.runs,
         seed,
         ..Default::default()
-    };
+    }
+}
+
+/// The parts, in order, by name.
+pub fn parts(d: &Design) -> Vec<(&'static str, Part)> {
+    let (runs, seed) = (d.runs, d.seed);
+    let sites: Vec<SignalSpec> = SITES.iter().map(|s| gait(s)).collect();
+    let p5 = |kinds: &[NoiseKind], magnitudes, seed| fig5(d, kinds, magnitudes, seed);
     let stochastic_step = if d.paper_scale { FINE_STEP } else { 30.0 };
     vec![
         (
