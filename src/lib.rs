@@ -26,7 +26,6 @@
 pub mod allan;
 pub mod error;
 pub mod noise;
-pub mod paper;
 pub mod quat;
 pub mod rng;
 pub mod scenario;

@@ -41,6 +41,7 @@ pub mod grid;
 pub mod levels;
 pub mod magnitude;
 pub mod mounting;
+pub mod paper;
 pub mod rate;
 pub mod registry;
 pub mod sphere;

@@ -183,7 +183,7 @@ fn entry<S: Study>() -> Entry {
 }
 
 /// Every study, in the order front ends list them.
-fn all() -> [Entry; 6] {
+fn all() -> [Entry; 7] {
     use super::*;
     [
         entry::<levels::Levels>(),
@@ -192,6 +192,7 @@ fn all() -> [Entry; 6] {
         entry::<mounting::Mounting>(),
         entry::<rate::Rate>(),
         entry::<budget::Budget>(),
+        entry::<paper::Paper>(),
     ]
 }
 

@@ -41,6 +41,8 @@ const HELP = {
   rate: 'Error vs sampling rate for each type, the signal resampled; white noise keeps its noise density, bias instability is a rate random walk.',
   budget:
     'Each error type alone, all combined, and the root-sum-square of the parts — how far "adding in quadrature" is from the combined simulation. Every part draws the same noise as in the combined run.',
+  paper:
+    "Reproduce the paper: every study behind Fig. 2–7 and eq. A9 in one run (the paper's designs: 11 levels, 11 magnitudes on four directions, the ≈ 900-direction sphere for RB and SF), then every quantitative statement of its Results beside ours, each with the rule that decides it — the table of `gyrodrift reproduce` (findings.json). Pelvis and shank are gait:lumbar and gait:shank, one treadmill walk after stroke (Moving Reality, MIT data); the last column is the verdict with the IPOL gait:lower-back as the pelvis. About 10⁹ run-steps at 500 runs: minutes; 20–50 runs take seconds.",
 };
 
 // ---------------------------------------------------------------- the core's lists
@@ -205,6 +207,8 @@ export function params() {
     equator_step_deg: num('equator_step', 'azimuth spacing (°)', { positive: true }),
   });
   switch (name) {
+    case 'paper':
+      return { name, params: runsSeed() };
     case 'levels':
       return {
         name,
@@ -304,7 +308,7 @@ const controls = new F.RunControls(form);
  * @typedef {{x: number, y: number, z: number, rms_deg: number}} Direction
  * @typedef {{rows: Record<string, any>[], fits: LevelFit[], summary: Record<string, any>[], best: Direction,
  *   worst: Direction, signal: string, spread_deg: number, mean_deg: number, rss_deg: number, combined_deg: number,
- *   combined_over_rss: number}} Table
+ *   combined_over_rss: number, reproduced: number, findings: Record<string, any>[]}} Table
  */
 /**
  * A finished study: its name and parameters, the pool's answer, the time and the workers.
@@ -442,6 +446,7 @@ function sortedBy(x, ...ys) {
 
 /** The plots of each study. @type {Record<string, (r: Result, box: HTMLElement) => void>} */
 const plots = {
+  paper() {},
   levels(r, box) {
     for (const f of r.table.fits) {
       const rows = r.table.rows.filter((row) => row.signal === f.signal && row.kind === f.kind);
@@ -672,6 +677,14 @@ function summary(r) {
       break;
     case 'rate':
       box.replaceChildren(el('p', `Signal: ${t.signal}.`));
+      break;
+    case 'paper':
+      box.replaceChildren(
+        el(
+          'p',
+          `${t.reproduced} of ${t.rows.length} statements of the paper reproduced at ${r.params.runs} runs (seed ${r.params.seed}); each row states its rule. The JSON download holds them as gyrodrift reproduce writes findings.json (its findings field), with the numbers behind each verdict.`,
+        ),
+      );
       break;
     case 'budget':
       box.replaceChildren(

@@ -54,7 +54,7 @@ enum Command {
     Spec(spec::SpecArgs),
     /// Allan deviation of a static recording (or a preset's simulated noise) and fitted N, B, K.
     Allan(allan::AllanArgs),
-    /// Run a study (many scenarios → a table): levels, sphere, magnitude, mounting, rate, budget.
+    /// Run a study (many scenarios → a table): levels, sphere, magnitude, mounting, rate, budget, paper.
     Study(study::StudyArgs),
     /// Regenerate the data, plots and findings of the paper's Fig. 3–7 into a directory.
     Reproduce(reproduce::ReproduceArgs),

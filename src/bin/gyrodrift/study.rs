@@ -22,7 +22,7 @@ BI 0.002 (rate random walk K in rad/s/√s unless --bi step). --params FILE give
 (the library's study::NAME::Params); flags then override."
 )]
 pub struct StudyArgs {
-    /// The study: levels, sphere, magnitude, mounting, rate or budget.
+    /// The study: levels, sphere, magnitude, mounting, rate, budget or paper.
     #[arg(value_parser = study_name)]
     name: String,
     /// Study parameters as JSON (fields of study::NAME::Params; missing fields take defaults).

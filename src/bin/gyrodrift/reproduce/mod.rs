@@ -1,5 +1,5 @@
 //! `gyrodrift reproduce --out DIR`: runs the paper's design (the library's
-//! [`gyrodrift::paper`]), writes each figure's data (CSV) and plot (SVG),
+//! [`gyrodrift::study::paper`]), writes each figure's data (CSV) and plot (SVG),
 //! `findings.json` (every quantitative statement of the Results beside
 //! ours, with its rule and verdict), `report.md` (the same table) and the
 //! per-run samples behind each test (`samples_<id>.csv`).
@@ -27,7 +27,7 @@ mod report;
 
 use crate::study::run_with_progress;
 use anyhow::{Context, Result};
-use gyrodrift::paper::{self, Design, Tables};
+use gyrodrift::study::paper::{self, Design, Tables};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 

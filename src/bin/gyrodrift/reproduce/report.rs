@@ -2,7 +2,7 @@
 //! the choices made where the paper is silent, and the timing.
 
 use super::ReproduceArgs;
-use gyrodrift::paper::{Finding, Tables};
+use gyrodrift::study::paper::{Finding, Tables};
 use std::fmt::Write as _;
 
 /// |ω| inside a Markdown table cell.

@@ -19,7 +19,7 @@
 //! (level K in rad/s/√s; the paper does not state its discretisation).
 //!
 //! ```
-//! use gyrodrift::paper::{Design, parts};
+//! use gyrodrift::study::paper::{Design, parts};
 //! let d = Design { runs: 5, ..Design::default() };
 //! let names: Vec<&str> = parts(&d).iter().map(|(n, _)| *n).collect();
 //! assert_eq!(names[0], "fig3 levels");
@@ -354,4 +354,99 @@ pub fn split_outputs(plans: &[Plan], outputs: Vec<JobOutput>) -> Vec<Vec<JobOutp
         .iter()
         .map(|p| it.by_ref().take(p.jobs.len()).collect())
         .collect()
+}
+
+/// One finding as a table row (the CSV and the page's table).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FindingRow {
+    /// Finding id.
+    pub id: String,
+    /// The paper's statement.
+    pub statement: String,
+    /// The paper's numbers.
+    pub paper: String,
+    /// Ours, in words.
+    pub ours: String,
+    /// The test, when there is one (`name(df) = statistic`).
+    pub test: String,
+    /// Its p-value.
+    pub p_value: Option<f64>,
+    /// The rule.
+    pub rule: String,
+    /// The verdict.
+    pub reproduced: bool,
+    /// The verdict with `gait:lower-back` as the pelvis, when it applies.
+    pub second_reading_reproduced: Option<bool>,
+}
+
+impl From<&Finding> for FindingRow {
+    fn from(f: &Finding) -> Self {
+        FindingRow {
+            id: f.id.clone(),
+            statement: f.statement.clone(),
+            paper: f.paper.clone(),
+            ours: f.ours_text.clone(),
+            test: f.test.as_ref().map_or(String::new(), |t| {
+                let df = t.df.map_or(String::new(), |d| format!("({d})"));
+                format!("{}{df} = {}", t.name, t.statistic)
+            }),
+            p_value: f.test.as_ref().map(|t| t.p_value),
+            rule: f.rule.clone(),
+            reproduced: f.reproduced,
+            second_reading_reproduced: f.second_reading.as_ref().map(|s| s.reproduced),
+        }
+    }
+}
+
+/// The `paper` study's table: the findings, and one row per finding.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PaperTable {
+    /// Findings reproduced.
+    pub reproduced: usize,
+    /// Every finding, as `reproduce` writes them to findings.json.
+    pub findings: Vec<Finding>,
+    /// One row per finding.
+    pub rows: Vec<FindingRow>,
+}
+
+/// "Reproduce the paper" as one study (see the module doc): every part's
+/// jobs in one plan, reduced to the findings.
+pub struct Paper;
+
+impl Study for Paper {
+    const NAME: &'static str = "paper";
+    const ABOUT: &'static str =
+        "Every quantitative statement of the paper's Results beside ours (as reproduce).";
+    type Params = Design;
+    type Table = PaperTable;
+
+    fn plan(d: &Design) -> Result<Plan> {
+        Ok(combined_plan(d)?.1)
+    }
+
+    fn reduce(d: &Design, plan: &Plan, out: &[JobOutput]) -> Result<PaperTable> {
+        crate::study::check_outputs(plan, out)?;
+        let (plans, _) = combined_plan(d)?;
+        let t = Tables::reduce(d, &plans, &split_outputs(&plans, out.to_vec()))?;
+        let findings = findings(&t)?;
+        Ok(PaperTable {
+            reproduced: findings.iter().filter(|f| f.reproduced).count(),
+            rows: findings.iter().map(FindingRow::from).collect(),
+            findings,
+        })
+    }
+
+    fn csv(t: &PaperTable) -> Result<String> {
+        crate::study::rows_csv(&t.rows)
+    }
+
+    fn summary(t: &PaperTable) -> serde_json::Value {
+        serde_json::json!({"reproduced": t.reproduced, "findings": t.findings.len()})
+    }
+
+    fn apply(d: &mut Design, o: &crate::study::Overrides) {
+        use crate::study::registry::set;
+        set(&mut d.runs, &o.runs);
+        set(&mut d.seed, &o.seed);
+    }
 }
