@@ -283,7 +283,7 @@ fn sites_for(t: &Tables, pel: usize) -> Result<Vec<Finding>> {
             t.sample("f3.wn.sites", &level_group(ps, l)),
             t.sample("f3.wn.sites", &level_group(ss, l)),
         )?;
-        if worst.as_ref().is_none_or(|(w, _)| r.p_value < w.p_value) {
+        if worst.as_ref().map_or(true, |(w, _)| r.p_value < w.p_value) {
             worst = Some((r, l));
         }
     }
@@ -383,10 +383,10 @@ fn f3_sites(t: &Tables) -> Result<Vec<Finding>> {
     Ok(a)
 }
 
-fn sphere_kind<'a>(
-    t: &'a crate::study::sphere::Table,
+fn sphere_kind(
+    t: &crate::study::sphere::Table,
     k: NoiseKind,
-) -> &'a crate::study::sphere::KindSummary {
+) -> &crate::study::sphere::KindSummary {
     t.summary
         .iter()
         .find(|s| s.kind == k.code())
@@ -437,7 +437,7 @@ fn f4(t: &Tables) -> Vec<Finding> {
     vec![only, max]
 }
 
-fn curve<'a>(t: &'a magnitude::Table, k: NoiseKind, beta: f64) -> Vec<&'a magnitude::Row> {
+fn curve(t: &magnitude::Table, k: NoiseKind, beta: f64) -> Vec<&magnitude::Row> {
     t.rows
         .iter()
         .filter(|r| r.kind == k.code() && r.beta_deg == Some(beta))
@@ -544,7 +544,7 @@ fn extremes(t: &Tables) -> Result<Finding> {
             count += 1;
             if lowest
                 .as_ref()
-                .is_none_or(|(l, _, _)| r.p_value < l.p_value)
+                .map_or(true, |(l, _, _)| r.p_value < l.p_value)
             {
                 lowest = Some((r, a, b));
             }
