@@ -17,9 +17,16 @@ use std::path::PathBuf;
 
 /// The shared gait recordings. Asked for with `--include-ignored`, they must be there.
 fn data() -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data/gait-ipol");
+    shared("gait-ipol", "1-1_lb.txt")
+}
+
+/// Folder `name` of ../shared/data, which must hold `probe`.
+fn shared(name: &str, probe: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data")
+        .join(name);
     assert!(
-        d.join("1-1_lb.txt").exists(),
+        d.join(probe).exists(),
         "{} is absent: this test needs the shared gait recordings beside the repo",
         d.display()
     );
@@ -28,13 +35,7 @@ fn data() -> PathBuf {
 
 /// The Moving Reality MT Manager exports (shank and lumbar of one walk).
 fn movingreality_data() -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data/gait-movingreality");
-    assert!(
-        d.join("pp12_1Reg_rightshank.txt").exists(),
-        "{} is absent: this test needs the shared gait recordings beside the repo",
-        d.display()
-    );
-    d
+    shared("gait-movingreality", "pp12_1Reg_rightshank.txt")
 }
 
 #[test]

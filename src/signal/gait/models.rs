@@ -22,7 +22,7 @@
 //!
 //! `shank` and `lumbar` are two sensors of one walk, as the paper's pelvis
 //! and shank were. Regenerate with `gyrodrift gait-model --out
-//! src/signal/gait/models.json` ([`derive`]).
+//! src/signal/gait/models.json` ([`derive()`]).
 //!
 //! ```
 //! use gyrodrift::signal::gait::models;
@@ -64,6 +64,18 @@ pub struct BuiltIn {
     pub model: HarmonicModel,
     /// Strides, stride time, mean |ω|, direction centroid.
     pub report: StrideReport,
+}
+
+impl BuiltIn {
+    /// A typical stride with its description and attribution.
+    pub fn of(description: String, attribution: &str, ts: super::TypicalStride) -> BuiltIn {
+        BuiltIn {
+            description,
+            attribution: attribution.into(),
+            model: ts.model,
+            report: ts.report,
+        }
+    }
 }
 
 /// The shipped models, parsed once.
@@ -196,19 +208,12 @@ pub mod ipol {
             let recs: Vec<(&Signal, Option<Vec<[usize; 2]>>)> =
                 sigs.iter().map(|(s, w)| (s, Some(w.clone()))).collect();
             let ts = typical_stride_pooled(&recs, &StrideOptions::default())?;
-            models.insert(
-                key.to_string(),
-                BuiltIn {
-                    description: format!(
-                        "typical stride of healthy over-ground walking, {what}, straight-walking strides of IPOL trials {} pooled; first {} harmonics",
-                        names.join(", "),
-                        ts.report.harmonics
-                    ),
-                    attribution: ATTRIBUTION.into(),
-                    model: ts.model,
-                    report: ts.report,
-                },
+            let description = format!(
+                "typical stride of healthy over-ground walking, {what}, straight-walking strides of IPOL trials {} pooled; first {} harmonics",
+                names.join(", "),
+                ts.report.harmonics
             );
+            models.insert(key.to_string(), BuiltIn::of(description, ATTRIBUTION, ts));
         }
         Ok(models)
     }
@@ -269,19 +274,12 @@ pub mod movingreality {
                 ..StrideOptions::default()
             };
             let ts = typical_stride(&s, &opts)?;
-            models.insert(
-                key.to_string(),
-                BuiltIn {
-                    description: format!(
-                        "typical stride of treadmill walking after stroke (symmetric gait; Moving Reality participant pp12, trial 1Reg), {what}, \
-                         strides from {START} s on (treadmill start-up left out); first {} harmonics",
-                        ts.report.harmonics
-                    ),
-                    attribution: ATTRIBUTION.into(),
-                    model: ts.model,
-                    report: ts.report,
-                },
+            let description = format!(
+                "typical stride of treadmill walking after stroke (symmetric gait; Moving Reality participant pp12, trial 1Reg), {what}, \
+                 strides from {START} s on (treadmill start-up left out); first {} harmonics",
+                ts.report.harmonics
             );
+            models.insert(key.to_string(), BuiltIn::of(description, ATTRIBUTION, ts));
         }
         Ok(models)
     }

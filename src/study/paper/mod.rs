@@ -1,7 +1,7 @@
 //! The paper, reproduced: its studies as one design ([`Design`] → the
 //! parts' plans), their tables and the per-run samples behind its tests
 //! ([`Tables`]), and every quantitative statement of its Results set
-//! beside ours ([`findings`]). The CLI (`reproduce`) runs the parts on its
+//! beside ours ([`findings()`]). The CLI (`reproduce`) runs the parts on its
 //! threads and draws the figures; the page runs the same plans in workers.
 //!
 //! ```text
