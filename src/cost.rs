@@ -17,7 +17,7 @@
 //!   synthesised gait of at most [`KEEP_SYNTHESIZED`] samples (kept once
 //!   made); nothing per sample for a constant ω or a longer gait, which is
 //!   synthesised block by block. The ideal increments are made a block of
-//!   [`BLOCK`] samples at a time and shared by a wave of [`WAVE`] runs, so a
+//!   [`BLOCK`](crate::sim::BLOCK) samples at a time and shared by a wave of [`WAVE`] runs, so a
 //!   working copy needs a fixed [`WORKING_SET_BYTES`] (the wave's run states
 //!   and the block's increments and noise draws, ≈ 0.5 KB per run plus 80 KB;
 //!   read from the struct sizes, approximate) —
@@ -52,7 +52,7 @@ use crate::error::Result;
 use crate::noise::{NoiseKind, NoiseModel};
 use crate::scenario::Scenario;
 use crate::signal::{sample_count, SignalSource, DEFAULT_DURATION, DEFAULT_FS, KEEP_SYNTHESIZED};
-use crate::sim::{BLOCK, WAVE};
+use crate::sim::WAVE;
 use serde::Serialize;
 
 /// Bytes per sample of a signal that keeps its samples.
