@@ -283,7 +283,7 @@ fn sites_for(t: &Tables, pel: usize) -> Result<Vec<Finding>> {
             t.sample("f3.wn.sites", &level_group(ps, l)),
             t.sample("f3.wn.sites", &level_group(ss, l)),
         )?;
-        if worst.as_ref().map_or(true, |(w, _)| r.p_value < w.p_value) {
+        if worst.as_ref().is_none_or(|(w, _)| r.p_value < w.p_value) {
             worst = Some((r, l));
         }
     }
@@ -544,7 +544,7 @@ fn extremes(t: &Tables) -> Result<Finding> {
             count += 1;
             if lowest
                 .as_ref()
-                .map_or(true, |(l, _, _)| r.p_value < l.p_value)
+                .is_none_or(|(l, _, _)| r.p_value < l.p_value)
             {
                 lowest = Some((r, a, b));
             }
