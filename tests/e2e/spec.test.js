@@ -16,7 +16,6 @@ import { open, sharedBrowser, runAndWait, assertClose, assertDeepClose, root } f
 const env = sharedBrowser();
 const RAD_TO_DEG_H = (180 / Math.PI) * 3600;
 const CONV = 1e-12; // the page's conversions come from the same library code as the CLI's
-const PRINTED = 5e-12; // a number printed to 12 significant digits is within 5·10⁻¹² relative (leading digit 1)
 
 function gyrodrift(...args) {
   return JSON.parse(
@@ -70,7 +69,8 @@ function assertLines(shown, cliLines, what) {
     if (want.value === 0) assert.equal(l.value, 0);
     else {
       assertClose(l.value, want.value, `${what}: ${l.name}`, CONV);
-      assertClose(l.shown, want.value, `${what}: ${l.name} as printed (12 digits)`, PRINTED);
+      // The text is the value rounded for reading (3 significant digits).
+      assert.equal(l.shown, Number(want.value.toPrecision(3)), `${what}: ${l.name} as printed`);
     }
   });
 }

@@ -26,7 +26,7 @@ import { wasmModule } from './pool.js';
  * @typedef {{name: string, description: string, attribution: string, mean_magnitude: number, stride_time: number, harmonics: number}} GaitModel
  * @typedef {{id: string, name: string, source: string, revision: string, spec: Record<string, any>, notes: string[], missing: string[]}} Preset
  * @typedef {{duration: number, fs: number, runs: number, seed: number, max_runs: number, max_samples: number,
- *   max_run_steps: number, *   device: string, calibration: {bias_capture: {samples?: number, duration?: string}, describe: string}}} Defaults
+ *   max_run_steps: number, device: string, calibration: {bias_capture: {samples?: number, duration?: string}, describe: string}}} Defaults
  * @typedef {{version: string, kinds: Kind[], dimensions: Record<string, Dimension>,
  *   spec_fields: SpecField[], gait_models: GaitModel[], presets: Preset[],
  *   studies: {name: string, about: string}[], defaults: Defaults}} Meta

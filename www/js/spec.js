@@ -35,6 +35,7 @@ import {
   formField,
   InputError,
   labelText,
+  sig3,
 } from './form.js';
 
 const RAD_TO_DEG_H = (180 / Math.PI) * 3600; // rad/s → °/h
@@ -385,7 +386,7 @@ export async function convert() {
       th.scope = 'row';
       th.textContent = l.name;
       const v = document.createElement('td');
-      v.textContent = full(l.value);
+      v.textContent = sig3(l.value); // rounded for reading; data-value is exact
       v.dataset.value = String(l.value);
       const u = document.createElement('td');
       u.textContent = l.unit;
