@@ -206,7 +206,9 @@ fn an_input_that_cannot_stay_finite_is_refused_naming_the_parameter_and_its_limi
     ] {
         let sc = gyrodrift::Scenario::from_json(&format!(r#"{{{base}, "noise": {noise}}}"#));
         let e = sc.and_then(|s| s.run()).unwrap_err();
-        assert_eq!(e.field.as_deref(), Some(field), "{noise}: {e}");
+        // A noise parameter's error names its path in the scenario.
+        let path = format!("noise.{field}");
+        assert_eq!(e.field.as_deref(), Some(path.as_str()), "{noise}: {e}");
     }
     for text in [
         r#"{"signal": {"constant": {"omega": [1e300, 0, 0]}}, "noise": {"white_noise": 0.1}}"#,
