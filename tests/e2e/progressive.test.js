@@ -15,7 +15,7 @@ const env = sharedBrowser();
 test('a large scenario shows an estimate of every part before its final numbers, which equal the CLI', async () => {
   const { page, problems } = await open(
     env.browser.context,
-    `${env.server.url}#runs=5000&workers=2`,
+    `${env.server.url}#noise_mode=types&runs=5000&workers=2`,
   );
   try {
     await runAndWait(page, 600000);
@@ -66,7 +66,7 @@ test('a large scenario shows an estimate of every part before its final numbers,
 test('a change of inputs recomputes only the parts whose scenario changed', async () => {
   const { page, problems } = await open(
     env.browser.context,
-    `${env.server.url}#runs=200&duration=10`,
+    `${env.server.url}#noise_mode=types&runs=200&duration=10`,
   );
   try {
     await runAndWait(page);
