@@ -188,6 +188,10 @@ test('an MT Manager export with an empty SampleTimeFine: type 100 Hz, run = CLI 
   ])
     assert.ok(text.includes(t), `found table lacks ${t}: ${text}`);
   await runEqualsCli(page, file, ['--fs', '100']);
+  // The panel's long column list wraps on a phone: nothing wider than 390 px.
+  await page.setViewportSize({ width: 390, height: 844 });
+  const wide = await page.evaluate(() => document.documentElement.scrollWidth);
+  assert.ok(wide <= 390, `scrollWidth ${wide} at 390 px with the import panel filled`);
   await page.close();
   assert.deepEqual(problems, []);
 });
