@@ -1,5 +1,6 @@
 //! Arguments shared by the subcommands: the Monte Carlo options
-//! ([`RunArgs`], flattened into `simulate` and `study`), value parsers
+//! ([`RunArgs`], flattened into `simulate`, `require`, `compare` and
+//! `study`), a device preset as the noise ([`device_input`]), value parsers
 //! for vectors `X,Y,Z` and pairs `A,B`, and the flag that answers an
 //! import error ([`flag_hint`]).
 
@@ -15,6 +16,41 @@ pub struct RunArgs {
     /// Worker threads (0 = one per core). Results do not depend on it.
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub threads: usize,
+}
+
+impl RunArgs {
+    /// Sets the scenario's runs and seed where they were given (the
+    /// scenario's own values stand otherwise).
+    pub fn apply(&self, sc: &mut gyrodrift::Scenario) {
+        if let Some(r) = self.runs {
+            sc.runs = r;
+        }
+        if let Some(s) = self.seed {
+            sc.seed = s;
+        }
+    }
+}
+
+/// The calibration a device preset gets: a bias capture at rest unless
+/// `--uncalibrated` keeps the datasheet's zero-rate offset as is.
+pub fn calibration(uncalibrated: bool) -> gyrodrift::noise::presets::Calibration {
+    use gyrodrift::noise::presets::Calibration;
+    if uncalibrated {
+        Calibration::Uncalibrated
+    } else {
+        Calibration::BiasCapture
+    }
+}
+
+/// A device preset as a scenario's noise, as `--device NAME` means it in
+/// every subcommand (the name checked against the presets first).
+pub fn device_input(name: &str, uncalibrated: bool) -> anyhow::Result<gyrodrift::NoiseInput> {
+    gyrodrift::noise::presets::get(name)?;
+    Ok(gyrodrift::NoiseInput::Device {
+        device: name.to_string(),
+        spec: None,
+        calibration: calibration(uncalibrated),
+    })
 }
 
 /// Parses `X,Y,Z` (three numbers) or a single number (the same on every axis).

@@ -15,10 +15,10 @@ use crate::signal_flags::SignalFlags;
 use crate::simulate::simulate;
 use anyhow::Result;
 use gyrodrift::answer;
-use gyrodrift::noise::presets::{self, Calibration};
+use gyrodrift::noise::presets;
 use gyrodrift::noise::NoiseKind;
 use gyrodrift::sim::Summary;
-use gyrodrift::{NoiseInput, Scenario};
+use gyrodrift::Scenario;
 use serde_json::{json, Value};
 
 #[derive(clap::Args)]
@@ -47,27 +47,13 @@ pub struct CompareArgs {
 
 /// The scenario `simulate --device NAME` builds from the same options.
 fn scenario(a: &CompareArgs, device: &str) -> Result<Scenario> {
-    presets::get(device)?;
     let mut sc = Scenario {
-        noise: NoiseInput::Device {
-            device: device.to_string(),
-            spec: None,
-            calibration: if a.uncalibrated {
-                Calibration::Uncalibrated
-            } else {
-                Calibration::BiasCapture
-            },
-        },
+        noise: crate::args::device_input(device, a.uncalibrated)?,
         ..Scenario::new(a.signal.source()?)
     };
     sc.duration = a.duration;
     sc.fs = a.signal.scenario_fs();
-    if let Some(r) = a.run.runs {
-        sc.runs = r;
-    }
-    if let Some(s) = a.run.seed {
-        sc.seed = s;
-    }
+    a.run.apply(&mut sc);
     sc.validate()?;
     Ok(sc)
 }

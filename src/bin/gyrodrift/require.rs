@@ -12,7 +12,6 @@
 
 use crate::signal_flags::SignalFlags;
 use anyhow::{Context, Result};
-use gyrodrift::noise::presets::{self, Calibration};
 use gyrodrift::noise::units::{Dimension, Quantity};
 use gyrodrift::noise::{NoiseKind, NoiseModel};
 use gyrodrift::require::{self, Knob, Metric, Requirement, Target};
@@ -134,27 +133,9 @@ fn scenario(a: &RequireArgs, noise: NoiseInput) -> Result<Scenario> {
         fs: a.signal.scenario_fs(),
         ..Scenario::new(a.signal.source()?)
     };
-    if let Some(r) = a.run.runs {
-        sc.runs = r;
-    }
-    if let Some(s) = a.run.seed {
-        sc.seed = s;
-    }
+    a.run.apply(&mut sc);
     sc.validate()?;
     Ok(sc)
-}
-
-fn device_input(a: &RequireArgs, name: &str) -> Result<NoiseInput> {
-    presets::get(name)?;
-    Ok(NoiseInput::Device {
-        device: name.to_string(),
-        spec: None,
-        calibration: if a.uncalibrated {
-            Calibration::Uncalibrated
-        } else {
-            Calibration::BiasCapture
-        },
-    })
 }
 
 /// The noise density (rad/s/√Hz) a bias-capture time is given for: --nd, else the device's.
@@ -251,7 +232,7 @@ pub fn main(a: RequireArgs) -> Result<()> {
     let device = match &a.device {
         Some(name) => {
             let sc = Scenario {
-                noise: device_input(&a, name)?,
+                noise: crate::args::device_input(name, a.uncalibrated)?,
                 ..plain.clone()
             };
             let model = sc.noise_model(fs)?;

@@ -5,12 +5,12 @@ use crate::args::{pair, per_axis, vector3};
 use crate::output;
 use crate::signal_flags::SignalFlags;
 use anyhow::{Context, Result};
-use gyrodrift::noise::presets::Calibration;
+
 use gyrodrift::noise::{BiasInstability, NoiseModel, ResidualBias};
 use gyrodrift::signal::import::import_file;
 use gyrodrift::signal::SignalSource;
 use gyrodrift::sim::{parallel, Summary};
-use gyrodrift::{NoiseInput, Scenario};
+use gyrodrift::Scenario;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -125,18 +125,7 @@ fn scenario(a: &SimulateArgs) -> Result<Scenario> {
                 ..Default::default()
             };
             let noise = match &a.device {
-                Some(device) => {
-                    gyrodrift::noise::presets::get(device)?;
-                    NoiseInput::Device {
-                        device: device.clone(),
-                        spec: None,
-                        calibration: if a.uncalibrated {
-                            Calibration::Uncalibrated
-                        } else {
-                            Calibration::BiasCapture
-                        },
-                    }
-                }
+                Some(device) => crate::args::device_input(device, a.uncalibrated)?,
                 None => noise.into(),
             };
             Scenario {
@@ -151,12 +140,7 @@ fn scenario(a: &SimulateArgs) -> Result<Scenario> {
     if let Some(fs) = a.signal.scenario_fs() {
         sc.fs = Some(fs);
     }
-    if let Some(r) = a.run.runs {
-        sc.runs = r;
-    }
-    if let Some(s) = a.run.seed {
-        sc.seed = s;
-    }
+    a.run.apply(&mut sc);
     if a.vertical.is_some() {
         sc.vertical = a.vertical;
     }

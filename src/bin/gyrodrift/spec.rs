@@ -140,11 +140,7 @@ pub fn main(a: SpecArgs) -> Result<()> {
         Some(name) => Some(presets::get(name)?),
         None => None,
     };
-    let calibration = if a.uncalibrated {
-        Calibration::Uncalibrated
-    } else {
-        Calibration::BiasCapture
-    };
+    let calibration = crate::args::calibration(a.uncalibrated);
     let from = from_format(&a)?;
     let spec = match (&preset, &a.file) {
         (None, None) if from.is_some() => overlay(&a, from.as_ref().expect("some").2.spec.clone()),
