@@ -189,3 +189,137 @@ fn a_moving_recording_is_flagged_not_static() {
     );
     assert_eq!(at(1.0), vec![], "1 °/s is static");
 }
+
+/// The exact Allan variance of `h`-filtered unit white noise at averaging
+/// factor `m` (samples, τ0 = 1): ½ Σ_i (d ∗ h)_i² with d the difference of
+/// two adjacent m-sample means — independent of the estimator in src/allan.
+fn filtered_avar(h: &[f64], m: usize) -> f64 {
+    let d: Vec<f64> = (0..2 * m)
+        .map(|i| if i < m { -1.0 } else { 1.0 } / m as f64)
+        .collect();
+    let mut c = vec![0.0; d.len() + h.len() - 1];
+    for (i, di) in d.iter().enumerate() {
+        for (j, hj) in h.iter().enumerate() {
+            c[i + j] += di * hj;
+        }
+    }
+    0.5 * c.iter().map(|v| v * v).sum::<f64>()
+}
+
+/// The first octave's slope of the Allan deviation of `h`-filtered white noise.
+fn filtered_first_slope(h: &[f64]) -> f64 {
+    0.5 * (filtered_avar(h, 2) / filtered_avar(h, 1)).log2()
+}
+
+/// The filters of the band-limited tests: moving averages of 2 and 4
+/// samples, and y_k = 0.7·y_{k−1} + 0.3·x_k (its impulse response to 10⁻¹⁶).
+fn filters() -> Vec<(&'static str, Vec<f64>)> {
+    let lp: Vec<f64> = (0..104).map(|k| 0.3 * 0.7f64.powi(k)).collect();
+    vec![
+        ("MA2", vec![0.5; 2]),
+        ("MA4", vec![0.25; 4]),
+        ("low-pass a = 0.7", lp),
+    ]
+}
+
+/// White noise through a moving average (2, 4 samples) or a first-order
+/// low-pass (a = 0.7), 200 000 samples at 100 Hz, seeds 1–10: every fit
+/// warns that the data look band-limited, and the slope it quotes is the
+/// closed form's (`filtered_first_slope`: MA2 +0.16, MA4 +0.29, low-pass
+/// +0.10) within ±0.02 (the quoted slope is rounded to 0.01; its sd at
+/// 200 000 samples is ≈ 0.003, so ±0.02 is > 3 sd beyond the rounding).
+#[test]
+fn filtered_white_noise_is_flagged_band_limited() {
+    use gyrodrift::allan::WarningKind;
+    let (fs, n) = (100.0, 200_000);
+    for (name, h) in filters() {
+        let want = filtered_first_slope(&h);
+        println!("{name}: closed-form first-octave slope {want:+.4}");
+        for seed in 1..=10 {
+            let x = white(seed, 0, n + h.len(), 0.01);
+            let y: Vec<f64> = (0..n)
+                .map(|k| {
+                    h.iter()
+                        .enumerate()
+                        .map(|(j, hj)| hj * x[k + h.len() - 1 - j])
+                        .sum()
+                })
+                .collect();
+            let fit = oadev(&y, fs, 0.683).unwrap().fit();
+            let w = fit
+                .warnings
+                .iter()
+                .find(|w| w.kind == WarningKind::BandLimited)
+                .unwrap_or_else(|| {
+                    panic!(
+                        "{name} seed {seed}: no band-limited warning in {:?}",
+                        fit.warnings
+                    )
+                });
+            if seed == 1 {
+                println!("  {}", w.message);
+            }
+            let slope: f64 = w
+                .message
+                .split("slope ")
+                .nth(1)
+                .and_then(|s| s.split(' ').next())
+                .and_then(|s| s.parse().ok())
+                .unwrap_or_else(|| panic!("{name}: no slope in {}", w.message));
+            assert_close!(slope, want, abs = 0.02, "{name} seed {seed}: quoted slope");
+            assert!(w.message.contains("τ = 0.01–0.02 s"), "{}", w.message);
+        }
+    }
+}
+
+/// Unfiltered noise, 200 000 samples at 100 Hz, seeds 1–10 × 3 axes (30
+/// fits each): white noise alone, white noise + rate random walk, white
+/// noise + a Gauss–Markov bias of correlation time 10 s (a datasheet's bias
+/// instability): no band-limited warning on any fit. The rule's false-alarm
+/// probability is ≤ 5·10⁻⁴ per fit by its z alone (src/allan/band.rs), so
+/// 90 fits pass a correct rule with probability ≥ 0.955; at this length
+/// the 5 % margin decides and a false alarm is far rarer. The largest
+/// first-octave slope seen is printed, with its margin to the threshold.
+#[test]
+fn unfiltered_noise_is_not_flagged_band_limited() {
+    use gyrodrift::allan::{analyze, WarningKind, BAND_MARGIN};
+    use gyrodrift::noise::{spec::GyroSpec, static_output};
+    let fs = 100.0;
+    let specs = [
+        ("white", r#"{"angle_random_walk": "0.3 deg/rth"}"#),
+        (
+            "white + RRW",
+            r#"{"angle_random_walk": "0.3 deg/rth", "rate_random_walk": "20 deg/h/rth"}"#,
+        ),
+        (
+            "white + GM 10 s",
+            r#"{"angle_random_walk": "0.34 deg/rth", "bias_instability": "8 deg/h", "correlation_time": "10 s"}"#,
+        ),
+    ];
+    for (name, json) in specs {
+        let model = GyroSpec::from_json(json)
+            .unwrap()
+            .convert(fs)
+            .unwrap()
+            .model;
+        let mut steepest = f64::NEG_INFINITY;
+        for seed in 1..=10 {
+            let y = static_output(&model, fs, 200_000, seed, 0).unwrap();
+            for a in analyze(&y, fs, 0.683).unwrap().axes {
+                let p = &a.adev.points;
+                steepest = steepest.max((p[1].adev / p[0].adev).log2());
+                let w: Vec<_> = a
+                    .fit
+                    .warnings
+                    .iter()
+                    .filter(|w| w.kind == WarningKind::BandLimited)
+                    .collect();
+                assert!(w.is_empty(), "{name} seed {seed} axis {}: {w:?}", a.axis);
+            }
+        }
+        println!(
+            "{name}: largest first-octave slope {steepest:+.4} (fires above {:+.3})",
+            -0.5 + BAND_MARGIN
+        );
+    }
+}

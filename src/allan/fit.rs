@@ -18,7 +18,11 @@
 //!    random walk, the curve falls again after it.
 //! 2. Leading points below the white-noise line (outside their 95 %
 //!    interval and by more than 5 %) are band-limited or filtered data:
-//!    dropped, with a warning, and the model fitted again.
+//!    dropped, with a warning, and the model fitted again. Where the
+//!    model has no white-noise line there (a filter over white noise is a
+//!    Gauss–Markov process of correlation time a few samples, and fits as
+//!    one), the shape says it: a first octave rising above −½ that bends
+//!    down after it (`band.rs`, its rule and false-alarm probability).
 //! 3. Each coefficient from the τ range where its term is at least half
 //!    of σ²: each point there gives c_i = (σ̂²_i − the other terms)/basis_i,
 //!    and the points are combined by generalized least squares with the
@@ -62,6 +66,7 @@
 //! assert!(fit.k.is_none() && fit.b.is_none());
 //! ```
 
+use super::band;
 use super::covariance::{Covariances, Noise};
 use super::{chi_square_quantile, AllanPoint, Warning, WarningKind};
 use crate::noise::spec::{flicker_floor_factor, GyroSpec, GAUSS_MARKOV_ADEV_PEAK};
@@ -263,6 +268,16 @@ impl Model {
         self.terms.iter().position(|t| f(*t))
     }
 
+    /// The noises present and their coefficients, for `covariance.rs`.
+    fn mix(&self) -> Vec<(Noise, f64)> {
+        self.terms
+            .iter()
+            .zip(&self.coef)
+            .filter(|(_, c)| **c > 0.0)
+            .map(|(t, c)| (t.noise(), *c))
+            .collect()
+    }
+
     fn gauss_markov(&self) -> Option<(usize, f64)> {
         self.terms.iter().enumerate().find_map(|(j, t)| match t {
             Term::GaussMarkov(tc) if self.coef[j] > 0.0 => Some((j, *tc)),
@@ -389,13 +404,7 @@ fn combine(obs: &[Obs], model: &Model, j: usize, cov: &mut Covariances) -> Optio
     let own =
         |i: usize, v: f64| (v - model.value(obs[i].tau)) / term.basis(obs[i].tau) + model.coef[j];
     let ci: Vec<f64> = idx.iter().map(|&i| own(i, obs[i].avar)).collect();
-    let mix: Vec<(Noise, f64)> = model
-        .terms
-        .iter()
-        .zip(&model.coef)
-        .filter(|(_, c)| **c > 0.0)
-        .map(|(t, c)| (t.noise(), *c))
-        .collect();
+    let mix = model.mix();
     let p = idx.len();
     let sigma = nalgebra::DMatrix::from_fn(p, p, |u, v| {
         let (a, b) = (&obs[idx[u]], &obs[idx[v]]);
@@ -472,22 +481,22 @@ pub(super) fn fit(points: &[AllanPoint], np: usize, tau0: f64) -> NoiseFit {
         confidence: FIT_CONFIDENCE,
         ..Default::default()
     };
-    let obs = observations(points);
+    let all = observations(points);
     let mut cov = Covariances::new(np, tau0);
-    let Some((start, model)) = (obs.len() >= 3)
-        .then(|| drop_band_limited(&obs, &mut cov))
+    let Some((start, model)) = (all.len() >= 3)
+        .then(|| drop_band_limited(&all, &mut cov))
         .flatten()
     else {
         out.warnings.push(Warning::new(
             WarningKind::TooFewPoints,
             format!(
                 "{} usable Allan deviation points: too few to fit N, B, K",
-                obs.len()
+                all.len()
             ),
         ));
         return out;
     };
-    let obs = &obs[start..];
+    let obs = &all[start..];
     let ctx = Context {
         obs,
         model: &model,
@@ -495,8 +504,19 @@ pub(super) fn fit(points: &[AllanPoint], np: usize, tau0: f64) -> NoiseFit {
         fs: 1.0 / tau0,
     };
     if start > 0 {
-        out.warnings
-            .push(ctx.band_limited(&observations(points), start));
+        out.warnings.push(ctx.band_limited(&all, start));
+    } else {
+        let pts: Vec<band::Point> = all
+            .iter()
+            .map(|o| band::Point {
+                tau: o.tau,
+                m: o.m,
+                avar: o.avar,
+            })
+            .collect();
+        if let Some(rise) = band::first_octave_rise(&pts, &model.mix(), &mut cov) {
+            out.warnings.push(band_limited_rise(&rise));
+        }
     }
     ctx.white(&mut out, &mut cov);
     ctx.random_walk(&mut out, &mut cov);
@@ -590,6 +610,29 @@ impl Context<'_> {
             )),
         }
     }
+}
+
+/// The warning of [`band::first_octave_rise`].
+fn band_limited_rise(r: &band::Rise) -> Warning {
+    let read = r.white_from.map_or_else(
+        || "record unfiltered data (no τ here where the curve falls as τ^−½ again)".to_string(),
+        |t| {
+            format!(
+                "record unfiltered data, or read N at τ ≥ {} s, where the curve falls as τ^−½ again",
+                sig(t)
+            )
+        },
+    );
+    Warning::new(
+        WarningKind::BandLimited,
+        format!(
+            "the data look band-limited or filtered (the Allan deviation does not fall as τ^−½ at the shortest τ: slope {:+.2} ± {:.2} at τ = {}–{} s, and it bends down after it); N read from the shortest τ is biased low — {read}",
+            r.slope,
+            r.sd,
+            sig(r.tau[0]),
+            sig(r.tau[1]),
+        ),
+    )
 }
 
 /// `x` to 3 significant digits, as text (in exponent form below 10⁻³ and from 10⁶).

@@ -45,12 +45,14 @@
 //! assert!((n - sigma / fs.sqrt()).abs() < 0.02 * n);
 //! ```
 
+mod band;
 mod checks;
 mod covariance;
 mod edf;
 mod fit;
 mod noise_id;
 
+pub use band::{BAND_MARGIN, BAND_Z, LATER_OCTAVES};
 pub use checks::{STATIC_RATE_LIMIT, STEP_BLOCK, STEP_LIMIT};
 pub use edf::{edf_greenhall, edf_simple};
 pub use fit::{BiasModel, Coefficient, NoiseFit, FIT_CONFIDENCE, GM_MARGIN, RESOLVED_RATIO};
@@ -109,7 +111,8 @@ pub struct AllanDeviation {
 pub enum WarningKind {
     /// Too few Allan deviation points to fit.
     TooFewPoints,
-    /// The shortest τ lie below the white-noise line: filtered data.
+    /// The shortest τ lie below the white-noise line, or the first octave
+    /// rises above −½ and bends down after it: filtered data.
     BandLimited,
     /// No τ where white noise dominates.
     NNotResolved,

@@ -5,6 +5,8 @@
  * fitted): every figure — N, B (and its floor) where reported, K — its
  * 95 % interval and its τ range, to 1e-9 relative via the cells' data
  * attributes, and a figure the CLI does not report is "not identified".
+ * And a filtered recording (a 4-sample moving average over white noise):
+ * the CLI's band-limited warning of each axis is shown in the fit notes.
  */
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -117,6 +119,83 @@ test('fit table equals `gyrodrift allan FILE --json`: N, B, K, their intervals a
     ]);
     if (process.env.SCREENSHOT)
       await page.screenshot({ path: process.env.SCREENSHOT, fullPage: true });
+  } finally {
+    await page.close();
+    rmSync(dir, { recursive: true, force: true });
+  }
+  assert.deepEqual(problems, [], 'console errors or requests outside the origin');
+});
+
+/**
+ * A recording of white noise through a 4-sample moving average, °/s
+ * (a seeded LCG + Box–Muller): band-limited data.
+ * @param {number} n @param {number} fs @param {number} sigma
+ */
+function filteredCsv(n, fs, sigma) {
+  let st = 77n;
+  const u = () => {
+    st = (st * 6364136223846793005n + 1442695040888963407n) & ((1n << 64n) - 1n);
+    return (Number(st >> 11n) + 0.5) / 2 ** 53;
+  };
+  const g = () => Math.sqrt(-2 * Math.log(u())) * Math.cos(2 * Math.PI * u());
+  /** @type {number[][]} */
+  const last = [[], [], []];
+  const rows = ['time_s,gyro_x_dps,gyro_y_dps,gyro_z_dps'];
+  for (let k = 0; k < n + 3; k++) {
+    last.forEach((l) => {
+      l.push(sigma * g());
+      if (l.length > 4) l.shift();
+    });
+    if (k >= 3)
+      rows.push(
+        [
+          ((k - 3) / fs).toFixed(2),
+          ...last.map((l) => (l.reduce((a, b) => a + b, 0) / 4).toPrecision(10)),
+        ].join(','),
+      );
+  }
+  return `${rows.join('\n')}\n`;
+}
+
+test('a filtered recording: the band-limited warning is in the fit table, as `gyrodrift allan --json` says', async () => {
+  const dir = mkdtempSync(path.join(tmpdir(), 'gyrodrift-allan-band-'));
+  const file = path.join(dir, 'filtered.csv');
+  const fs = 100; // Hz
+  writeFileSync(file, filteredCsv(60000, fs, 0.05));
+  const { page, problems } = await open(env.browser.context, `${env.server.url}#noise_mode=spec`);
+  try {
+    await page.evaluate(() => window.gyrodrift.specReady);
+    await page.getByTestId('rec-input').setInputFiles(file);
+    await page.waitForFunction(
+      () => !document.querySelector('[data-testid=use-spec]').disabled,
+      null,
+      { timeout: 120000 },
+    );
+    const ref = gyrodrift(
+      'allan',
+      file,
+      '--fs',
+      String(fs),
+      '--unit',
+      'dps',
+      '--columns',
+      '2,3,4',
+      '--json',
+    );
+    const band = ref.axes.map((/** @type {any} */ a) =>
+      a.fit.warnings.find((/** @type {any} */ w) => w.kind === 'band_limited'),
+    );
+    assert.ok(band.every(Boolean), 'the CLI warns on every axis');
+    const shown = await page.$$eval('[data-testid=rec-fit-warnings] li', (lis) =>
+      lis.map((l) => ({ kind: l.dataset.kind, text: l.textContent })),
+    );
+    ref.axes.forEach((/** @type {any} */ a, /** @type {number} */ i) => {
+      const text = `warning, axis ${a.axis}: ${band[i].message}`;
+      assert.ok(
+        shown.some((w) => w.kind === 'band_limited' && w.text === text),
+        `axis ${a.axis}: "${text}" shown`,
+      );
+    });
   } finally {
     await page.close();
     rmSync(dir, { recursive: true, force: true });
