@@ -99,22 +99,26 @@ fn n_and_k(samples: usize, seed: u64) -> gyrodrift::allan::NoiseFit {
     n_and_k_axes(samples, seed).swap_remove(0)
 }
 
-/// The true N and K against the fits' 95 % intervals, 2 h at 100 Hz: the
-/// three axes of seeds 1–20, 60 independent fits. The bar is the issue's,
-/// 90 % coverage (54 of 60) for each of N and K. Were the intervals exact,
-/// the misses are Binomial(60, 0.05) (mean 3): 7 or more happen with
-/// probability 0.034 — 10 seeds at 9 of 10 would fail a true 95 % interval
-/// with probability 0.086, which is why more seeds are used; an interval
-/// covering only 85 % passes with probability 0.21. (Axis x of seeds 1–10
-/// misses N on seeds 3 and 5: the white noise drawn there has a sample RMS
-/// 0.175 % and 0.225 % below its nominal 0.3 °/√h, 2.1 and 2.7 times the
-/// ±0.083 % spread of any estimate from 720 000 samples, and the fitted N
-/// follows the drawn noise within 0.006 %.)
-/// No flat part between −½ and +½: no B, and the warning says so.
+/// The issue's coverage criterion — "the true values lie inside the
+/// reported 95 % intervals of the fits for at least 9 of 10 seeds" — on
+/// N = 0.3 °/√h, K = 20 °/h/√h, 2 h at 100 Hz, taken over 60 independent
+/// fits (the three axes of seeds 1–20) with the same 90 % bar: ≥ 54 of 60
+/// for each of N and K. Why 60 and not 10: were the intervals exact, the
+/// misses are Binomial(n, 0.05); 10 fits miss twice or more with
+/// probability 0.086 (axis x of seeds 1–10 does, on N), 60 fits miss seven
+/// or more with probability 0.034, while an interval covering only 85 %
+/// passes 60 fits with probability 0.21. It also checks the intervals'
+/// width directly: with ν the reported edf of N² (ν ≈ 10⁶ here, so N̂² is
+/// normal to within 10⁻³), z = ln(N̂²/N²)·√(ν/2) is a standard normal, and
+/// Σ z² over the 60 fits must lie within χ²₆₀'s central 99.8 %
+/// (31.7–99.6); an interval too narrow by a factor 1.3 gives Σ z² ≈ 100.
+/// Every fit also has no flat part between −½ and +½: no B, and the
+/// warning says so.
 #[test]
 fn fit_intervals_hold_the_true_n_and_k() {
     let (n_true, k_true) = (0.3, 20.0); // °/√h, °/h/√h
     let (mut n_held, mut k_held, mut fits) = (0, 0, 0);
+    let (mut n_z2, mut k_z2) = (0.0, 0.0);
     for seed in 1..=20 {
         for (axis, fit) in n_and_k_axes(SAMPLES, seed).iter().enumerate() {
             let n = fit.n.as_ref().expect("N identified");
@@ -122,13 +126,24 @@ fn fit_intervals_hold_the_true_n_and_k() {
             let inside = |c: &gyrodrift::allan::Coefficient, t: f64| {
                 c.datasheet_interval[0] <= t && t <= c.datasheet_interval[1]
             };
+            let z = |c: &gyrodrift::allan::Coefficient, t: f64| {
+                2.0 * (c.datasheet / t).ln() * (c.edf / 2.0).sqrt()
+            };
             println!(
-                "seed {seed} axis {axis}: N {:.5} {:?} K {:.3} {:?} (τ {:?} s)",
-                n.datasheet, n.datasheet_interval, k.datasheet, k.datasheet_interval, k.tau_range
+                "seed {seed} axis {axis}: N {:.5} {:?} z {:+.2} K {:.3} {:?} z {:+.2} (τ {:?} s)",
+                n.datasheet,
+                n.datasheet_interval,
+                z(n, n_true),
+                k.datasheet,
+                k.datasheet_interval,
+                z(k, k_true),
+                k.tau_range
             );
             fits += 1;
             n_held += usize::from(inside(n, n_true));
             k_held += usize::from(inside(k, k_true));
+            n_z2 += z(n, n_true).powi(2);
+            k_z2 += z(k, k_true).powi(2);
             assert!(fit.b.is_none(), "seed {seed} axis {axis}: {:?}", fit.b);
             assert!(
                 fit.warnings.iter().any(|w| w
@@ -140,7 +155,7 @@ fn fit_intervals_hold_the_true_n_and_k() {
         }
     }
     assert_eq!(fits, 60);
-    println!("N held on {n_held} of 60 fits, K on {k_held}");
+    println!("N held on {n_held} of 60 fits, K on {k_held}; Σz² N {n_z2:.1}, K {k_z2:.1} (χ²₆₀: 31.7–99.6)");
     assert!(
         n_held >= 54,
         "true N inside the intervals for {n_held} of 60 fits"
@@ -148,6 +163,10 @@ fn fit_intervals_hold_the_true_n_and_k() {
     assert!(
         k_held >= 54,
         "true K inside the intervals for {k_held} of 60 fits"
+    );
+    assert!(
+        (31.7..=99.6).contains(&n_z2),
+        "Σ z² of N over 60 fits {n_z2:.1}: its intervals are not as wide as its spread"
     );
 }
 
