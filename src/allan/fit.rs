@@ -626,7 +626,7 @@ fn band_limited_rise(r: &band::Rise) -> Warning {
     Warning::new(
         WarningKind::BandLimited,
         format!(
-            "the data look band-limited or filtered (the Allan deviation does not fall as τ^−½ at the shortest τ: slope {:+.2} ± {:.2} at τ = {}–{} s, and it bends down after it); N read from the shortest τ is biased low — {read}",
+            "the data look band-limited or filtered (the Allan deviation does not fall as τ^−½ at the shortest τ: slope {:+.3} ± {:.3} at τ = {}–{} s, and it bends down after it); N read from the shortest τ is biased low — {read}",
             r.slope,
             r.sd,
             sig(r.tau[0]),
