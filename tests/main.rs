@@ -34,6 +34,7 @@ mod statistics;
 mod stats_scipy;
 mod studies;
 mod tilt_heading;
+mod vertical_from_acc;
 
 /// With `autotests = false`, a tests/*.rs file that is neither a module here
 /// nor a `[[test]]` of its own would silently never be compiled: name it.

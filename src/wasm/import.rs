@@ -12,8 +12,13 @@ use wasm_bindgen::prelude::*;
 
 /// Imports a CSV/TSV recording from the file's bytes; `options` are
 /// `ImportOptions` (`units`, `fs`, `gyro_cols`, `time_col`, `sensor`,
-/// `segment`) or null. Returns `{report, fs (Hz), omega}` with ω as a
-/// Float64Array of x, y, z per sample, rad/s; with `strides` also
+/// `segment`, `accelerometer`) or null. Returns `{report, fs (Hz), omega,
+/// vertical, vertical_from}` with ω as a Float64Array of x, y, z per
+/// sample, rad/s; `vertical` the world's up in the sensor frame at the
+/// first sample (`[x, y, z]`, unit length) from the accelerometer's still
+/// first second when `accelerometer` is asked and that second is still,
+/// else null; `vertical_from` says where it came from or why there is none
+/// (`report.accelerometer` has the figures); with `strides` also
 /// `strides`: the typical stride's `{report, strides: [[start, end)
 /// samples]}`, or `{error}` (a message) when the recording has no steady
 /// strides. Errors carry the line, column and the option (`field`) that
@@ -23,10 +28,21 @@ pub fn import_csv(bytes: &[u8], options: JsValue, strides: bool) -> Result<JsVal
     let opts: ImportOptions = from_js(options, "invalid import options", true)?;
     let im = import_bytes(bytes, &opts).js()?;
     let omega: Vec<f64> = im.signal.iter().flat_map(|w| [w.x, w.y, w.z]).collect();
+    let acc = im.report.accelerometer.as_ref();
+    let vertical = acc.and_then(|a| a.vertical);
+    let vertical_from = acc.map(|a| match &a.not_still {
+        None => format!(
+            "the mean accelerometer over the first second (lines {}–{}, {} rows)",
+            a.lines[0], a.lines[1], a.rows
+        ),
+        Some(why) => why.clone(),
+    });
     let out = Obj::new()
         .set("report", to_js(&im.report)?)?
         .num("fs", im.signal.fs())?
-        .f64s("omega", &omega)?;
+        .f64s("omega", &omega)?
+        .set("vertical", to_js(&vertical)?)?
+        .set("vertical_from", to_js(&vertical_from)?)?;
     if !strides {
         return Ok(out.done());
     }

@@ -23,7 +23,9 @@ pub fn meta() -> Result<JsValue, JsValue> {
 ///   `kinds` (`white_noise`), and the first part of an error's `field`;
 /// - `dimensions`: `{NAME: {si_unit, describe, units: [spellings]}}`;
 /// - `spec_fields`: `[{name, label, dimensions, typical: [{dimension, min, max, unit}]}]` of `GyroSpec`;
-/// - `gait_models`: `[{name, description, attribution, mean_magnitude (rad/s), stride_time (s), harmonics}]`;
+/// - `gait_models`: `[{name, description, attribution, mean_magnitude (rad/s), stride_time (s), harmonics,
+///   vertical}]`, `vertical` the world's up in the sensor frame at the typical stride's phase 0
+///   (unit vector `[x, y, z]`, or null when the model ships none);
 /// - `presets`: as `presets()`;
 /// - `studies`: `[{name, about}]`;
 /// - `defaults`: `{duration (s), fs (Hz), runs, seed, max_runs,
@@ -88,6 +90,7 @@ fn gait_models() -> Vec<Value> {
                 "mean_magnitude": b.report.mean_magnitude,
                 "stride_time": b.model.stride_time,
                 "harmonics": b.report.harmonics,
+                "vertical": b.vertical,
             })
         })
         .collect()
@@ -120,6 +123,15 @@ mod tests {
             .map(|g| g["name"].as_str().unwrap())
             .collect();
         assert_eq!(names, crate::signal::gait::models::names());
+        for g in m["gait_models"].as_array().unwrap() {
+            let name = g["name"].as_str().unwrap();
+            let shipped = crate::signal::gait::models::vertical(name).ok();
+            assert_eq!(
+                serde_json::to_value(shipped).unwrap(),
+                g["vertical"],
+                "{name}"
+            );
+        }
         assert_eq!(
             m["studies"].as_array().unwrap().len(),
             crate::study::names().len()

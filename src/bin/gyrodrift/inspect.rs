@@ -46,6 +46,7 @@ pub fn main(a: InspectArgs) -> Result<()> {
         fs: a.fs,
         segment: a.segment,
         time_col: None,
+        accelerometer: false,
     };
     let im = import_file(&a.file, &opts).map_err(crate::args::flag_hint)?;
     let strides = typical_stride(&im.signal, &StrideOptions::default());

@@ -59,6 +59,7 @@ impl SignalFlags {
                 fs: self.fs,
                 segment: self.segment,
                 time_col: None,
+                accelerometer: false,
             };
             return Ok(SignalSource::Csv {
                 path: path.display().to_string(),
@@ -86,6 +87,37 @@ impl SignalFlags {
         Ok(SignalSource::Constant {
             omega: omega.into(),
         })
+    }
+
+    /// The world's vertical (up) in the sensor frame at t = 0 from the
+    /// accelerometer (`simulate --vertical-from-acc`): a recording's mean
+    /// accelerometer over its first second when it is still
+    /// (`gyrodrift::signal::import::Accelerometer`), a built-in's shipped
+    /// vertical at its typical stride's phase 0 (`Model::vertical`).
+    pub fn vertical_from_acc(&self) -> Result<[f64; 3]> {
+        let source = self.source()?;
+        match source {
+            SignalSource::Csv {
+                path,
+                mut import,
+                stride_average,
+            } => {
+                if stride_average {
+                    anyhow::bail!("--vertical-from-acc reads the recording's first second; with --stride-average the signal starts at the typical stride's phase 0 instead: give --vertical");
+                }
+                import.accelerometer = true;
+                let im = gyrodrift::signal::import::import_file(std::path::Path::new(&path), &import)
+                    .map_err(crate::args::flag_hint)?;
+                let acc = im.report.accelerometer.expect("asked for");
+                Ok(acc.vertical().map_err(|e| e.in_file(path))?)
+            }
+            SignalSource::Gait { model } => {
+                Ok(gyrodrift::signal::gait::models::vertical(&model)?)
+            }
+            _ => anyhow::bail!(
+                "--vertical-from-acc needs --csv FILE (its accelerometer columns) or --signal gait:NAME (the model's vertical); with --omega give --vertical"
+            ),
+        }
     }
 
     /// Whether a signal flag (--omega, --signal or --csv) is given.

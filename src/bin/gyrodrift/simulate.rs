@@ -64,6 +64,12 @@ pub struct SimulateArgs {
     /// `heading`: θ split into the tilt of the vertical and the twist about it.
     #[arg(long, value_name = "X,Y,Z|AXIS", value_parser = crate::vertical::parse, allow_hyphen_values = true)]
     vertical: Option<[f64; 3]>,
+    /// The vertical from the accelerometer: with --csv, the mean of the recording's
+    /// accelerometer columns over its first second, which must be still (|ω| ≤ 0.1 rad/s,
+    /// |a| within 10 % of g); with --signal gait:NAME, the model's shipped vertical at its
+    /// typical stride's phase 0. As --vertical with that vector.
+    #[arg(long, conflicts_with_all = ["vertical", "scenario"])]
+    vertical_from_acc: bool,
     /// A threshold of θ, degrees: the JSON gains, per part, when the mean, median and p95 of
     /// θ(t) first reach it (linear interpolation between curve points; null: not within the
     /// duration).
@@ -159,6 +165,9 @@ fn scenario(a: &SimulateArgs) -> Result<Scenario> {
     }
     if a.vertical.is_some() {
         sc.vertical = a.vertical;
+    }
+    if a.vertical_from_acc {
+        sc.vertical = Some(a.signal.vertical_from_acc()?);
     }
     sc.validate()?;
     Ok(sc)

@@ -33,7 +33,20 @@
 //! report carries the paper's Fig. 2 quantities: stride count, stride time
 //! mean and SD, mean |ω| and the direction centroid.
 //!
-//! Built-in models (`gait:lower-back`, `gait:foot`) are in [`models`].
+//! The vertical at phase 0 ([`phase_zero_vertical`]): each averaged
+//! stride's phase 0 is where the typical stride's t = 0 falls in it — its
+//! start moved by the time shift θ/(2π) of a stride that aligned it
+//! ([`TypicalStride::phase_zero`]). The recording's accelerometer is
+//! low-pass filtered (a centred moving mean of 0.1 s, twice: a triangle of
+//! 0.2 s, which keeps the stride's slow swing and drops heel-strike jolts),
+//! read at each stride's phase 0 (linear interpolation between samples),
+//! and the readings are averaged over the steady strides and normalised:
+//! the world's up in the sensor frame at phase 0, with the stride's mean
+//! acceleration at that phase left in (it does not average out over
+//! strides, so it is a few degrees at most for the trunk, more for a limb).
+//!
+//! Built-in models (`gait:lower-back`, `gait:foot`, `gait:shank`,
+//! `gait:lumbar`) and their shipped verticals are in [`models`].
 //!
 //! ```
 //! use gyrodrift::signal::{gait, Signal};
@@ -329,6 +342,11 @@ pub struct TypicalStride {
     /// recording, in order), e.g. to mark them on a plot.
     #[serde(default)]
     pub strides: Vec<[usize; 2]>,
+    /// Where the typical stride's phase 0 falls in each stride averaged:
+    /// (pooled recording, 0-based; sample from its start, fractional), the
+    /// stride's start moved by the time shift that aligned it.
+    #[serde(default)]
+    pub phase_zero: Vec<(usize, f64)>,
 }
 
 /// The walking parts: the stretches where the 1 s moving mean of |ω|
@@ -595,11 +613,15 @@ fn stride_harmonics(strides: &[&[Vector3<f64>]], hmax: usize) -> (Vec<Harmonics>
 /// same gait event in every walking part): each stride's time origin is
 /// shifted by the θ that best matches a reference, twice (first stride,
 /// then the mean of the aligned strides).
-fn align_in_time(coef: &mut [Harmonics], hmax: usize) {
+/// Returns each stride's total shift θ (rad).
+fn align_in_time(coef: &mut [Harmonics], hmax: usize) -> Vec<f64> {
     let mut reference = coef[0].clone();
+    let mut shifts = vec![0.0; coef.len()];
     for _ in 0..2 {
-        for c in coef.iter_mut() {
-            rotate(c, best_shift(&reference, c));
+        for (c, total) in coef.iter_mut().zip(shifts.iter_mut()) {
+            let th = best_shift(&reference, c);
+            rotate(c, th);
+            *total += th;
         }
         reference = [0, 1, 2].map(|a| {
             (0..=hmax)
@@ -612,6 +634,7 @@ fn align_in_time(coef: &mut [Harmonics], hmax: usize) {
                 .collect()
         });
     }
+    shifts
 }
 
 /// The average over `n` strides: the mean from the summed means `mean`,
@@ -700,10 +723,79 @@ pub fn typical_stride_pooled(
         turning_strides_dropped: found.turning,
     };
     Ok(TypicalStride {
+        phase_zero: phase_zero(recordings, strides, &segments, hmax),
         model,
         report,
         strides: strides.iter().map(|(_, r)| *r).collect(),
     })
+}
+
+/// The typical stride's phase 0 in each of the `strides` (of `segments`,
+/// aligned with `hmax` harmonics as the model was): (recording, sample).
+fn phase_zero(
+    recordings: &[(&Signal, Option<Vec<[usize; 2]>>)],
+    strides: &[(&Signal, [usize; 2])],
+    segments: &[&[Vector3<f64>]],
+    hmax: usize,
+) -> Vec<(usize, f64)> {
+    let (mut coef, _) = stride_harmonics(segments, hmax);
+    let shifts = align_in_time(&mut coef, hmax);
+    strides
+        .iter()
+        .zip(shifts)
+        .map(|((sig, [p, q]), th)| {
+            let rec = recordings
+                .iter()
+                .position(|(r, _)| std::ptr::eq(*r, *sig))
+                .unwrap_or(0);
+            let frac = (th / (2.0 * PI)).rem_euclid(1.0);
+            (rec, *p as f64 + frac * (q - p) as f64)
+        })
+        .collect()
+}
+
+/// The world's vertical (up, unit vector) in the sensor frame at the
+/// typical stride's phase 0: the accelerometer of each recording (`acc`,
+/// one reading per sample at `fs` Hz, any unit) low-pass filtered (a
+/// centred moving mean of 0.1 s, twice), read at each stride's phase 0
+/// (`phase_zero`, linear interpolation) and averaged over the strides;
+/// `None` when the readings cancel.
+pub fn phase_zero_vertical(
+    acc: &[&[Vector3<f64>]],
+    fs: f64,
+    phase_zero: &[(usize, f64)],
+) -> Option<[f64; 3]> {
+    let half = ((0.1 * fs).round() as usize / 2).max(1);
+    let smooth: Vec<Vec<Vector3<f64>>> = acc
+        .iter()
+        .map(|a| moving_mean(&moving_mean(a, half), half))
+        .collect();
+    let mut sum = Vector3::zeros();
+    for &(r, x) in phase_zero {
+        let a = smooth.get(r)?;
+        let i = (x.floor() as usize).min(a.len().checked_sub(1)?);
+        let j = (i + 1).min(a.len() - 1);
+        let f = x - i as f64;
+        sum += a[i] * (1.0 - f) + a[j] * f;
+    }
+    let n = sum.norm();
+    (n > 0.0 && n.is_finite()).then(|| (sum / n).into())
+}
+
+/// The centred moving mean of `a` over 2·`half` + 1 samples (fewer at the ends).
+fn moving_mean(a: &[Vector3<f64>], half: usize) -> Vec<Vector3<f64>> {
+    let mut prefix = Vec::with_capacity(a.len() + 1);
+    prefix.push(Vector3::zeros());
+    for v in a {
+        let last = *prefix.last().expect("pushed");
+        prefix.push(last + v);
+    }
+    (0..a.len())
+        .map(|i| {
+            let (lo, hi) = (i.saturating_sub(half), (i + half + 1).min(a.len()));
+            (prefix[hi] - prefix[lo]) / (hi - lo) as f64
+        })
+        .collect()
 }
 
 fn check_options(opts: &StrideOptions) -> Result<()> {

@@ -21,7 +21,14 @@
 //! - `lumbar`: sensor at the lower back, worn in the same walk.
 //!
 //! `shank` and `lumbar` are two sensors of one walk, as the paper's pelvis
-//! and shank were. Regenerate with `gyrodrift gait-model --out
+//! and shank were.
+//!
+//! Each model ships its vertical ([`vertical()`]): the world's up in the
+//! sensor frame at the typical stride's phase 0, from the source
+//! recordings' accelerometer columns, low-pass filtered and averaged over
+//! the steady strides at phase 0 ([`super::phase_zero_vertical`]); it is
+//! what `simulate --signal gait:NAME --vertical-from-acc` splits about,
+//! and `meta().gait_models[].vertical` on the page. Regenerate with `gyrodrift gait-model --out
 //! src/signal/gait/models.json` ([`derive()`]).
 //!
 //! ```
@@ -64,6 +71,10 @@ pub struct BuiltIn {
     pub model: HarmonicModel,
     /// Strides, stride time, mean |ω|, direction centroid.
     pub report: StrideReport,
+    /// The world's vertical (up) in the sensor frame at the typical stride's phase 0, unit
+    /// vector (see the module doc for how it is estimated).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertical: Option<[f64; 3]>,
 }
 
 impl BuiltIn {
@@ -74,6 +85,7 @@ impl BuiltIn {
             attribution: attribution.into(),
             model: ts.model,
             report: ts.report,
+            vertical: None,
         }
     }
 }
@@ -105,13 +117,32 @@ pub fn builtin(name: &str) -> Result<HarmonicModel> {
     })
 }
 
+/// The vertical (up) of a built-in model in the sensor frame at its typical
+/// stride's phase 0, unit vector; `field` `vertical` when the model has none.
+///
+/// ```
+/// let v = gyrodrift::signal::gait::models::vertical("shank").unwrap();
+/// assert!(((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt() - 1.0).abs() < 1e-12);
+/// ```
+pub fn vertical(name: &str) -> Result<[f64; 3]> {
+    builtin(name)?;
+    shipped().models[name].vertical.ok_or_else(|| {
+        Error::param(
+            "vertical",
+            name,
+            "this built-in model ships no vertical; give the vertical",
+        )
+    })
+}
+
 /// Reading the IPOL data set (native only: it reads files).
 #[cfg(not(target_arch = "wasm32"))]
 pub mod ipol {
     use super::*;
-    use crate::signal::gait::{typical_stride_pooled, StrideOptions};
+    use crate::signal::gait::{phase_zero_vertical, typical_stride_pooled, StrideOptions};
     use crate::signal::import::{import_file, ImportOptions};
     use crate::signal::Signal;
+    use nalgebra::Vector3;
     use std::path::Path;
 
     /// One trial's metadata (`N-1.json`), sample indices.
@@ -202,28 +233,59 @@ pub mod ipol {
             ),
         ] {
             let mut sigs = Vec::new();
+            let mut accs = Vec::new();
             for n in &names {
-                sigs.push((read_signal(dir, n, site)?, read_trial(dir, n)?.walking()));
+                let path = dir.join(format!("{n}_{site}.txt"));
+                let (s, acc) = read_with_acc(&path, &ImportOptions::default())?;
+                sigs.push((s, read_trial(dir, n)?.walking()));
+                accs.push(acc);
             }
             let recs: Vec<(&Signal, Option<Vec<[usize; 2]>>)> =
                 sigs.iter().map(|(s, w)| (s, Some(w.clone()))).collect();
             let ts = typical_stride_pooled(&recs, &StrideOptions::default())?;
+            let acc: Vec<&[Vector3<f64>]> = accs.iter().map(|a| a.as_slice()).collect();
+            let vertical = phase_zero_vertical(&acc, sigs[0].0.fs(), &ts.phase_zero);
             let description = format!(
                 "typical stride of healthy over-ground walking, {what}, straight-walking strides of IPOL trials {} pooled; first {} harmonics",
                 names.join(", "),
                 ts.report.harmonics
             );
-            models.insert(key.to_string(), BuiltIn::of(description, ATTRIBUTION, ts));
+            let mut b = BuiltIn::of(description, ATTRIBUTION, ts);
+            b.vertical = vertical;
+            models.insert(key.to_string(), b);
         }
         Ok(models)
     }
+}
+
+/// A recording's signal and its accelerometer, one reading per sample
+/// (native only); an error when its rows are not its samples (resampled).
+#[cfg(not(target_arch = "wasm32"))]
+pub fn read_with_acc(
+    path: &std::path::Path,
+    opts: &crate::signal::import::ImportOptions,
+) -> Result<(crate::signal::Signal, Vec<nalgebra::Vector3<f64>>)> {
+    use crate::signal::import::{accelerometer_rows, import_bytes};
+    let bytes = std::fs::read(path)
+        .map_err(|e| Error::input(format!("cannot read {}: {e}", path.display())))?;
+    let im = import_bytes(&bytes, opts)?;
+    let acc = accelerometer_rows(&bytes, opts)?;
+    if acc.len() != im.signal.len() || im.report.timing.as_ref().is_some_and(|t| t.resampled) {
+        return Err(Error::input(format!(
+            "{}: {} accelerometer rows for {} samples; expected one row per sample",
+            path.display(),
+            acc.len(),
+            im.signal.len()
+        )));
+    }
+    Ok((im.signal, acc))
 }
 
 /// Reading the Moving Reality MT Manager exports (native only: it reads files).
 #[cfg(not(target_arch = "wasm32"))]
 pub mod movingreality {
     use super::*;
-    use crate::signal::gait::{typical_stride, StrideOptions};
+    use crate::signal::gait::{phase_zero_vertical, typical_stride, StrideOptions};
     use crate::signal::import::{import_file, ImportOptions};
     use crate::signal::Signal;
     use std::path::Path;
@@ -268,18 +330,26 @@ pub mod movingreality {
                 "lower back (lumbar; the pelvis of the same walk as `shank`)",
             ),
         ] {
-            let s = read_signal(dir, site)?;
+            let import = ImportOptions {
+                fs: Some(FS),
+                ..ImportOptions::default()
+            };
+            let path = dir.join(format!("pp12_1Reg_{site}.txt"));
+            let (s, acc) = super::read_with_acc(&path, &import)?;
             let opts = StrideOptions {
                 walking: Some(walking(&s)),
                 ..StrideOptions::default()
             };
             let ts = typical_stride(&s, &opts)?;
+            let vertical = phase_zero_vertical(&[&acc], FS, &ts.phase_zero);
             let description = format!(
                 "typical stride of treadmill walking after stroke (symmetric gait; Moving Reality participant pp12, trial 1Reg), {what}, \
                  strides from {START} s on (treadmill start-up left out); first {} harmonics",
                 ts.report.harmonics
             );
-            models.insert(key.to_string(), BuiltIn::of(description, ATTRIBUTION, ts));
+            let mut b = BuiltIn::of(description, ATTRIBUTION, ts);
+            b.vertical = vertical;
+            models.insert(key.to_string(), b);
         }
         Ok(models)
     }

@@ -297,7 +297,8 @@ pub(super) fn dropped(counts: &[f64]) -> usize {
 /// the segment asked for (1-based; default the longest) when long gaps
 /// split the recording, as read when regular, else resampled by linear
 /// interpolation (with a warning). Warns too when the time axis's rate
-/// differs from `fs`.
+/// differs from `fs`. Returns the samples and the rows `[lo, hi)` of the
+/// segment used.
 pub(super) fn on_uniform_grid(
     t: &mut Timing,
     time: &[f64],
@@ -305,7 +306,7 @@ pub(super) fn on_uniform_grid(
     (fs, fs_from): (f64, Found),
     want: Option<usize>,
     warnings: &mut Vec<String>,
-) -> Result<Vec<Vector3<f64>>> {
+) -> Result<(Vec<Vector3<f64>>, [usize; 2])> {
     let from_time = 1.0 / t.median_dt;
     if fs_from != Found::TimeColumn && ((from_time - fs) / fs).abs() > 0.02 {
         warnings.push(format!(
@@ -328,11 +329,12 @@ pub(super) fn on_uniform_grid(
     };
     let (tt, ww) = (&time[lo..hi], &omega[lo..hi]);
     if !timing::needs_resampling(tt, t.median_dt) {
-        return Ok(if hi - lo == omega.len() {
+        let kept = if hi - lo == omega.len() {
             omega
         } else {
             ww.to_vec()
-        });
+        };
+        return Ok((kept, [lo, hi]));
     }
     let seg = if hi - lo == time.len() {
         t.clone()
@@ -347,7 +349,7 @@ pub(super) fn on_uniform_grid(
         seg.largest_step
     ));
     t.resampled = true;
-    Ok(timing::resample(tt, ww, fs))
+    Ok((timing::resample(tt, ww, fs), [lo, hi]))
 }
 
 /// The segment of the rows at times `t` (s from the recording's start).

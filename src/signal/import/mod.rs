@@ -25,6 +25,11 @@
 //! the recording into segments (the longest used unless one is chosen)
 //! instead of being interpolated across.
 //!
+//! With `accelerometer: true` the accelerometer columns are found too and
+//! the report's `accelerometer` holds their first second's mean and the
+//! world's vertical when that second is still ([`Accelerometer`], the
+//! still rule in its module doc); nothing per row is kept of them.
+//!
 //! Units heuristic (when neither the header nor the options say it; the
 //! report flags it and warns): if any |component| exceeds
 //! [`DEG_HEURISTIC_LIMIT`] = 35 the values are deg/s (35 rad/s ≈ 2000 °/s
@@ -35,7 +40,7 @@
 //! (`Display` puts them before the message: ``line 12, column 3 (`gy`): …``).
 //! Where an import option would fix it, `field` names that option as
 //! [`ImportOptions`] serialises it (`fs`, `sensor`, `gyro_cols`,
-//! `time_col`, `units`, `segment`), and the message names it as a word
+//! `time_col`, `units`, `segment`, `accelerometer`), and the message names it as a word
 //! (`give fs`, `choose one with sensor`), never as a command-line flag:
 //! the page names its controls so, the CLI adds its flags when it prints.
 //! No input makes the importer panic (see `fuzz/`).
@@ -51,12 +56,14 @@
 //! assert_eq!(im.report.gyro_columns[0].name, "gx");
 //! ```
 
+mod accel;
 mod clock;
 mod columns;
 mod dialect;
 mod rows;
 pub mod timing;
 
+pub use accel::{AccUnit, Accelerometer, STILL_MAX_DEVIATION, STILL_MAX_OMEGA};
 pub use columns::{gyro_axis, GyroName, GyroUnit, TimeUnit};
 pub use dialect::{sniff_dialect, Dialect, Fact};
 pub use timing::{Segment, Timing};
@@ -126,6 +133,10 @@ pub struct ImportOptions {
     /// The segment to use (1-based) when long gaps split the recording.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub segment: Option<usize>,
+    /// Read the accelerometer columns too, for the vertical of the first
+    /// second (see [`Accelerometer`]).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub accelerometer: bool,
 }
 
 /// How a value was found.
@@ -216,6 +227,9 @@ pub struct ImportReport {
     pub timing: Option<Timing>,
     /// Largest |ω| component, rad/s.
     pub max_abs: f64,
+    /// The accelerometer's first second and the vertical, when the options ask.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub accelerometer: Option<Accelerometer>,
     /// Things to check.
     pub warnings: Vec<String>,
 }
@@ -455,11 +469,12 @@ fn bare_axes(
 /// cells of its rows, in the file's units (time in s).
 struct Table {
     dialect: Dialect,
-    names: Vec<String>,    // every column, `sensor/axis` for two-row headers
-    gyro: GyroChoice,      // the gyro columns
-    read: clock::Read,     // the rows, the time column used, the counter
-    header_line: usize,    // line of the header (of the first row without one)
-    warnings: Vec<String>, // things to check, so far
+    names: Vec<String>, // every column, `sensor/axis` for two-row headers
+    gyro: GyroChoice,   // the gyro columns
+    acc: Option<([usize; 3], Option<AccUnit>)>, // accelerometer x, y, z (1-based) and their stated unit, when asked
+    read: clock::Read,                          // the rows, the time column used, the counter
+    header_line: usize,                         // line of the header (of the first row without one)
+    warnings: Vec<String>,                      // things to check, so far
 }
 
 /// Imports a recording from its bytes. See the module documentation.
@@ -470,7 +485,7 @@ pub fn import_bytes(bytes: &[u8], opts: &ImportOptions) -> Result<Imported> {
     if opts.segment == Some(0) {
         return Err(Error::param("segment", 0, "segments count from 1"));
     }
-    into_signal(read_table(bytes, opts)?, opts)
+    into_signal(bytes, read_table(bytes, opts)?, opts)
 }
 
 /// Every column's name: `sensor/axis` under a sensor row.
@@ -492,6 +507,15 @@ fn read_table(bytes: &[u8], opts: &ImportOptions) -> Result<Table> {
     let header_line = d.header_line.unwrap_or(d.data_line);
     let names = full_names(&d);
     let gyro = choose_gyro(&d, &names, opts, header_line, &mut warnings)?;
+    let acc = match opts.accelerometer {
+        true => Some(accel::choose(
+            &d,
+            &names,
+            gyro.sensor.as_deref(),
+            header_line,
+        )?),
+        false => None,
+    };
     let ask = clock::Ask {
         d: &d,
         names: &names,
@@ -512,6 +536,7 @@ fn read_table(bytes: &[u8], opts: &ImportOptions) -> Result<Table> {
         dialect: d,
         names,
         gyro,
+        acc,
         read,
         header_line,
         warnings,
@@ -519,7 +544,7 @@ fn read_table(bytes: &[u8], opts: &ImportOptions) -> Result<Table> {
 }
 
 /// The table's signal (rad/s, uniform at fs) and the report.
-fn into_signal(table: Table, opts: &ImportOptions) -> Result<Imported> {
+fn into_signal(bytes: &[u8], table: Table, opts: &ImportOptions) -> Result<Imported> {
     let (d, names, mut warnings) = (table.dialect, table.names, table.warnings);
     let clock::Read {
         rows,
@@ -552,6 +577,7 @@ fn into_signal(table: Table, opts: &ImportOptions) -> Result<Imported> {
         omega,
         timing,
         dropped,
+        first_second,
     } = time_grid(
         axis.as_ref(),
         time,
@@ -564,6 +590,8 @@ fn into_signal(table: Table, opts: &ImportOptions) -> Result<Imported> {
     drop(counter);
     let max_abs = omega.iter().map(|w| w.amax()).fold(0.0, f64::max);
     let signal = Signal::from_samples(rate.0, omega)?;
+    let acc = |a| first_second_acc(bytes, (&d, &names), a, &signal, first_second);
+    let accelerometer = table.acc.map(acc).transpose()?;
     let column = |i: usize| clock::column(&names, i);
     let report = ImportReport {
         gyro_columns: table.gyro.cols.iter().map(|&i| column(i)).collect(),
@@ -587,6 +615,7 @@ fn into_signal(table: Table, opts: &ImportOptions) -> Result<Imported> {
         duration: signal.duration(),
         timing,
         max_abs,
+        accelerometer,
         warnings,
         dialect: d,
     };
@@ -607,9 +636,34 @@ fn ignored_columns(
     blank.chain(skipped).collect()
 }
 
+/// The accelerometer over the signal's first second: the cells of its
+/// rows `rows` read again from `bytes`, ω from the signal's samples.
+fn first_second_acc(
+    bytes: &[u8],
+    (d, names): (&Dialect, &[String]),
+    (cols, stated): ([usize; 3], Option<AccUnit>),
+    signal: &Signal,
+    rows: [usize; 2],
+) -> Result<Accelerometer> {
+    let acc = rows::read_cells(bytes, d, names, cols, rows)?;
+    let n = (signal.fs().round() as usize).max(1);
+    let max_omega = (0..n.min(signal.len()))
+        .map(|i| signal.sample(i).norm())
+        .fold(0.0, f64::max);
+    let first = accel::FirstSecond {
+        cols,
+        stated,
+        acc: &acc,
+        max_omega,
+        short: signal.len() < n,
+    };
+    Ok(accel::summarize(first, names))
+}
+
 /// The samples on a uniform grid.
 struct Grid {
     omega: Vec<Vector3<f64>>,        // rad/s, uniform at the rate
+    first_second: [usize; 2],        // rows [lo, hi) of the signal's first second
     timing: Option<Timing>,          // of the time axis, if any
     dropped: Option<(usize, usize)>, // the counter read (1-based) and the packets it misses
 }
@@ -625,19 +679,24 @@ fn time_grid(
     opts: &ImportOptions,
     warnings: &mut Vec<String>,
 ) -> Result<Grid> {
-    let grid = |omega, timing, dropped| Grid {
+    let first_rows = (rate.0.round() as usize).max(1);
+    let one_per_sample = [0, first_rows.min(omega.len())];
+    let grid = |omega, timing, dropped, first_second| Grid {
         omega,
         timing,
         dropped,
+        first_second,
     };
     if let Some(a) = axis {
         let mut t = a.timing.clone();
-        let omega = clock::on_uniform_grid(&mut t, &time, omega, rate, opts.segment, warnings)?;
-        return Ok(grid(omega, Some(t), None));
+        let (omega, used) =
+            clock::on_uniform_grid(&mut t, &time, omega, rate, opts.segment, warnings)?;
+        let first = first_second_rows(&time, used, t.median_dt);
+        return Ok(grid(omega, Some(t), None, first));
     }
     let Some((col, counts)) = counter else {
         clock::one_segment(opts.segment)?;
-        return Ok(grid(omega, None, None));
+        return Ok(grid(omega, None, None, one_per_sample));
     };
     let lost = clock::dropped(counts);
     if rate.1 != Found::Explicit {
@@ -648,7 +707,7 @@ fn time_grid(
                 rate.0, rate.1
             ));
         }
-        return Ok(grid(omega, None, Some((*col, lost))));
+        return Ok(grid(omega, None, Some((*col, lost)), one_per_sample));
     }
     let (time, mut t, _) = clock::counter_axis(counts, rate.0);
     if lost > 0 {
@@ -657,8 +716,21 @@ fn time_grid(
             rate.0, t.gaps
         ));
     }
-    let omega = clock::on_uniform_grid(&mut t, &time, omega, rate, opts.segment, warnings)?;
-    Ok(grid(omega, Some(t), Some((*col, lost))))
+    let (omega, used) = clock::on_uniform_grid(&mut t, &time, omega, rate, opts.segment, warnings)?;
+    let first = first_second_rows(&time, used, t.median_dt);
+    Ok(grid(omega, Some(t), Some((*col, lost)), first))
+}
+
+/// The rows `[lo, hi)` of the first second of the segment `[lo, end)` on
+/// the time axis `time` (s): those less than one second (less a quarter of
+/// the median step `dt`, s) after its first row.
+fn first_second_rows(time: &[f64], [lo, end]: [usize; 2], dt: f64) -> [usize; 2] {
+    let t0 = time[lo];
+    let n = time[lo..end]
+        .iter()
+        .take_while(|&&t| t - t0 < 1.0 - 0.25 * dt)
+        .count();
+    [lo, lo + n]
 }
 
 /// The gyro units: given (with a warning when the header says otherwise),
@@ -725,6 +797,20 @@ pub fn file_columns(bytes: &[u8]) -> Result<FileColumns> {
             .collect(),
         blank_columns: d.blank_columns,
     })
+}
+
+/// The accelerometer readings of every data row (file units, one per row,
+/// the columns found as the `accelerometer` option finds them): for the
+/// built-in models' vertical (`gait::models`), whose recordings have one row
+/// per sample. The import itself keeps only the first second's mean.
+pub fn accelerometer_rows(bytes: &[u8], opts: &ImportOptions) -> Result<Vec<Vector3<f64>>> {
+    let d = sniff_dialect(bytes)?;
+    let header_line = d.header_line.unwrap_or(d.data_line);
+    let names = full_names(&d);
+    let gyro = choose_gyro(&d, &names, opts, header_line, &mut Vec::new())?;
+    let (cols, _) = accel::choose(&d, &names, gyro.sensor.as_deref(), header_line)?;
+    let rows = rows::read_cells(bytes, &d, &names, cols, [0, usize::MAX])?;
+    Ok(rows.into_iter().map(|(_, a)| a).collect())
 }
 
 /// Reads and imports a file (native only).

@@ -92,6 +92,51 @@ pub(super) fn read(bytes: &[u8], d: &Dialect, layout: &Layout) -> Result<Rows> {
     Ok(rows)
 }
 
+/// The cells of columns `cols` (1-based) of the data rows `from..to`
+/// (0-based, counted as [`read`] counts them), in the file's units, each
+/// with its line: a second pass over `bytes` that parses nothing else.
+pub(super) fn read_cells(
+    bytes: &[u8],
+    d: &Dialect,
+    names: &[String],
+    cols: [usize; 3],
+    [from, to]: [usize; 2],
+) -> Result<Vec<(usize, Vector3<f64>)>> {
+    let delim = if d.delimiter == ' ' {
+        b' '
+    } else {
+        d.delimiter as u8
+    };
+    let mut rdr = reader(&bytes[d.data_offset.min(bytes.len())..], delim);
+    let line0 = d.data_line - 1;
+    let mut rec = csv::ByteRecord::new();
+    let mut fields: Vec<usize> = Vec::with_capacity(names.len() + 1);
+    let mut out = Vec::with_capacity(to.saturating_sub(from).min(1 << 16));
+    let (mut row, mut last_line) = (0, line0 + 1);
+    while row < to && next_record(&mut rdr, &mut rec, line0, last_line)? {
+        let line = line0 + rec.position().map_or(1, |p| p.line() as usize);
+        last_line = line;
+        used_fields(&rec, delim, names.len(), &mut fields);
+        if fields.is_empty() {
+            continue;
+        }
+        if row >= from {
+            let get = |c: usize| {
+                cell(&rec[fields[c - 1]], d.decimal_comma).map_err(|e| {
+                    e.at_cell(line, c, &names[c - 1])
+                        .with_field("accelerometer")
+                })
+            };
+            out.push((
+                line,
+                Vector3::new(get(cols[0])?, get(cols[1])?, get(cols[2])?),
+            ));
+        }
+        row += 1;
+    }
+    Ok(out)
+}
+
 impl Rows {
     /// Room for the rows a file of `bytes` with `width` columns may hold
     /// (a guess from at least 4 bytes per cell), up to the signal's limit.
