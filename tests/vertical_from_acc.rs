@@ -342,24 +342,28 @@ fn builtin_models_ship_a_unit_vertical() {
     assert!(!ok && err.contains("--vertical-from-acc needs"), "{err}");
 }
 
-/// The lower back's vertical at its typical stride's phase 0 is within
-/// 10° of the standing vertical of each trial that starts still: walking
-/// pitches the trunk forward by a few degrees and the stride's phase-0
-/// acceleration adds a little, and the sensor sits a little differently
-/// in each trial (see the figures the test prints).
+/// The lower back's vertical at its typical stride's phase 0 is within 8°
+/// of the standing vertical averaged over the six trials it pools (each
+/// trial's first-second mean, normalised; 5.6° measured): walking leans
+/// the trunk forward by a few degrees and the stride's phase-0
+/// acceleration adds a little. Single trials differ more (3.6°–25°: the
+/// sensor sits differently on each subject), hence the average.
 #[test]
 #[ignore = "needs ../shared/data"]
 fn lower_back_vertical_is_near_the_standing_one() {
     let d = shared("gait-ipol");
     let model = models::vertical("lower-back").unwrap();
-    for name in ["1-1_lb", "3-1_lb", "6-1_lb"] {
-        let a = import_file(&d.join(format!("{name}.txt")), &asked())
+    let mut sum = [0.0; 3];
+    for trial in ["1-1", "2-1", "3-1", "4-1", "5-1", "6-1"] {
+        let a = import_file(&d.join(format!("{trial}_lb.txt")), &asked())
             .unwrap()
             .report
             .accelerometer
             .unwrap();
-        let angle = angle_deg(model, a.vertical().unwrap());
-        eprintln!("{name}: {angle:.2}° between the standing vertical and gait:lower-back's");
-        assert!(angle < 10.0, "{name}: {angle}°");
+        let n = (a.mean[0] * a.mean[0] + a.mean[1] * a.mean[1] + a.mean[2] * a.mean[2]).sqrt();
+        (0..3).for_each(|i| sum[i] += a.mean[i] / n);
     }
+    let angle = angle_deg(model, sum);
+    eprintln!("{angle:.2}° between the trials' standing vertical and gait:lower-back's");
+    assert!(angle < 8.0, "{angle}°");
 }
