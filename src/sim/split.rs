@@ -80,6 +80,62 @@ pub fn unit_vertical(v: [f64; 3]) -> Result<[f64; 3]> {
     Ok([v[0] / n, v[1] / n, v[2] / n])
 }
 
+/// Reads the world's vertical from text: a vector `X,Y,Z` (any length, e.g.
+/// an accelerometer reading at rest, `0,0,9.81`) or an axis `x`, `y`, `z`,
+/// `-x`, `-y`, `-z` (`+x` … too, any case). The vector is returned as read
+/// (not normalised); an error has field `vertical`. The CLI's `--vertical`
+/// and the page read it here.
+///
+/// # Example
+///
+/// ```
+/// use gyrodrift::sim::split::parse_vertical;
+/// assert_eq!(parse_vertical("-Y").unwrap(), [0.0, -1.0, 0.0]);
+/// assert_eq!(parse_vertical("0.1, 0, 9.8").unwrap(), [0.1, 0.0, 9.8]);
+/// assert_eq!(parse_vertical("0,0,0").unwrap_err().field.as_deref(), Some("vertical"));
+/// ```
+pub fn parse_vertical(text: &str) -> Result<[f64; 3]> {
+    let t = text.trim().to_ascii_lowercase();
+    let (sign, axis) = match t.strip_prefix('-') {
+        Some(a) => (-1.0, a),
+        None => (1.0, t.strip_prefix('+').unwrap_or(&t)),
+    };
+    let fail = |why: String| {
+        Error::param(
+            "vertical",
+            text.trim(),
+            format!("{why}; give the world's up in the sensor frame as X,Y,Z or an axis (x, y, z, -x, -y, -z)"),
+        )
+    };
+    let v = match axis.trim() {
+        "x" => [sign, 0.0, 0.0],
+        "y" => [0.0, sign, 0.0],
+        "z" => [0.0, 0.0, sign],
+        _ => {
+            let items: Vec<&str> = text.split(',').map(str::trim).collect();
+            if items.len() != 3 {
+                return Err(fail(format!(
+                    "expected three numbers X,Y,Z, got {}",
+                    items.len()
+                )));
+            }
+            let mut v = [0.0; 3];
+            for (i, (out, item)) in v.iter_mut().zip(&items).enumerate() {
+                *out = item
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite())
+                    .ok_or_else(|| {
+                        fail(format!("item {} `{item}` is not a finite number", i + 1))
+                    })?;
+            }
+            v
+        }
+    };
+    unit_vertical(v)?;
+    Ok(v)
+}
+
 /// v ← R(q) v for a unit quaternion q = (w, x, y, z).
 #[inline(always)]
 fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {

@@ -8,25 +8,10 @@
 //! gyrodrift simulate --signal gait:shank --wn 0.01 --vertical z --json   # JSON gains tilt, heading
 //! ```
 
-/// Parses `X,Y,Z` or an axis name into a vector of non-zero, finite length.
+/// Parses `X,Y,Z` or an axis name into a vector of non-zero, finite length
+/// (`gyrodrift::sim::split::parse_vertical`, the page's reader too).
 pub fn parse(s: &str) -> Result<[f64; 3], String> {
-    let t = s.trim().to_ascii_lowercase();
-    let (sign, axis) = match t.strip_prefix('-') {
-        Some(a) => (-1.0, a),
-        None => (1.0, t.strip_prefix('+').unwrap_or(&t)),
-    };
-    let v = match axis {
-        "x" => [sign, 0.0, 0.0],
-        "y" => [0.0, sign, 0.0],
-        "z" => [0.0, 0.0, sign],
-        _ => crate::args::vector3(s).map_err(|e| {
-            format!("{e}; give the world's up in the sensor frame as X,Y,Z or an axis (x, y, z, -x, -y, -z)")
-        })?,
-    };
-    gyrodrift::sim::split::unit_vertical(v).map_err(|_| {
-        "must have a finite, non-zero length (the world's up in the sensor frame)".to_string()
-    })?;
-    Ok(v)
+    gyrodrift::sim::split::parse_vertical(s).map_err(|e| e.message.clone())
 }
 
 #[cfg(test)]
