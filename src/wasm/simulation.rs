@@ -5,19 +5,23 @@
 //! ```text
 //! main thread: plan(scenario) ─► parts (each error type alone + combined, as Scenario::breakdown)
 //! worker:      new Simulation(scenario, part) (once per part) ─► simulate(a, b, progress)
-//!              ─► {first_run, count, curve_len, metrics: Float64Array, curves: Float64Array}
+//!              ─► {first_run, count, curve_len, metrics: Float64Array, curves: Float64Array
+//!                  [, tilt_metrics, heading_metrics, tilt_curves, heading_curves]}  (the split: with a vertical only)
 //! one worker:  summarize(scenario, part, [partials…]) ─► RunSet::merge ─► Summary (degrees)
 //! (while the rest run: estimate(scenario, part, [partials of runs 0..r]) ─► Summary of r runs)
 //! ```
 //!
 //! Runs are summarised in run order, so the runs 0..r are themselves a
 //! Monte Carlo estimate (standard error sd/√r), and the final summary is
-//! the same bits as a one-shot run however the runs were cut.
+//! the same bits as a one-shot run however the runs were cut. A scenario
+//! with a `vertical` splits θ into tilt and heading (`crate::sim::split`):
+//! its partials carry the split's per-run metrics and curves beside θ's, and
+//! its summaries gain `tilt` and `heading`, as the CLI's JSON.
 
-use super::marshal::{from_js, get_f64s, get_num, js_error, to_js, usage, Obj, OrJs};
-use crate::error::Error;
+use super::marshal::{from_js, get_f64s, get_num, to_js, usage, Obj, OrJs};
 use crate::noise::NoiseKind;
 use crate::scenario::Scenario;
+use crate::sim::split::SplitRuns;
 use crate::sim::{Prepared, RunMetrics, RunSet};
 use js_sys::{Array, Function};
 use serde::Serialize;
@@ -63,14 +67,6 @@ fn part(sc: &Scenario, index: usize) -> Result<Scenario, JsValue> {
 #[wasm_bindgen]
 pub fn plan(scenario: JsValue) -> Result<JsValue, JsValue> {
     let sc = scenario_from(scenario)?;
-    if sc.vertical.is_some() {
-        // The workers' partial results carry θ only; a split would be lost.
-        let e = Error::scenario(
-            "tilt and heading are not computed in the browser yet (the command-line \
-             tool computes them): remove `vertical` from the scenario",
-        );
-        return Err(js_error(&e.with_field("vertical")));
-    }
     let signal = sc.build_signal().js()?;
     sc.check_work(&signal).js()?;
     let mut parts = Vec::new();
@@ -90,6 +86,15 @@ pub fn plan(scenario: JsValue) -> Result<JsValue, JsValue> {
         duration: signal.duration(),
         parts,
     })
+}
+
+/// The world's vertical read from the page's text, `X,Y,Z` (any length) or
+/// an axis (`x`, `-z`, …), as the CLI's `--vertical` reads it
+/// ([`crate::sim::split::parse_vertical`]): `[x, y, z]`, or an error with
+/// field `vertical`.
+#[wasm_bindgen(js_name = parseVertical)]
+pub fn parse_vertical(text: &str) -> Result<Vec<f64>, JsValue> {
+    Ok(crate::sim::split::parse_vertical(text).js()?.to_vec())
 }
 
 /// The reference signal for the chart, thinned to at most `max_points`
@@ -147,7 +152,8 @@ impl Simulation {
     /// run-steps finished (fractional: the runs advance together). Returns
     /// `{first_run, count, curve_len, metrics, curves}` where `metrics`
     /// holds (rms, final, max) per run in rad and `curves` θ (rad) at the
-    /// curve points, run-major.
+    /// curve points, run-major; with a vertical also `tilt_metrics`,
+    /// `heading_metrics`, `tilt_curves`, `heading_curves`, shaped the same.
     pub fn simulate(
         &self,
         start: f64,
@@ -205,13 +211,47 @@ pub(crate) fn metrics_from_flat(flat: &[f64]) -> Vec<RunMetrics> {
 }
 
 fn partial_to_js(set: &RunSet) -> Result<JsValue, JsValue> {
-    Ok(Obj::new()
+    let obj = Obj::new()
         .num("first_run", set.first_run as f64)?
         .num("count", set.len() as f64)?
         .num("curve_len", set.curve_len as f64)?
         .f64s("metrics", &flat_metrics(&set.metrics))?
-        .f64s("curves", &set.curves)?
+        .f64s("curves", &set.curves)?;
+    // Only a scenario with a vertical carries the split: the plain path sends θ alone.
+    let Some(split) = &set.split else {
+        return Ok(obj.done());
+    };
+    Ok(obj
+        .f64s("tilt_metrics", &flat_metrics(&split.tilt))?
+        .f64s("heading_metrics", &flat_metrics(&split.heading))?
+        .f64s("tilt_curves", &split.tilt_curves)?
+        .f64s("heading_curves", &split.heading_curves)?
         .done())
+}
+
+/// Metrics (three per run) and curves (`curve_len` per run) of `count` runs
+/// read from fields `metrics_key` and `curves_key` of partial `v`.
+fn metrics_and_curves(
+    v: &JsValue,
+    (metrics_key, curves_key): (&str, &str),
+    first_run: u64,
+    count: usize,
+    curve_len: usize,
+) -> Result<(Vec<RunMetrics>, Vec<f64>), JsValue> {
+    let what = "partial result";
+    let m = get_f64s(v, metrics_key, what)?;
+    let curves = get_f64s(v, curves_key, what)?;
+    if m.len() != 3 * count || curves.len() != count * curve_len {
+        return Err(usage(format!(
+            "partial result from run {first_run}: {count} runs need {} values in `{metrics_key}` \
+             and {} in `{curves_key}`, got {} and {}",
+            3 * count,
+            count * curve_len,
+            m.len(),
+            curves.len()
+        )));
+    }
+    Ok((metrics_from_flat(&m), curves))
 }
 
 fn partial_from_js(v: &JsValue) -> Result<RunSet, JsValue> {
@@ -219,24 +259,26 @@ fn partial_from_js(v: &JsValue) -> Result<RunSet, JsValue> {
     let first_run = get_num(v, "first_run", what)? as u64;
     let count = get_num(v, "count", what)? as usize;
     let curve_len = get_num(v, "curve_len", what)? as usize;
-    let m = get_f64s(v, "metrics", what)?;
-    let curves = get_f64s(v, "curves", what)?;
-    if m.len() != 3 * count || curves.len() != count * curve_len {
-        return Err(usage(format!(
-            "partial result from run {first_run}: {count} runs need {} metrics and {} curve \
-             values, got {} and {}",
-            3 * count,
-            count * curve_len,
-            m.len(),
-            curves.len()
-        )));
-    }
+    let read = |keys| metrics_and_curves(v, keys, first_run, count, curve_len);
+    let (metrics, curves) = read(("metrics", "curves"))?;
+    let split = if js_sys::Reflect::has(v, &"tilt_metrics".into())? {
+        let (tilt, tilt_curves) = read(("tilt_metrics", "tilt_curves"))?;
+        let (heading, heading_curves) = read(("heading_metrics", "heading_curves"))?;
+        Some(SplitRuns {
+            tilt,
+            heading,
+            tilt_curves,
+            heading_curves,
+        })
+    } else {
+        None
+    };
     Ok(RunSet {
         first_run,
-        metrics: metrics_from_flat(&m),
+        metrics,
         curve_len,
         curves,
-        split: None,
+        split,
     })
 }
 
@@ -280,6 +322,17 @@ fn summarize_prefix(
                 runs.to_string()
             } else {
                 format!("r with r ≤ {runs}")
+            }
+        )));
+    }
+    if set.split.is_some() != p.vertical().is_some() {
+        return Err(usage(format!(
+            "partial results {} tilt and heading but the scenario {} a vertical",
+            if set.split.is_some() { "carry" } else { "lack" },
+            if p.vertical().is_some() {
+                "gives"
+            } else {
+                "gives no"
             }
         )));
     }
@@ -387,19 +440,101 @@ mod tests {
         assert!(Simulation::new(js(&scenario()), 5).is_err());
     }
 
+    /// With a vertical, every part's partials carry the split: ranges cut
+    /// at no multiple of the lane count, simulated by separate
+    /// `Simulation`s and merged, give the summary of one native shot, tilt
+    /// and heading included (bits); an estimate of runs 0..r is the one-shot
+    /// summary of r runs. The parts' split is not empty: heading and tilt
+    /// are each > 0 and at most θ run by run is checked in tests/tilt_heading.rs.
+    #[wasm_bindgen_test]
+    fn split_ranges_merge_to_one_shot_for_tilt_and_heading() {
+        let mut sc = scenario();
+        sc.vertical = Some([0.3, -0.2, 9.8]);
+        for (i, (_, one)) in sc.breakdown().unwrap().into_iter().enumerate() {
+            let want = one.run().unwrap();
+            let (tilt, heading) = (want.tilt.as_ref().unwrap(), want.heading.as_ref().unwrap());
+            assert!(
+                tilt.final_deg.max > 0.0 && heading.final_deg.max > 0.0,
+                "part {i}"
+            );
+            let sims: Vec<Simulation> = (0..3)
+                .map(|_| Simulation::new(js(&sc), i).unwrap())
+                .collect();
+            let n = sims[0].runs();
+            let (a, b) = ((n / 3.0).floor(), (2.0 * n / 3.0).floor());
+            let parts = Array::new();
+            parts.push(&sims[2].simulate(b, n, None).unwrap());
+            parts.push(&sims[0].simulate(0.0, a, None).unwrap());
+            parts.push(&sims[1].simulate(a, b, None).unwrap());
+            let got: Summary =
+                serde_wasm_bindgen::from_value(summarize(js(&sc), i, parts).unwrap()).unwrap();
+            assert_eq!(got, want, "part {i}");
+        }
+        let sim = Simulation::new(js(&sc), 4).unwrap();
+        let parts = Array::new();
+        parts.push(&sim.simulate(0.0, 13.0, None).unwrap());
+        let got: Summary =
+            serde_wasm_bindgen::from_value(estimate(js(&sc), 4, parts).unwrap()).unwrap();
+        let mut first = sc.breakdown().unwrap().swap_remove(4).1;
+        first.runs = 13;
+        assert_eq!(got, first.run().unwrap());
+        assert!(got.tilt.is_some() && got.heading.is_some());
+    }
+
+    /// Without a vertical a partial carries θ alone (no split fields), and
+    /// partials whose split does not match the scenario are refused rather
+    /// than summarised without it.
+    #[wasm_bindgen_test]
+    fn the_split_travels_only_with_a_vertical() {
+        let plain = scenario();
+        let mut split = scenario();
+        split.vertical = Some([0.0, 0.0, 1.0]);
+        let p = Simulation::new(js(&plain), 2)
+            .unwrap()
+            .simulate(0.0, 37.0, None)
+            .unwrap();
+        assert!(!js_sys::Reflect::has(&p, &"tilt_metrics".into()).unwrap());
+        let parts = Array::new();
+        parts.push(&p);
+        let e = summarize(js(&split), 2, parts).err().unwrap();
+        assert!(message(e).contains("lack tilt and heading"));
+        let q = Simulation::new(js(&split), 2)
+            .unwrap()
+            .simulate(0.0, 37.0, None)
+            .unwrap();
+        let parts = Array::new();
+        parts.push(&q);
+        let e = summarize(js(&plain), 2, parts).err().unwrap();
+        assert!(message(e).contains("carry tilt and heading"));
+    }
+
+    /// The page's vertical is read as the CLI reads it; a bad one is an
+    /// error at field `vertical`, as is a scenario's zero vertical at plan.
+    #[wasm_bindgen_test]
+    fn a_bad_vertical_is_an_error_at_its_field() {
+        assert_eq!(parse_vertical(" -x ").unwrap(), vec![-1.0, 0.0, 0.0]);
+        assert_eq!(
+            parse_vertical("0, 0.5, 9.81").unwrap(),
+            vec![0.0, 0.5, 9.81]
+        );
+        let field = |e: &JsValue| {
+            js_sys::Reflect::get(e, &"field".into())
+                .unwrap()
+                .as_string()
+        };
+        for bad in ["up", "0,0", "0,0,0", "1,nan,0"] {
+            let e = parse_vertical(bad).err().unwrap();
+            assert_eq!(field(&e).as_deref(), Some("vertical"), "{bad}");
+        }
+        let mut sc = scenario();
+        sc.vertical = Some([0.0; 3]);
+        let e = plan(js(&sc)).err().unwrap();
+        assert_eq!(field(&e).as_deref(), Some("vertical"));
+    }
+
     /// A bad figure inside the scenario's spec is reported at its own field
     /// by plan() (the JS object read through the path tracker, then
     /// validation), so the page marks that control and not all of `noise`.
-    #[wasm_bindgen_test]
-    fn a_vertical_is_refused_rather_than_dropped() {
-        let mut sc = scenario();
-        sc.vertical = Some([0.0, 0.0, 1.0]);
-        let e = plan(js(&sc)).err().unwrap();
-        let field = js_sys::Reflect::get(&e, &"field".into()).unwrap();
-        assert_eq!(field.as_string().as_deref(), Some("vertical"));
-        assert!(message(e).contains("tilt and heading"));
-    }
-
     #[wasm_bindgen_test]
     fn spec_errors_keep_their_path_through_plan() {
         for (noise, field) in [

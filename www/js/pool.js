@@ -31,7 +31,9 @@
  * @typedef {{signal?: AbortSignal, onProgress?: Progress}} RunOptions
  * @typedef {{kind: string, name: string, runs: number, scenario: any}} PlanPart
  * @typedef {{scenario: any, samples: number, fs: number, duration: number, parts: PlanPart[]}} Plan the 'plan' answer
- * @typedef {{first_run: number, count: number, curve_len: number, metrics: Float64Array, curves: Float64Array}} Partial
+ * @typedef {{first_run: number, count: number, curve_len: number, metrics: Float64Array, curves: Float64Array,
+ *   tilt_metrics?: Float64Array, heading_metrics?: Float64Array, tilt_curves?: Float64Array,
+ *   heading_curves?: Float64Array}} Partial runs of a part (rad); the split's fields only with a vertical
  * @typedef {{table: any, csv: string, jobs: Job[], run_steps: number, reduce_ms: number}} StudyResult
  */
 
@@ -54,6 +56,17 @@ const MIN_RUNS = 16;
 export const FIRST_RUNS = 32;
 /** Final summaries kept by part scenario (JSON), most recent last. */
 const CACHE_SIZE = 64;
+
+/**
+ * The buffers of a partial result, to transfer: every Float64Array in it
+ * (θ's metrics and curves and, with a vertical, the tilt's and heading's).
+ * @param {Partial} p
+ * @returns {ArrayBuffer[]}
+ */
+const partialBuffers = (p) =>
+  Object.values(p).flatMap((a) =>
+    a instanceof Float64Array ? [/** @type {ArrayBuffer} */ (a.buffer)] : [],
+  );
 
 /** @type {Promise<WebAssembly.Module> | null} */
 let compiled = null;
@@ -424,7 +437,7 @@ export class Pool {
       members,
       byJob.map((parts, j) => ({
         message: { op: 'summarize', key, part: todo[j], partials: parts },
-        transfer: parts.flatMap((p) => [p.metrics.buffer, p.curves.buffer]),
+        transfer: parts.flatMap(partialBuffers),
       })),
     );
   }

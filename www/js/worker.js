@@ -5,7 +5,8 @@
 //   {id, op: 'plan',      scenario}                     → plan (parts, runs, samples)
 //   {id, op: 'preview',   scenario, points}             → signal for the chart
 //   {id, op: 'load',      key, scenario}                → keeps the scenario under `key`
-//   {id, op: 'simulate',  key, part, start, end}        → partial runs (Float64Arrays, transferred)
+//   {id, op: 'simulate',  key, part, start, end}        → partial runs (Float64Arrays, transferred;
+//                                                          with a vertical also tilt's and heading's)
 //   {id, op: 'summarize', key, part, partials}          → summary of one part (degrees)
 //   {id, op: 'estimate',  key, part, partials}          → summary of the runs 0..r the partials cover
 //   {id, op: 'import',    bytes, options, strides}      → a CSV recording: {report, fs, omega (Float64Array)[, strides]}
@@ -88,7 +89,11 @@ function handle(m) {
       return [null, []];
     case 'simulate': {
       const r = simulation(m.key, m.part).simulate(m.start, m.end, throttledProgress(m.id));
-      return [r, [r.metrics.buffer, r.curves.buffer]];
+      // every Float64Array of the partial: θ's and, with a vertical, tilt's and heading's
+      const buffers = Object.values(r).flatMap((a) =>
+        a instanceof Float64Array ? [a.buffer] : [],
+      );
+      return [r, buffers];
     }
     case 'summarize':
       if (loaded.key !== m.key) throw new Error(`scenario ${m.key} was not loaded`);
