@@ -20,7 +20,7 @@
 // plain function.
 
 import * as core from './core.js';
-import { thetaChart, signalChart, saveButton } from './charts.js';
+import { thetaChart, signalChart, saveButton, xyChart } from './charts.js';
 import * as compare from './compare.js';
 import * as csv from './csv.js';
 import * as estimate from './estimate.js';
@@ -255,6 +255,8 @@ export function scenario() {
   sc.noise = s.noise_mode === 'spec' ? spec.noiseInput() : noise(s, signalFs(s));
   sc.runs = num('runs', 'Monte Carlo runs', { min: 1, integer: true });
   sc.seed = num('seed', 'seed', { min: 0, integer: true });
+  // the core reads the vertical (an error names field `vertical`, which marks its input)
+  if (s.split_on === '1') sc.vertical = core.vertical(fields.vertical.value);
   return sc;
 }
 
@@ -527,6 +529,12 @@ function render(r) {
   results.showShares($('shares'), r.headline.shares);
   results.showWarnings($('warnings'), r.plan.parts, r.summaries);
   results.showTable(F.byId('table', HTMLTableElement).tBodies[0], r.plan.parts, r.summaries);
+  results.showTiltHeading(
+    $('tilt-heading'),
+    F.byId('tilt-table', HTMLTableElement).tBodies[0],
+    r.plan.parts,
+    r.summaries,
+  );
   const sig = r.scenario.signal.constant
     ? `constant ω = (${r.scenario.signal.constant.omega.map((/** @type {number} */ w) => fmt(w)).join(', ')}) rad/s`
     : r.scenario.signal.samples
@@ -568,6 +576,9 @@ function drawCharts() {
   const theta = thetaChart($('chart-theta'), summary.curve, r.plan.parts[i].name, marks);
   const sig = signalChart($('chart-signal'), r.preview);
   charts = [theta, sig];
+  results.showTiltCurve(F.byId('tilt-curve', HTMLTableElement).tBodies[0], summary);
+  $('chart-tilt').replaceChildren();
+  if (summary.tilt && summary.heading) charts.push(tiltChart(summary, r.plan.parts[i].name));
   saveButton($('chart-theta'), () => theta, 'gyrodrift-theta.png', `θ(t), ${r.plan.parts[i].name}`);
   saveButton(
     $('chart-signal'),
@@ -576,6 +587,33 @@ function drawCharts() {
     'the signal |ω| and ωx, ωy, ωz, rad/s',
   );
   compare.redraw();
+}
+
+/**
+ * θ, tilt and heading over time of one part (median, and p95 dashed), degrees.
+ * @param {any} s the part's summary (with tilt and heading)
+ * @param {string} name
+ */
+function tiltChart(s, name) {
+  return xyChart($('chart-tilt'), {
+    title: `θ, tilt and heading over time, ${name}`,
+    x: s.curve.t,
+    xLabel: 't, s',
+    yLabel: 'angle, °',
+    series: [
+      { label: 'θ median', y: s.curve.p50_deg, points: false, color: '#555' },
+      { label: 'tilt median', y: s.tilt.curve.p50_deg, points: false, color: '#1d4e89' },
+      { label: 'tilt p95', y: s.tilt.curve.p95_deg, points: false, dash: true, color: '#1d4e89' },
+      { label: 'heading median', y: s.heading.curve.p50_deg, points: false, color: '#d35400' },
+      {
+        label: 'heading p95',
+        y: s.heading.curve.p95_deg,
+        points: false,
+        dash: true,
+        color: '#d35400',
+      },
+    ],
+  });
 }
 
 /**
@@ -622,15 +660,42 @@ function resultsCsv(r) {
     ])) {
       rows.push([p.kind, s.runs, m, st.mean, st.sd, st.min, st.p5, st.p50, st.p95, st.max]);
     }
+    for (const angle of s.tilt && s.heading ? ['tilt', 'heading'] : []) {
+      for (const m of ['rms', 'final', 'max']) {
+        const st = s[angle][`${m}_deg`];
+        rows.push([
+          p.kind,
+          s.runs,
+          `${angle}_${m}`,
+          st.mean,
+          st.sd,
+          st.min,
+          st.p5,
+          st.p50,
+          st.p95,
+          st.max,
+        ]);
+      }
+    }
   });
   rows.push([]);
+  // per part: θ's curve, then with a vertical the tilt's and the heading's
+  /** @type {[string, any][]} */
+  const curves = r.plan.parts.flatMap((p, i) => {
+    const s = r.summaries[i];
+    /** @type {[string, any][]} */
+    const own = [[p.kind, s.curve]];
+    if (s.tilt && s.heading)
+      own.push([`${p.kind}_tilt`, s.tilt.curve], [`${p.kind}_heading`, s.heading.curve]);
+    return own;
+  });
   rows.push([
     't_s',
-    ...r.plan.parts.flatMap((p) => [
-      `${p.kind}_mean_deg`,
-      `${p.kind}_p5_deg`,
-      `${p.kind}_p95_deg`,
-      `${p.kind}_p50_deg`,
+    ...curves.flatMap(([name]) => [
+      `${name}_mean_deg`,
+      `${name}_p5_deg`,
+      `${name}_p95_deg`,
+      `${name}_p50_deg`,
     ]),
   ]);
   const len = Math.max(...r.summaries.map((s) => s.curve.t.length));
@@ -638,9 +703,9 @@ function resultsCsv(r) {
     const t = r.summaries.find((s) => s.curve.t.length > j).curve.t[j];
     rows.push([
       t,
-      ...r.summaries.flatMap((s) =>
-        j < s.curve.t.length
-          ? [s.curve.mean_deg[j], s.curve.p5_deg[j], s.curve.p95_deg[j], s.curve.p50_deg[j]]
+      ...curves.flatMap(([, c]) =>
+        j < c.mean_deg.length
+          ? [c.mean_deg[j], c.p5_deg[j], c.p95_deg[j], c.p50_deg[j]]
           : ['', '', '', ''],
       ),
     ]);
@@ -667,6 +732,11 @@ function init() {
     controls,
   });
   $('curve-part').addEventListener('change', drawCharts);
+  // a vertical typed by hand is no longer the one a source gave (F.setVertical)
+  fields.vertical.addEventListener(
+    'input',
+    (e) => e.isTrusted && ($('vertical-source').textContent = ''),
+  );
   fields.threshold_deg.addEventListener('input', drawCharts);
   $('dl-json').addEventListener(
     'click',
@@ -718,6 +788,8 @@ function init() {
       result: () => lastResult,
       estimates: () => estimates,
       runs: compare.kept,
+      setVertical: (/** @type {number[]} */ v, /** @type {string} */ source) =>
+        F.setVertical(form, v, source),
     };
   }
   document.documentElement.dataset.ready = '1';

@@ -108,6 +108,15 @@ export const crossings = (curve, deg) => gd.crossings(curve, deg);
 /** A scenario's cost on `workers` workers. @param {any} scenario @param {number} workers @returns {Cost} */
 export const cost = (scenario, workers) => gd.cost(scenario, workers);
 
+/**
+ * The world's vertical read from text as the CLI's `--vertical` reads it:
+ * an axis (`z`, `-x`, …) or `X,Y,Z` of any length; an error with field
+ * `vertical` otherwise.
+ * @param {string} text
+ * @returns {number[]}
+ */
+export const vertical = (text) => Array.from(gd.parseVertical(text));
+
 /** A study column's header in words with its unit. @param {string} id */
 export const columnLabel = (id) => gd.columnLabel(id);
 

@@ -73,6 +73,25 @@ export function applyState(form, s) {
   }
 }
 
+/**
+ * Sets the calculator's vertical (the world's up in the sensor frame at
+ * t = 0, any length) and turns "Split into tilt and heading" on, with a
+ * note of where the vector came from beside the input ("the recording's
+ * accelerometer at rest", "the built-in model gait:shank"); the page then
+ * updates as after a typed change (the form's input event). The hook for
+ * sources of the vertical other than typing; typing over it clears the note.
+ * @param {HTMLFormElement} form the calculator's form
+ * @param {number[]} v X, Y, Z
+ * @param {string} source
+ */
+export function setVertical(form, v, source) {
+  const f = fields(form);
+  f.split_on.checked = true;
+  f.vertical.value = v.map((x) => String(x)).join(', ');
+  $('vertical-source').textContent = `from ${source}`;
+  f.vertical.dispatchEvent(new Event('input', { bubbles: true }));
+}
+
 /** A bad input: the message names the field and says what was expected. */
 export class InputError extends Error {}
 

@@ -9,6 +9,7 @@
 //   plan.parts + summaries ─ core.headline ─► #headline (sentence) + #shares (bar)
 //   summaries[i].warnings  ─► #warnings
 //   summaries[i].curve + threshold ─ core.crossings ─► #threshold-time (and the chart's marks)
+//   summaries[i].tilt, .heading (with a vertical) ─► #tilt-table, #tilt-curve
 
 import * as core from './core.js';
 import { $, numberSpan, sig3 } from './form.js';
@@ -155,6 +156,97 @@ export function showTable(tbody, parts, summaries) {
         cell([numberSpan(s.rms_deg.p5), ' – ', numberSpan(s.rms_deg.p95)]),
         cell(pm(s.final_deg)),
         cell(pm(s.max_deg)),
+      );
+      return tr;
+    }),
+  );
+}
+
+/** The parts of θ the split shows, as the summaries name them. */
+const SPLIT = /** @type {const} */ (['tilt', 'heading']);
+
+/**
+ * The tilt and heading of every part (summaries with a vertical): per part
+ * and angle, the final median and p95, the RMS mean and the max mean
+ * (degrees, full values in data-value; data-testid
+ * `ANGLE-WHAT-KIND`, e.g. heading-final-p50-combined). Hidden when the
+ * summaries carry no split.
+ * @param {HTMLElement} section
+ * @param {HTMLTableSectionElement} tbody
+ * @param {Part[]} parts
+ * @param {any[]} summaries
+ */
+export function showTiltHeading(section, tbody, parts, summaries) {
+  section.hidden = !summaries.every((s) => s.tilt && s.heading);
+  if (section.hidden) return tbody.replaceChildren();
+  tbody.replaceChildren(
+    ...parts.flatMap((p, i) =>
+      SPLIT.map((angle, k) => {
+        const s = summaries[i][angle];
+        const tr = document.createElement('tr');
+        tr.dataset.kind = p.kind;
+        if (k === 0) {
+          const th = document.createElement('th');
+          th.scope = 'row';
+          th.rowSpan = SPLIT.length;
+          th.textContent = p.name;
+          tr.append(th);
+        }
+        /** @param {number} v @param {string} what */
+        const cell = (v, what) => {
+          const td = document.createElement('td');
+          td.append(numberSpan(v, '°', `${angle}-${what}-${p.kind}`));
+          return td;
+        };
+        tr.append(
+          Object.assign(document.createElement('td'), { textContent: angle }),
+          cell(s.final_deg.p50, 'final-p50'),
+          cell(s.final_deg.p95, 'final-p95'),
+          cell(s.rms_deg.mean, 'rms-mean'),
+          cell(s.max_deg.mean, 'max-mean'),
+        );
+        return tr;
+      }),
+    ),
+  );
+}
+
+/** Rows of the tilt-and-heading curve table: every tenth of the curve's points and the last. */
+const CURVE_ROWS = 10;
+
+/**
+ * θ, tilt and heading of one part's summary `s` over time at about
+ * CURVE_ROWS + 1 of its curve points (the first, every tenth, the last):
+ * time, θ median, tilt median and p95, heading median and p95 (degrees;
+ * data-value the full value, data-index the curve point).
+ * @param {HTMLTableSectionElement} tbody
+ * @param {any} s
+ */
+export function showTiltCurve(tbody, s) {
+  if (!s.tilt || !s.heading) return tbody.replaceChildren();
+  const n = s.curve.t.length;
+  const rows = [
+    ...new Set(
+      Array.from({ length: CURVE_ROWS + 1 }, (_, j) => Math.round((j * (n - 1)) / CURVE_ROWS)),
+    ),
+  ];
+  tbody.replaceChildren(
+    ...rows.map((j) => {
+      const tr = document.createElement('tr');
+      tr.dataset.index = String(j);
+      /** @param {number} v @param {string} unit */
+      const cell = (v, unit) => {
+        const td = document.createElement('td');
+        td.append(numberSpan(v, unit));
+        return td;
+      };
+      tr.append(
+        cell(s.curve.t[j], 's'),
+        cell(s.curve.p50_deg[j], '°'),
+        cell(s.tilt.curve.p50_deg[j], '°'),
+        cell(s.tilt.curve.p95_deg[j], '°'),
+        cell(s.heading.curve.p50_deg[j], '°'),
+        cell(s.heading.curve.p95_deg[j], '°'),
       );
       return tr;
     }),
