@@ -131,6 +131,7 @@ test('a bad vertical is an error at its input; setVertical fills it with its sou
     // Typing over it: the note of the source goes; the split off: no vertical, no split shown.
     await input.fill('-z');
     assert.equal(await page.getByTestId('vertical-source').textContent(), '');
+    assert.equal(await page.getByTestId('vertical-source').isHidden(), true);
     await page.getByTestId('split-on').uncheck();
     assert.equal(await page.evaluate(() => 'vertical' in window.gyrodrift.scenario()), false);
     await runAndWait(page);

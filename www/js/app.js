@@ -733,10 +733,11 @@ function init() {
   });
   $('curve-part').addEventListener('change', drawCharts);
   // a vertical typed by hand is no longer the one a source gave (F.setVertical)
-  fields.vertical.addEventListener(
-    'input',
-    (e) => e.isTrusted && ($('vertical-source').textContent = ''),
-  );
+  fields.vertical.addEventListener('input', (e) => {
+    if (!e.isTrusted) return;
+    $('vertical-source').textContent = '';
+    $('vertical-source').hidden = true;
+  });
   fields.threshold_deg.addEventListener('input', drawCharts);
   $('dl-json').addEventListener(
     'click',

@@ -88,7 +88,9 @@ export function setVertical(form, v, source) {
   const f = fields(form);
   f.split_on.checked = true;
   f.vertical.value = v.map((x) => String(x)).join(', ');
-  $('vertical-source').textContent = `from ${source}`;
+  const note = $('vertical-source');
+  note.textContent = `from ${source}`;
+  note.hidden = false;
   f.vertical.dispatchEvent(new Event('input', { bubbles: true }));
 }
 
