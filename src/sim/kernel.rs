@@ -202,15 +202,11 @@ fn simulate_lanes<const L: usize>(p: &Group, runs: &[u64], out: Out) {
         base
     };
     let base = grow(out.curves);
-    let mut empty = SplitRuns::default();
-    let split = out.split.is_some();
-    let s = out.split.unwrap_or(&mut empty);
-    // Without a split its curves stay empty: the plain path allocates θ's only.
-    let (tilt_base, heading_base) = if split {
-        (grow(&mut s.tilt_curves), grow(&mut s.heading_curves))
-    } else {
-        (0, 0)
-    };
+    // Only with a vertical: the split's curves and where this range's begin.
+    let mut split = out.split.map(|s| {
+        let (tilt, heading) = (grow(&mut s.tilt_curves), grow(&mut s.heading_curves));
+        (s, tilt, heading)
+    });
     let n = p.ideal.len() as u64;
     let mut ideal = IdealBlock::new();
     let mut done = 0u64;
@@ -218,23 +214,17 @@ fn simulate_lanes<const L: usize>(p: &Group, runs: &[u64], out: Out) {
         let span = |b: usize| b + w * WAVE * m..b + (w * WAVE + wave.len()) * m;
         let mut sink = Sink {
             theta: &mut out.curves[span(base)],
-            tilt: if split {
-                &mut s.tilt_curves[span(tilt_base)]
-            } else {
-                &mut []
-            },
-            heading: if split {
-                &mut s.heading_curves[span(heading_base)]
-            } else {
-                &mut []
-            },
             metrics: out.metrics,
-            tilt_metrics: &mut s.tilt,
-            heading_metrics: &mut s.heading,
+            split: split.as_mut().map(|(s, tilt, heading)| SplitSink {
+                tilt: &mut s.tilt_curves[span(*tilt)],
+                heading: &mut s.heading_curves[span(*heading)],
+                tilt_metrics: &mut s.tilt,
+                heading_metrics: &mut s.heading,
+            }),
         };
         let progress = &mut |steps: u64| (out.progress)(done + steps);
         let sink = &mut sink;
-        match (p.measurement.is_some(), split) {
+        match (p.measurement.is_some(), sink.split.is_some()) {
             (true, true) => run_wave::<L, true, true>(p, wave, &mut ideal, sink, progress),
             (true, false) => run_wave::<L, true, false>(p, wave, &mut ideal, sink, progress),
             (false, true) => run_wave::<L, false, true>(p, wave, &mut ideal, sink, progress),
@@ -244,14 +234,19 @@ fn simulate_lanes<const L: usize>(p: &Group, runs: &[u64], out: Out) {
     }
 }
 
-/// Where one wave's results go: its rows of θ, tilt and heading curve
-/// points (`m` per run; tilt and heading empty without a vertical) and the
-/// per-run metrics.
+/// Where one wave's results go: its rows of θ curve points (`m` per run),
+/// the per-run metrics and, with a vertical only, the split's.
 struct Sink<'a> {
-    theta: &'a mut [f64],   // rad
+    theta: &'a mut [f64], // rad
+    metrics: &'a mut Vec<RunMetrics>,
+    split: Option<SplitSink<'a>>,
+}
+
+/// Where one wave's tilt and heading go: rows of curve points as
+/// [`Sink::theta`] and the per-run metrics.
+struct SplitSink<'a> {
     tilt: &'a mut [f64],    // rad
     heading: &'a mut [f64], // rad
-    metrics: &'a mut Vec<RunMetrics>,
     tilt_metrics: &'a mut Vec<RunMetrics>,
     heading_metrics: &'a mut Vec<RunMetrics>,
 }
@@ -330,16 +325,17 @@ fn run_wave<const L: usize, const MEASURED: bool, const SPLIT: bool>(
     let mut wave = Wave::<L>::new(p, runs);
     // On the stack (≈ 120 KB with the ideal block): the heap holds results only.
     let mut buf = Buffers::<L>::new();
-    let mut vertical = VerticalTrack::new(p.vertical.unwrap_or([0.0, 0.0, 1.0]));
+    // The vertical after each step of the block (the SPLIT variant only).
+    let mut vertical = p.vertical.filter(|_| SPLIT).map(VerticalTrack::new);
     let (n, m) = (p.ideal.len(), p.curve_steps.len());
     let mut start = 0usize;
     let mut blocks = 0usize;
     while start < n {
         p.ideal.fill(start, ideal);
-        if SPLIT {
-            vertical.fill(ideal);
+        if let Some(track) = &mut vertical {
+            track.fill(ideal);
         }
-        let v = &vertical.at;
+        let v = vertical.as_ref().map_or(&[][..], |track| &track.at[..]);
         for g in wave.full.iter_mut() {
             g.advance::<MEASURED, SPLIT>(p, ideal, v, &mut buf.full, sink, m);
         }
@@ -387,9 +383,9 @@ struct GroupRun<const L: usize> {
     noise: LaneNoise<L>,
     bias: [[f64; L]; 3], // residual bias per axis and lane, times Δt/2: rad
     state: ErrorState<L>,
-    split: SplitState<L>, // tilt and heading (the SPLIT variant only)
-    row: usize,           // the group's first run in the wave (curve rows)
-    next: usize,          // index of the next curve point to keep
+    split: Option<SplitState<L>>, // tilt and heading, with a vertical only
+    row: usize,                   // the group's first run in the wave (curve rows)
+    next: usize,                  // index of the next curve point to keep
 }
 
 impl<const L: usize> GroupRun<L> {
@@ -406,7 +402,7 @@ impl<const L: usize> GroupRun<L> {
             noise,
             bias,
             state: ErrorState::new(),
-            split: SplitState::new(),
+            split: p.vertical.map(|_| SplitState::new()),
             row,
             next: 0,
         }
@@ -425,7 +421,7 @@ impl<const L: usize> GroupRun<L> {
         &mut self,
         p: &Group,
         ideal: &IdealBlock,
-        v: &[[f64; 3]; BLOCK],
+        v: &[[f64; 3]],
         (add, normals, steps): &mut Scratch<L>,
         sink: &mut Sink,
         m: usize,
@@ -446,34 +442,38 @@ impl<const L: usize> GroupRun<L> {
         self.state
             .propagate(&mut steps[..len], &ideal.inverse_increments[..len]);
         let rows = self.row * m..(self.row + L) * m;
-        // The metrics in locals (registers) through the block.
-        let (mut state, mut split, mut next) = (self.state, self.split, self.next);
+        // The metrics in locals (registers) through the block; the plain
+        // path (no SPLIT) has no split state to carry.
+        let (mut state, mut next) = (self.state, self.next);
+        let mut split = if SPLIT { self.split } else { None };
         for (i, q) in steps[..len].iter().enumerate() {
             let q = q.map(V);
             state.measure(q);
-            if SPLIT {
+            if let Some(split) = &mut split {
                 split.step(&q, v[i]);
             }
             let k = ideal.start + i + 1;
             if next < m && p.curve_steps[next] == k {
                 keep(&mut sink.theta[rows.clone()], m, next, state.theta);
-                if SPLIT {
-                    keep(&mut sink.tilt[rows.clone()], m, next, split.tilt);
-                    keep(&mut sink.heading[rows.clone()], m, next, split.heading);
+                if let (Some(split), Some(to)) = (&split, &mut sink.split) {
+                    keep(&mut to.tilt[rows.clone()], m, next, split.tilt);
+                    keep(&mut to.heading[rows.clone()], m, next, split.heading);
                 }
                 next += 1;
             }
         }
         state.renormalise();
-        (self.state, self.split, self.next) = (state, split, next);
+        (self.state, self.next) = (state, next);
+        if SPLIT {
+            self.split = split;
+        }
     }
 
     /// Appends the group's metrics after `n` steps.
     fn finish<const SPLIT: bool>(&self, n: usize, sink: &mut Sink) {
         self.state.finish(n, sink.metrics);
-        if SPLIT {
-            self.split
-                .finish(n, sink.tilt_metrics, sink.heading_metrics);
+        if let (true, Some(split), Some(to)) = (SPLIT, &self.split, &mut sink.split) {
+            split.finish(n, to.tilt_metrics, to.heading_metrics);
         }
     }
 }
