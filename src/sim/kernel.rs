@@ -32,12 +32,14 @@
 //!
 //! The fast path uses short series (exact to double precision, see
 //! [`super::quat`]) for every lane; a lane outside their range is redone
-//! with `libm`. A run's result depends only on the prepared signal, the
-//! noise model, the seed and the run index — never on its lane, its group,
-//! the lane count or the instruction set chosen at run time ([`Isa`]) —
-//! because every lane performs the same IEEE operations in the same order
-//! (Rust never fuses a·b + c).
+//! with `libm` — for the error angle, `libm`'s atan computed in all lanes
+//! at once ([`super::atan`]). A run's result depends only on the prepared
+//! signal, the noise model, the seed and the run index — never on its
+//! lane, its group, the lane count or the instruction set chosen at run
+//! time ([`Isa`]) — because every lane performs the same IEEE operations
+//! in the same order (Rust never fuses a·b + c).
 
+use super::atan;
 use super::ideal::{IdealBlock, IdealIncrements};
 use super::lanes::V;
 use super::runs::RunMetrics;
@@ -655,14 +657,15 @@ fn exp_parts<const L: usize>(p2: V<L>) -> (V<L>, V<L>) {
 /// θ = 2·atan2(|vec|, |w|) = 4·atan(t), t = |vec| / (|q| + |w|), per lane.
 /// |q| = √(1 + e) is taken as 1 + e/2 (exact to double precision: δq is
 /// renormalised every block, so |e| < 1e-12 and e²/8 vanishes). The atan
-/// series below t = 1/8 (θ < 0.5 rad), `libm` beyond — chosen per lane, as
-/// in [`exp_parts`].
+/// series below t = 1/8 (θ < 0.5 rad), [`wide_angles`] beyond — chosen per
+/// lane, as in [`exp_parts`].
 #[inline(always)]
 fn angle<const L: usize>(qw: V<L>, qx: V<L>, qy: V<L>, qz: V<L>) -> V<L> {
     let s2 = qx * qx + qy * qy + qz * qz;
     let aw = qw.abs();
     let norm = 1.0 + 0.5 * ((s2 + aw * aw) - 1.0);
-    let t = s2.sqrt() / (norm + aw);
+    let s = s2.sqrt();
+    let t = s / (norm + aw);
     let t2 = t * t;
     let mut theta = 4.0
         * (t * (1.0
@@ -673,13 +676,37 @@ fn angle<const L: usize>(qw: V<L>, qx: V<L>, qy: V<L>, qz: V<L>) -> V<L> {
                             - t2 * (1.0 / 11.0
                                 - t2 * (1.0 / 13.0 - t2 * (1.0 / 15.0 - t2 * (1.0 / 17.0))))))))));
     if t.any_ge(SERIES_TAN) {
+        wide_angles(&mut theta, t, s, s2, aw);
+    }
+    theta
+}
+
+/// Beyond this t the exact t of [`angle_from_parts`] (|q| = √(s² + w²)
+/// rather than 1 + e/2, a relative difference below 1e-12) is surely
+/// beyond the series too: the 2⁻²⁰ margin dwarfs it.
+const SURELY_WIDE: f64 = SERIES_TAN * (1.0 + 1.0 / 1_048_576.0);
+
+/// θ ← [`angle_from_parts`]`(s², |w|)` in the lanes with t ≥ 1/8 (`s` =
+/// |vec|): 2·atan2(s, |w|) for all lanes at once ([`atan::atan2`], `libm`'s
+/// bits), and `angle_from_parts` itself in the rare lanes that the vector
+/// form does not cover (t within 2⁻²⁰ of 1/8, |w| < 2⁻⁶⁰).
+#[inline(always)]
+fn wide_angles<const L: usize>(theta: &mut V<L>, t: V<L>, s: V<L>, s2: V<L>, aw: V<L>) {
+    let (a, exact) = atan::atan2(s, aw);
+    let wide = 2.0 * a;
+    let mut slow = false;
+    for l in 0..L {
+        let beyond = t.0[l] >= SERIES_TAN;
+        theta.0[l] = if beyond { wide.0[l] } else { theta.0[l] };
+        slow |= beyond & !(exact[l] & (t.0[l] >= SURELY_WIDE));
+    }
+    if slow {
         for l in 0..L {
-            if t.0[l] >= SERIES_TAN {
+            if t.0[l] >= SERIES_TAN && !(exact[l] && t.0[l] >= SURELY_WIDE) {
                 theta.0[l] = angle_from_parts(s2.0[l], aw.0[l]);
             }
         }
     }
-    theta
 }
 
 #[cfg(test)]

@@ -24,6 +24,7 @@
 //! assert!((s.rms_deg.mean - 7.9399).abs() < 5e-5);
 //! ```
 
+pub mod atan;
 mod ideal;
 mod kernel;
 pub mod lanes;

@@ -19,8 +19,8 @@
 //! most θ_k. They run only in the kernel's `SPLIT = true` variant, chosen
 //! when the scenario gives a vertical ([`crate::sim::Prepared::with_vertical`]);
 //! the plain path is unchanged. The angles use the kernel's atan series per
-//! lane (`libm` beyond it, chosen per lane), so every instruction set gives
-//! the same bits.
+//! lane (`libm`'s atan beyond it, chosen per lane, [`super::atan`]), so
+//! every instruction set gives the same bits.
 //!
 //! ```
 //! use gyrodrift::{noise::{NoiseModel, ResidualBias}, signal::Signal, sim::Prepared};
@@ -34,6 +34,7 @@
 //! assert!((heading.final_deg.mean - s.final_deg.mean).abs() < 1e-9);
 //! ```
 
+use super::atan;
 use super::ideal::IdealBlock;
 use super::kernel::BLOCK;
 use super::lanes::V;
@@ -180,18 +181,32 @@ impl<const L: usize> SplitState<L> {
 }
 
 /// 2·atan2(√y2, x) for x ≥ 0, per lane: 4·atan(t), t = √y2 / (√(y2 + x²) + x),
-/// by the atan series below t = 1/8 and [`angle_from_parts`] beyond (per lane).
+/// by the atan series below t = 1/8 and [`angle_from_parts`] beyond (per
+/// lane): there 2·atan2(√y2, x), for all lanes at once by [`atan::atan2`]
+/// (`libm`'s bits), with `angle_from_parts` itself in the lanes it does
+/// not cover.
 #[inline(always)]
 fn half_atan2<const L: usize>(y2: V<L>, x: V<L>) -> V<L> {
-    let t = y2.sqrt() / ((y2 + x * x).sqrt() + x);
+    let s = y2.sqrt();
+    let t = s / ((y2 + x * x).sqrt() + x);
     let mut a = V::splat(0.0);
     for l in 0..L {
         a.0[l] = 4.0 * atan_series(t.0[l]);
     }
     if t.any_ge(SERIES_TAN) {
+        let (b, exact) = atan::atan2(s, x);
+        let wide = 2.0 * b;
+        let mut slow = false;
         for l in 0..L {
-            if t.0[l] >= SERIES_TAN {
-                a.0[l] = angle_from_parts(y2.0[l], x.0[l]);
+            let beyond = t.0[l] >= SERIES_TAN;
+            a.0[l] = if beyond { wide.0[l] } else { a.0[l] };
+            slow |= beyond & !exact[l];
+        }
+        if slow {
+            for l in 0..L {
+                if t.0[l] >= SERIES_TAN && !exact[l] {
+                    a.0[l] = angle_from_parts(y2.0[l], x.0[l]);
+                }
             }
         }
     }

@@ -1,0 +1,221 @@
+//! `libm::atan` for every lane of a [`V`] at once, with exactly `libm`'s
+//! bits: the same fdlibm algorithm (the reduction of x to one of five
+//! intervals, the same odd and even polynomials, the same constants, the
+//! same IEEE operations in the same order), with the interval chosen per
+//! lane by selects instead of branches. The kernel uses it for the error
+//! angles beyond the short atan series (large errors, as bias instability
+//! makes them), where it replaced one `libm::atan2` call per lane.
+//!
+//! ```
+//! use gyrodrift::sim::atan::{atan, IN_RANGE};
+//! use gyrodrift::sim::lanes::V;
+//! let x = V([0.3, 0.6, 1.0, 2.0]);
+//! assert!(IN_RANGE.contains(&0.3) && IN_RANGE.contains(&2.0));
+//! let a = atan(x);
+//! for l in 0..4 {
+//!     assert_eq!(a.0[l].to_bits(), libm::atan(x.0[l]).to_bits());
+//! }
+//! ```
+
+use super::lanes::V;
+
+/// The arguments [`atan`] takes: 2⁻²⁷ ≤ x < 2⁶⁶, where `libm::atan` goes
+/// through its reduction and polynomial (below, it returns x; beyond, π/2).
+pub const IN_RANGE: std::ops::Range<f64> = 7.450_580_596_923_828e-9..7.378_697_629_483_821e19;
+
+/// atan of the reduction's centres 0.5, 1, 1.5, ∞: high parts (fdlibm's
+/// bits, as `libm` spells them in hex).
+const ATANHI: [f64; 4] = bits([
+    0x3fdd_ac67_0561_bb4f,
+    0x3fe9_21fb_5444_2d18,
+    0x3fef_730b_d281_f69b,
+    0x3ff9_21fb_5444_2d18,
+]);
+
+/// Their low parts (fdlibm's).
+const ATANLO: [f64; 4] = bits([
+    0x3c7a_2b7f_222f_65e2,
+    0x3c81_a626_3314_5c07,
+    0x3c70_0788_7af0_cbbd,
+    0x3c91_a626_3314_5c07,
+]);
+
+/// The polynomial's coefficients (fdlibm's).
+const AT: [f64; 11] = bits([
+    0x3fd5_5555_5555_550d,
+    0xbfc9_9999_9998_ebc4,
+    0x3fc2_4924_9200_83ff,
+    0xbfbc_71c6_fe23_1671,
+    0x3fb7_45cd_c54c_206e,
+    0xbfb3_b0f2_af74_9a6d,
+    0x3fb1_0d66_a0d0_3d51,
+    0xbfad_de2d_52de_fd9a,
+    0x3fa9_7b4b_2476_0deb,
+    0xbfa2_b444_2c6a_6c2f,
+    0x3f90_ad3a_e322_da11,
+]);
+
+/// The doubles with these bit patterns.
+const fn bits<const N: usize>(b: [u64; N]) -> [f64; N] {
+    let mut f = [0.0; N];
+    let mut i = 0;
+    while i < N {
+        f[i] = f64::from_bits(b[i]);
+        i += 1;
+    }
+    f
+}
+
+/// atan x per lane, bit for bit `libm::atan(x)`, for lanes with x in
+/// [`IN_RANGE`] (x ≥ 0); other lanes get a meaningless value.
+#[inline(always)]
+pub fn atan<const L: usize>(x: V<L>) -> V<L> {
+    // The reduction: x' = num/den about the centre c = `id` (fdlibm's
+    // intervals, by the high word of x); below 7/16, x' = x/1 = x.
+    let (mut num, mut den, mut hi, mut lo) = ([0.0; L], [0.0; L], [0.0; L], [0.0; L]);
+    let mut direct = [false; L];
+    for l in 0..L {
+        let x = x.0[l];
+        let ix = (x.to_bits() >> 32) as u32 & 0x7fff_ffff;
+        let id = if ix < 0x3fdc_0000 {
+            direct[l] = true;
+            (num[l], den[l]) = (x, 1.0);
+            0
+        } else if ix < 0x3fe6_0000 {
+            (num[l], den[l]) = (2.0 * x - 1.0, 2.0 + x);
+            0
+        } else if ix < 0x3ff3_0000 {
+            (num[l], den[l]) = (x - 1.0, x + 1.0);
+            1
+        } else if ix < 0x4003_8000 {
+            (num[l], den[l]) = (x - 1.5, 1.0 + 1.5 * x);
+            2
+        } else {
+            (num[l], den[l]) = (-1.0, x);
+            3
+        };
+        (hi[l], lo[l]) = (ATANHI[id], ATANLO[id]);
+    }
+    let x = V(num) / V(den);
+    let z = x * x;
+    let w = z * z;
+    let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
+    let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
+    let poly = x * (s1 + s2);
+    let near = x - poly;
+    let far = V(hi) - ((poly - V(lo)) - x);
+    V(std::array::from_fn(|l| {
+        if direct[l] {
+            near.0[l]
+        } else {
+            far.0[l]
+        }
+    }))
+}
+
+/// Smallest w for which [`atan2`] takes a lane: `libm::atan2(s, w)` is
+/// `atan(s/w)` there for every 0 < s < 2 (far from its |s/w| > 2⁶⁴ case).
+const MIN_W: f64 = 8.673_617_379_884_035e-19; // 2⁻⁶⁰
+
+/// `libm::atan2(s, w)` per lane, bit for bit, for s, w ≥ 0, and which lanes
+/// that holds for: those with s < 2, w ≥ 2⁻⁶⁰ and s/w in [`IN_RANGE`],
+/// where `libm` computes atan(s/w) by [`atan`]. The caller does the other
+/// lanes with `libm` itself.
+#[inline(always)]
+pub fn atan2<const L: usize>(s: V<L>, w: V<L>) -> (V<L>, [bool; L]) {
+    let x = s / w;
+    let exact =
+        std::array::from_fn(|l| s.0[l] < 2.0 && w.0[l] >= MIN_W && IN_RANGE.contains(&x.0[l]));
+    (atan(x), exact)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every lane's bits against `libm::atan` on `xs` (4 at a time).
+    fn check(xs: &[f64]) {
+        for c in xs.chunks_exact(4) {
+            let a = atan(V([c[0], c[1], c[2], c[3]]));
+            for l in 0..4 {
+                assert_eq!(
+                    a.0[l].to_bits(),
+                    libm::atan(c[l]).to_bits(),
+                    "x = {:e}",
+                    c[l]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn lanes_give_libms_bits_across_every_interval() {
+        // 400 000 log-uniform arguments over the whole range (every one of
+        // the five intervals), then the interval edges and their neighbours.
+        let mut rng = crate::rng::stream(5, 0, crate::rng::Source::WhiteNoise);
+        use rand_core::RngCore;
+        let (a, b) = (IN_RANGE.start.ln(), IN_RANGE.end.ln());
+        let xs: Vec<f64> = (0..400_000)
+            .map(|_| {
+                let u = (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+                (a + u * (b - a)).exp()
+            })
+            .filter(|x| IN_RANGE.contains(x))
+            .collect();
+        check(&xs[..xs.len() / 4 * 4]);
+        let mut edges = vec![];
+        for hi in [
+            0x3e40_0000u64,
+            0x3fdc_0000,
+            0x3fe6_0000,
+            0x3ff3_0000,
+            0x4003_8000,
+        ] {
+            let e = f64::from_bits(hi << 32);
+            for d in [-2i64, -1, 0, 1, 2] {
+                let x = f64::from_bits((e.to_bits() as i64 + d) as u64);
+                if IN_RANGE.contains(&x) {
+                    edges.push(x);
+                }
+            }
+        }
+        edges.extend([0.25, 0.5, 1.0, 1.5, 2.0, 1e10, IN_RANGE.start]);
+        while !edges.len().is_multiple_of(4) {
+            edges.push(0.7);
+        }
+        check(&edges);
+    }
+
+    #[test]
+    fn atan2_gives_libms_bits_where_it_says_so() {
+        // Error-angle-like arguments: s in (0, 1], w in [0, 1], with w down
+        // to 0 (libm's π/2 cases, which atan2 must not claim).
+        let mut rng = crate::rng::stream(6, 0, crate::rng::Source::WhiteNoise);
+        use rand_core::RngCore;
+        let mut u = || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        let mut claimed = 0usize;
+        for k in 0..100_000 {
+            let s = V([u(), 1.0 - u() * 1e-3, u() * 1e-3, u()]);
+            let w = V([u(), u() * 1e-20, [0.0, 1.0, MIN_W][k % 3], u() * u()]);
+            let (a, exact) = atan2(s, w);
+            for l in 0..4 {
+                if exact[l] {
+                    claimed += 1;
+                    let b = libm::atan2(s.0[l], w.0[l]);
+                    assert_eq!(a.0[l].to_bits(), b.to_bits(), "{:e}, {:e}", s.0[l], w.0[l]);
+                }
+            }
+            assert!(!exact[1] && (w.0[2] != 0.0 || !exact[2]));
+        }
+        assert!(claimed > 250_000, "{claimed}");
+    }
+
+    #[test]
+    fn the_range_is_libms() {
+        // Just inside the range libm reduces; just outside it returns x or π/2.
+        assert_eq!(IN_RANGE.start.to_bits(), 0x3e40_0000u64 << 32);
+        assert_eq!(IN_RANGE.end.to_bits(), 0x4410_0000u64 << 32);
+        let below = f64::from_bits(IN_RANGE.start.to_bits() - 1);
+        assert_eq!(libm::atan(below), below);
+    }
+}
