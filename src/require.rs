@@ -50,8 +50,9 @@ use crate::error::{Error, Result};
 use crate::noise::spec::{flicker_floor_factor, BiasCapture, GyroSpec, GAUSS_MARKOV_ADEV_PEAK};
 use crate::noise::units::{self, Dimension, Quantity};
 use crate::noise::{BiasInstability, NoiseKind, NoiseModel, PerAxis, ResidualBias};
-use crate::signal::Signal;
-use crate::sim::{Prepared, RunSet};
+use crate::scenario::{NoiseInput, Scenario};
+use crate::signal::{Signal, SignalSource};
+use crate::sim::{Prepared, RunSet, Summary};
 use crate::stats::descriptive::percentile_sorted;
 use serde::{Deserialize, Serialize};
 
@@ -286,6 +287,28 @@ impl Knob {
             Knob::ScaleFactor => crate::noise::MAX_SCALE_FACTOR,
             _ => crate::noise::MAX_NOISE,
         }
+    }
+}
+
+/// The knob that searches `kind`: a residual bias drawn per run, or fixed
+/// along `rb_direction`; a bias instability as Gauss–Markov σ_B at `tau`
+/// (s), or as a random walk K when `random_walk`.
+///
+/// ```
+/// use gyrodrift::noise::NoiseKind;
+/// use gyrodrift::require::{knob_for, Knob};
+/// assert_eq!(knob_for(NoiseKind::BiasInstability, None, false, 100.0), Knob::GaussMarkov { tau: 100.0 });
+/// ```
+pub fn knob_for(kind: NoiseKind, rb_direction: Option<[f64; 3]>, random_walk: bool, tau: f64) -> Knob {
+    match kind {
+        NoiseKind::WhiteNoise => Knob::WhiteNoise,
+        NoiseKind::ScaleFactor => Knob::ScaleFactor,
+        NoiseKind::ResidualBias => match rb_direction {
+            Some(direction) => Knob::ResidualBiasFixed { direction },
+            None => Knob::ResidualBiasDrawn,
+        },
+        NoiseKind::BiasInstability if random_walk => Knob::RateRandomWalk,
+        NoiseKind::BiasInstability => Knob::GaussMarkov { tau },
     }
 }
 
@@ -683,6 +706,75 @@ pub fn evaluate(
     let (value, lo, hi) =
         quantile_with_interval(metric_values(&set, target.metric), target.quantile);
     Ok([value, lo, hi])
+}
+
+/// The movement of `sc` for a target at `at` (s), without noise: its
+/// scenario lasting `at` and its signal. A recording longer than `at` is
+/// cut to its first `at` seconds and carried as samples (so a device's
+/// parts run on the same samples); one shorter is an error naming `at`.
+pub fn movement(sc: &Scenario, at: f64) -> Result<(Scenario, Signal)> {
+    let mut plain = Scenario {
+        noise: NoiseInput::default(),
+        duration: Some(at),
+        vertical: None,
+        ..sc.clone()
+    };
+    plain.validate()?;
+    let mut signal = plain.build_signal()?;
+    if let Some(first) = until(&signal, at)? {
+        plain.signal = SignalSource::Samples {
+            fs: first.fs(),
+            omega: first.samples().to_vec(),
+            stride_average: false,
+        };
+        signal = first;
+    }
+    Ok((plain, signal))
+}
+
+/// The noise density (rad/s/√Hz) of `model`'s white noise at `fs` (Hz),
+/// its largest axis: what a bias-capture time is given for by default.
+pub fn noise_density(model: &NoiseModel, fs: f64) -> Option<f64> {
+    model
+        .white_noise
+        .map(|s| s.0.iter().fold(0.0f64, |a, v| a.max(*v)) / fs.sqrt())
+}
+
+/// The advice for the device of `sc` (its noise; the movement's scenario
+/// and `signal` from [`movement`]) given the requirements `reqs`: each of
+/// its types alone and combined simulated by `run` for the shares, the
+/// combined error and the measurement stage alone in the target's terms.
+pub fn device_advice(
+    sc: &Scenario,
+    signal: &Signal,
+    reqs: &[Requirement],
+    target: &Target,
+    run: &mut Runner<'_>,
+) -> Result<Advice> {
+    let model = sc.noise_model(signal.fs())?;
+    let mut parts: Vec<(Option<NoiseKind>, Summary)> = Vec::new();
+    for (kind, part) in sc.breakdown()? {
+        let p = part.prepare_with(signal)?;
+        let set = run(&p, p.effective_runs(part.runs))?;
+        parts.push((kind, p.summarize(&set)));
+    }
+    let refs: Vec<(Option<NoiseKind>, &Summary)> = parts.iter().map(|(k, s)| (*k, s)).collect();
+    let shares = crate::answer::headline(&refs)
+        .map(|h| h.shares)
+        .unwrap_or_default();
+    let combined = evaluate(signal, &model, target, sc.runs, sc.seed, run)?;
+    let stage = NoiseModel {
+        misalignment: model.misalignment,
+        full_scale: model.full_scale,
+        resolution: model.resolution,
+        ..Default::default()
+    };
+    let measurement = if stage.has_measurement_stage() {
+        Some(evaluate(signal, &stage, target, 1, sc.seed, run)?[0])
+    } else {
+        None
+    };
+    Ok(advise(&model, combined, measurement, &shares, reqs, target))
 }
 
 fn metric_values(set: &RunSet, metric: Metric) -> Vec<f64> {

@@ -11,6 +11,7 @@
 //! | [`spec`] | `convertSpec`, `checkSpec`, `analyzeAllan`, `presets`, `convertQuantity` |
 //! | [`answer`] | `headline`, `crossings`, `cost`, `checkTypical` (on the main thread) |
 //! | [`import`] | `importCsv` |
+//! | [`require`] | `require` (the inverse search, a device's advice) |
 //! | [`meta`] | `meta`: the core's facts (kinds, units, spec fields, gait models, presets, studies) |
 //! | `marshal` | values and errors between Rust and JavaScript |
 //!
@@ -32,6 +33,7 @@ mod answer;
 mod import;
 mod marshal;
 mod meta;
+mod require;
 mod simulation;
 mod spec;
 mod study;

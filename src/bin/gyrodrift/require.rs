@@ -16,8 +16,8 @@ use gyrodrift::noise::presets::{self, Calibration};
 use gyrodrift::noise::units::{Dimension, Quantity};
 use gyrodrift::noise::{NoiseKind, NoiseModel};
 use gyrodrift::require::{self, Knob, Metric, Requirement, Target};
-use gyrodrift::signal::{Signal, SignalSource};
-use gyrodrift::sim::{parallel, Summary};
+use gyrodrift::signal::Signal;
+use gyrodrift::sim::parallel;
 use gyrodrift::{NoiseInput, Scenario};
 use serde_json::json;
 use std::sync::atomic::AtomicU64;
@@ -109,19 +109,11 @@ fn knobs(a: &RequireArgs) -> Result<Vec<Knob>> {
     a.kinds
         .iter()
         .map(|k| {
-            Ok(match k.trim() {
-                "wn" => Knob::WhiteNoise,
-                "sf" => Knob::ScaleFactor,
-                "rb" => match a.rb_direction {
-                    Some(direction) => Knob::ResidualBiasFixed { direction },
-                    None => Knob::ResidualBiasDrawn,
-                },
-                "bi" => match a.bi_form {
-                    BiForm::Gm => Knob::GaussMarkov { tau: a.tau },
-                    BiForm::Rrw => Knob::RateRandomWalk,
-                },
-                other => anyhow::bail!("--kinds: `{other}` is not an error type (wn, bi, sf, rb)"),
-            })
+            let kind = NoiseKind::ALL
+                .into_iter()
+                .find(|n| n.code() == k.trim())
+                .ok_or_else(|| anyhow::anyhow!("--kinds: `{k}` is not an error type (wn, bi, sf, rb)"))?;
+            Ok(require::knob_for(kind, a.rb_direction, a.bi_form == BiForm::Rrw, a.tau))
         })
         .collect()
 }
@@ -165,67 +157,7 @@ fn density(a: &RequireArgs, device: Option<&NoiseModel>, fs: f64) -> Result<Opti
             .map_err(|e| anyhow::anyhow!("--nd {q}: {e}"))?;
         return Ok(Some(p.si));
     }
-    Ok(device
-        .and_then(|m| m.white_noise)
-        .map(|s| s.0.iter().fold(0.0f64, |a, v| a.max(*v)) / fs.sqrt()))
-}
-
-/// The device's advice: its combined error, the shares of its types (each alone).
-fn advice(
-    a: &RequireArgs,
-    sc: &Scenario,
-    signal: &Signal,
-    model: &NoiseModel,
-    reqs: &[Requirement],
-    target: &Target,
-) -> Result<require::Advice> {
-    let mut parts: Vec<(Option<NoiseKind>, Summary)> = Vec::new();
-    for (kind, part) in sc.breakdown()? {
-        parts.push((
-            kind,
-            crate::simulate::simulate(&part, a.run.threads, kind.map_or("combined", |k| k.code()))?,
-        ));
-    }
-    let refs: Vec<(Option<NoiseKind>, &Summary)> = parts.iter().map(|(k, s)| (*k, s)).collect();
-    let shares = gyrodrift::answer::headline(&refs)
-        .map(|h| h.shares)
-        .unwrap_or_default();
-    let combined = require::evaluate(
-        signal,
-        model,
-        target,
-        sc.runs,
-        sc.seed,
-        &mut runner(a.run.threads),
-    )?;
-    let stage = NoiseModel {
-        misalignment: model.misalignment,
-        full_scale: model.full_scale,
-        resolution: model.resolution,
-        ..Default::default()
-    };
-    let measurement = if stage.has_measurement_stage() {
-        Some(
-            require::evaluate(
-                signal,
-                &stage,
-                target,
-                1,
-                sc.seed,
-                &mut runner(a.run.threads),
-            )?[0],
-        )
-    } else {
-        None
-    };
-    Ok(require::advise(
-        model,
-        combined,
-        measurement,
-        &shares,
-        reqs,
-        target,
-    ))
+    Ok(device.and_then(|m| require::noise_density(m, fs)))
 }
 
 fn runner(
@@ -276,7 +208,10 @@ pub fn main(a: RequireArgs) -> Result<()> {
         reqs.push(r);
     }
     let advice = match &device {
-        Some((name, sc, model)) => Some((name, advice(&a, sc, &signal, model, &reqs, &target)?)),
+        Some((name, sc, _)) => Some((
+            name,
+            require::device_advice(sc, &signal, &reqs, &target, &mut runner(a.run.threads))?,
+        )),
         None => None,
     };
     if a.json {
@@ -308,21 +243,12 @@ pub fn main(a: RequireArgs) -> Result<()> {
     Ok(())
 }
 
-/// The movement's scenario (no noise), its signal for the target's time and
-/// its name: a recording longer than --at is cut to its first --at seconds
-/// and carried as samples (so the device's parts run on the same samples).
+/// The movement's scenario (no noise), its signal for the target's time
+/// ([`require::movement`]) and its name.
 fn movement(a: &RequireArgs) -> Result<(Scenario, Signal, String)> {
-    let mut plain = scenario(a, NoiseModel::default().into())?;
-    let mut signal = plain.build_signal()?;
-    let name = plain.signal.describe();
-    if let Some(first) = require::until(&signal, a.at).map_err(flag_error)? {
-        plain.signal = SignalSource::Samples {
-            fs: first.fs(),
-            omega: first.samples().to_vec(),
-            stride_average: false,
-        };
-        signal = first;
-    }
+    let sc = scenario(a, NoiseModel::default().into())?;
+    let name = sc.signal.describe();
+    let (plain, signal) = require::movement(&sc, a.at).map_err(flag_error)?;
     Ok((plain, signal, name))
 }
 

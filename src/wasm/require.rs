@@ -1,0 +1,151 @@
+//! The page's "What spec do I need?": the inverse search of
+//! [`crate::require`] on the calculator's movement, in one worker (the
+//! search runs its evaluations one after another, each on the calling
+//! thread), the same calls as `gyrodrift require --json`.
+//!
+//! ```text
+//! require(scenario, {target: {deg, at, quantile, metric}, kinds: ["wn", …],
+//!         rb_direction?, random_walk?, tau?, nd?, device?, calibration?}, progress?)
+//!   ─► require::movement ─► require::search per kind (+ datasheet) [─► require::device_advice]
+//!   ─► {duration, fs, runs, seed, noise_density_for_capture, kinds: {code: Requirement},
+//!       device: {device, advice} | null}          (the CLI's --json, the same keys)
+//! ```
+//!
+//! `progress(evaluations)` is called after each simulation. Errors keep
+//! their field: `target_deg`, `at`, `quantile`, `tau`, `rb_direction`,
+//! `kinds`, `device`.
+
+use super::marshal::{from_js, js_error, to_js, OrJs};
+use super::simulation::scenario_from;
+use crate::error::Error;
+use crate::noise::presets::{self, Calibration};
+use crate::noise::NoiseKind;
+use crate::require::{self, Target};
+use crate::scenario::{NoiseInput, Scenario};
+use crate::sim::{Prepared, RunSet};
+use js_sys::Function;
+use serde::Deserialize;
+use serde_json::json;
+use wasm_bindgen::prelude::*;
+
+fn default_tau() -> f64 {
+    100.0
+}
+
+/// What to search, as `gyrodrift require`'s flags.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Request {
+    target: Target,
+    kinds: Vec<String>, // codes: wn | bi | sf | rb, searched in this order
+    #[serde(default)]
+    rb_direction: Option<[f64; 3]>, // a fixed residual bias along it (any length); none: drawn per run
+    #[serde(default)]
+    random_walk: bool, // bias instability as K (rad/s/√s); else Gauss–Markov σ_B at tau
+    #[serde(default = "default_tau")]
+    tau: f64, // s
+    #[serde(default)]
+    nd: Option<f64>, // rad/s/√Hz, for the bias-capture time [default: the device's]
+    #[serde(default)]
+    device: Option<String>, // a preset: its advice
+    #[serde(default)]
+    calibration: Option<Calibration>, // the device's (default: the bias capture)
+}
+
+fn knobs(r: &Request) -> Result<Vec<require::Knob>, JsValue> {
+    r.kinds
+        .iter()
+        .map(|code| {
+            let kind = NoiseKind::ALL
+                .into_iter()
+                .find(|k| k.code() == code)
+                .ok_or_else(|| {
+                    js_error(&Error::param(
+                        "kinds",
+                        code,
+                        "is not an error type (wn, bi, sf, rb)",
+                    ))
+                })?;
+            Ok(require::knob_for(kind, r.rb_direction, r.random_walk, r.tau))
+        })
+        .collect()
+}
+
+/// The largest level of each of `request.kinds` alone meeting
+/// `request.target` on `scenario`'s movement (its signal, fs, runs and
+/// seed; its noise is not used), with a device's advice when
+/// `request.device` names one. See the module doc for the shapes.
+#[wasm_bindgen(js_name = require)]
+pub fn require_levels(
+    scenario: JsValue,
+    request: JsValue,
+    progress: Option<Function>,
+) -> Result<JsValue, JsValue> {
+    let sc = scenario_from(scenario)?;
+    let r: Request = from_js(request, "requirement", false)?;
+    r.target.validate().js()?;
+    let knobs = knobs(&r)?;
+    if knobs.is_empty() {
+        return Err(js_error(
+            &Error::input("choose at least one error type to search").with_field("kinds"),
+        ));
+    }
+    let (plain, signal) = require::movement(&sc, r.target.at).js()?;
+    let fs = signal.fs();
+    let device = match &r.device {
+        Some(name) => {
+            presets::get(name).js()?;
+            let d = Scenario {
+                noise: NoiseInput::Device {
+                    device: name.clone(),
+                    spec: None,
+                    calibration: r.calibration.unwrap_or_default(),
+                },
+                ..plain.clone()
+            };
+            let model = d.noise_model(fs).js()?;
+            Some((name.clone(), d, model))
+        }
+        None => None,
+    };
+    let nd = r
+        .nd
+        .or_else(|| device.as_ref().and_then(|d| require::noise_density(&d.2, fs)));
+    let mut evaluations = 0u32;
+    let mut run = |p: &Prepared, n: u64| -> crate::Result<RunSet> {
+        let set = p.simulate(0..n, &mut |_| {});
+        evaluations += 1;
+        if let Some(f) = &progress {
+            let _ = f.call1(&JsValue::NULL, &JsValue::from_f64(evaluations as f64));
+        }
+        Ok(set)
+    };
+    let mut reqs = Vec::with_capacity(knobs.len());
+    for knob in &knobs {
+        let mut q = require::search(&signal, knob, &r.target, plain.runs, plain.seed, &mut run).js()?;
+        q.datasheet = require::datasheet(knob, q.level, q.interval, fs, nd).js()?;
+        reqs.push(q);
+    }
+    let advice = match &device {
+        Some((name, d, _)) => Some(json!({
+            "device": name,
+            "advice": require::device_advice(d, &signal, &reqs, &r.target, &mut run).js()?,
+        })),
+        None => None,
+    };
+    let kinds: serde_json::Map<String, serde_json::Value> = reqs
+        .iter()
+        .map(|q| (q.knob.kind().code().to_string(), json!(q)))
+        .collect();
+    to_js(&json!({
+        "target": r.target,
+        "duration": signal.duration(),
+        "fs": fs,
+        "runs": plain.runs,
+        "seed": plain.seed,
+        "noise_density_for_capture": nd,
+        "kinds": kinds,
+        "device": advice,
+        "evaluations": evaluations,
+    }))
+}
