@@ -270,3 +270,83 @@ export function cliStudy(name, params, format = 'json') {
     rmSync(dir, { recursive: true, force: true });
   }
 }
+
+/** `gyrodrift ARGS…` (ending in `--json`), parsed. */
+export function gyrodriftJson(...args) {
+  return JSON.parse(
+    execFileSync(path.join(root, 'target/release/gyrodrift'), args, {
+      encoding: 'utf8',
+      maxBuffer: 1 << 28,
+    }),
+  );
+}
+
+/**
+ * Opens the calculator at fragment `hash` (the share link's state) in
+ * `env`'s browser, runs `fn(page)` once the page is ready (with `ready`,
+ * also once that test-hook promise resolves, e.g. 'specReady') and
+ * asserts no console error and no request outside the origin.
+ * @param {{browser: any, server: {url: string}}} env
+ * @param {string} hash
+ * @param {(page: any) => Promise<void>} fn
+ * @param {{ready?: string}} [options]
+ */
+export async function withPage(env, hash, fn, { ready = 'specReady' } = {}) {
+  const { page, problems } = await open(
+    env.browser.context,
+    `${env.server.url}${hash ? `#${hash}` : ''}`,
+  );
+  try {
+    if (ready) await page.evaluate((r) => window.gyrodrift[r], ready);
+    await fn(page);
+  } finally {
+    await page.close();
+  }
+  assert.deepEqual(problems, [], 'console errors or requests outside the origin');
+}
+
+/**
+ * Fills the spec form's figure `k` (data-testid sp-K) with `value` and its
+ * unit box (sp-K-unit) with `unit`.
+ * @param {any} page @param {string} k @param {string} value @param {string} unit
+ */
+export async function fillSpec(page, k, value, unit) {
+  await page.getByTestId(`sp-${k}`).fill(value);
+  await page.getByTestId(`sp-${k}-unit`).fill(unit);
+}
+
+/** Empties the spec form's figures `keys` (a preset's leftovers). @param {any} page @param {string[]} keys */
+export async function clearSpec(page, keys) {
+  for (const k of keys) await page.getByTestId(`sp-${k}`).fill('');
+}
+
+/**
+ * A static gyro recording as CSV text, °/s, 3 axes: per axis `bias` plus a
+ * rate random walk (`step` per sample, 0 for none) plus white noise
+ * (`sigma` per sample), from a seeded LCG + Box–Muller (`seed`), time
+ * column in s at `fs` Hz.
+ * @param {number} n @param {number} fs @param {number[]} sigma
+ * @param {{bias?: number[], step?: number[], seed?: bigint}} [options]
+ */
+export function staticCsv(
+  n,
+  fs,
+  sigma,
+  { bias = [0, 0, 0], step = [0, 0, 0], seed = 12345n } = {},
+) {
+  let st = seed;
+  const u = () => {
+    st = (st * 6364136223846793005n + 1442695040888963407n) & ((1n << 64n) - 1n);
+    return (Number(st >> 11n) + 0.5) / 2 ** 53;
+  };
+  const g = () => Math.sqrt(-2 * Math.log(u())) * Math.cos(2 * Math.PI * u());
+  const walk = bias.slice();
+  const rows = ['time_s,gyro_x_dps,gyro_y_dps,gyro_z_dps'];
+  for (let k = 0; k < n; k++) {
+    if (step.some((s) => s !== 0)) walk.forEach((_, i) => (walk[i] += step[i] * g()));
+    rows.push(
+      [(k / fs).toFixed(2), ...walk.map((w, i) => (w + sigma[i] * g()).toPrecision(10))].join(','),
+    );
+  }
+  return `${rows.join('\n')}\n`;
+}

@@ -23,8 +23,10 @@ import * as core from './core.js';
 import { thetaChart, signalChart, saveButton } from './charts.js';
 import * as compare from './compare.js';
 import * as csv from './csv.js';
+import * as devices from './devices.js';
 import * as estimate from './estimate.js';
 import * as F from './form.js';
+import * as requirements from './require.js';
 import * as results from './results.js';
 import * as spec from './spec.js';
 
@@ -242,8 +244,12 @@ function positive(v, name, what) {
   throw new InputError(`${what}: must be > 0 (got "${fields[name].value}")`);
 }
 
-/** The scenario (simulation units) for the current form. */
-export function scenario() {
+/**
+ * The form's movement without noise (signal, Settings' duration and fs,
+ * runs, seed): what "What spec do I need?" and "Which device is enough?"
+ * simulate on.
+ */
+export function movement() {
   const s = state();
   /** @type {Record<string, any>} */
   const sc = { signal: signal(s) };
@@ -252,10 +258,27 @@ export function scenario() {
     sc.duration = num('duration', 'duration (s)', { positive: true });
     sc.fs = num('fs', 'sampling rate fs (Hz)', { positive: true });
   }
-  sc.noise = s.noise_mode === 'spec' ? spec.noiseInput() : noise(s, signalFs(s));
   sc.runs = num('runs', 'Monte Carlo runs', { min: 1, integer: true });
   sc.seed = num('seed', 'seed', { min: 0, integer: true });
   return sc;
+}
+
+/** The scenario (simulation units) for the current form. */
+export function scenario() {
+  const s = state();
+  const { runs, seed, ...rest } = movement();
+  const errors = s.noise_mode === 'spec' ? spec.noiseInput() : noise(s, signalFs(s));
+  return { ...rest, noise: errors, runs, seed };
+}
+
+/** Switches the calculator to device preset `id` (datasheet mode) and shows it. @param {string} id */
+function useDevice(id) {
+  /** @type {any} */ (fields.noise_mode).value = 'spec';
+  const sel = F.byId('sp-device', HTMLSelectElement);
+  sel.value = id;
+  sel.dispatchEvent(new Event('change', { bubbles: true }));
+  onChange();
+  $('h-noise').scrollIntoView();
 }
 
 // ---------------------------------------------------------------- live conversions
@@ -706,8 +729,12 @@ function init() {
   gaitHelp();
   const specReady = Promise.resolve(conversions());
   showCost();
+  const requirement = requirements.wire({ pool: () => thePool(), movement });
+  const comparison = devices.wire({ pool: () => thePool(), movement, useDevice });
   if (F.testing()) {
     /** @type {any} */ (window).gyrodrift = {
+      requirement,
+      comparison,
       scenario,
       run,
       cancel: () => controls.cancel(),

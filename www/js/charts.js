@@ -6,8 +6,8 @@
 //
 // Every chart can be saved as PNG (savePng / saveButton): uPlot draws on a
 // canvas, whose pixels go into the PNG with the chart's title and a legend
-// drawn under it. No SVG: uPlot has no SVG output, and one would need a
-// second drawing path for every chart.
+// drawn under it (uPlot has no SVG output). The device comparison's bar
+// chart (barChart) is plain SVG: a few bars need no plotting library.
 import uPlot from '../vendor/uplot/uPlot.esm.js';
 
 /** @param {HTMLElement} el */
@@ -323,4 +323,79 @@ export function xyChart(el, { title, x, xLabel, yLabel, series, logX = false, he
   box.id = `xy-${++serial}`;
   saveButton(box, () => u, `gyrodrift-${name}.png`, title || yLabel);
   return u;
+}
+
+/**
+ * A horizontal bar chart as SVG (scales with its box, so it fits a narrow
+ * screen): per row its `label` and one bar per series (`values[i]`), the
+ * value axis from 0 with ticks and `axisLabel` (say the unit).
+ * @param {HTMLElement} el
+ * @param {{label: string, values: number[]}[]} rows
+ * @param {{series: string[], axisLabel: string}} options
+ */
+export function barChart(el, rows, { series, axisLabel }) {
+  const NS = 'http://www.w3.org/2000/svg';
+  const colors = ['#1f77b4', '#d35400', '#8e44ad'];
+  const W = 600;
+  const left = 150;
+  const right = 20;
+  const barH = 12;
+  const rowH = series.length * barH + 12;
+  const top = 24;
+  const H = top + rows.length * rowH + 44;
+  const max = Math.max(...rows.flatMap((r) => r.values).filter(Number.isFinite), 0) || 1;
+  const x = (/** @type {number} */ v) => left + ((W - left - right) * v) / max;
+  /** @param {string} tag @param {Record<string, string | number>} attrs @param {string} [text] */
+  const node = (tag, attrs, text) => {
+    const e = document.createElementNS(NS, tag);
+    for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, String(v));
+    if (text !== undefined) e.textContent = text;
+    return e;
+  };
+  const svg = node('svg', {
+    viewBox: `0 0 ${W} ${H}`,
+    width: '100%',
+    role: 'img',
+    'font-family': 'system-ui, sans-serif',
+    'font-size': 12,
+  });
+  svg.append(node('title', {}, axisLabel));
+  series.forEach((s, k) => {
+    svg.append(node('rect', { x: left + 110 * k, y: 6, width: 10, height: 10, fill: colors[k] }));
+    svg.append(node('text', { x: left + 110 * k + 14, y: 15 }, s));
+  });
+  rows.forEach((r, i) => {
+    const y0 = top + i * rowH;
+    svg.append(node('text', { x: left - 6, y: y0 + rowH / 2, 'text-anchor': 'end' }, r.label));
+    r.values.forEach((v, k) => {
+      svg.append(
+        node('rect', {
+          x: left,
+          y: y0 + 4 + k * barH,
+          width: Math.max(0, x(v) - left),
+          height: barH - 2,
+          fill: colors[k],
+          'data-value': v,
+        }),
+      );
+    });
+  });
+  const axisY = top + rows.length * rowH + 4;
+  svg.append(node('line', { x1: left, x2: W - right, y1: axisY, y2: axisY, stroke: '#333' }));
+  const step = 10 ** Math.floor(Math.log10(max / 4));
+  const tick = [1, 2, 5, 10].map((m) => m * step).find((t) => max / t <= 6) ?? step * 10;
+  for (let v = 0; v <= max * 1.0001; v += tick) {
+    svg.append(node('line', { x1: x(v), x2: x(v), y1: axisY, y2: axisY + 4, stroke: '#333' }));
+    svg.append(
+      node(
+        'text',
+        { x: x(v), y: axisY + 16, 'text-anchor': 'middle' },
+        String(Number(v.toPrecision(3))),
+      ),
+    );
+  }
+  svg.append(
+    node('text', { x: (left + W - right) / 2, y: axisY + 34, 'text-anchor': 'middle' }, axisLabel),
+  );
+  el.replaceChildren(svg);
 }

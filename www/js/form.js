@@ -345,16 +345,20 @@ export const eta = (s) =>
  * Escape) aborts the run's AbortSignal.
  */
 export class RunControls {
-  /** @param {HTMLFormElement} form the page's form: an error's field marks its controls (fieldControls) */
-  constructor(form) {
+  /**
+   * @param {HTMLFormElement} form the page's form: an error's field marks its controls (fieldControls)
+   * @param {string} [prefix] the ids' prefix: '' for the page's run, cancel, progress, status and
+   *   error; 'rq-' for a section's rq-run, rq-cancel, …
+   */
+  constructor(form, prefix = '') {
     this.form = form;
     /** The controls the last error marked. @type {Element[]} */
     this.marked = [];
-    this.runButton = byId('run', HTMLButtonElement);
-    this.cancelButton = byId('cancel', HTMLButtonElement);
-    this.bar = byId('progress', HTMLProgressElement);
-    this.status = $('status');
-    this.error = $('error');
+    this.runButton = byId(`${prefix}run`, HTMLButtonElement);
+    this.cancelButton = byId(`${prefix}cancel`, HTMLButtonElement);
+    this.bar = byId(`${prefix}progress`, HTMLProgressElement);
+    this.status = $(`${prefix}status`);
+    this.error = $(`${prefix}error`);
     /** The running work's controller, null when idle. @type {AbortController | null} */
     this.controller = null;
     /** When the current run started, ms (performance.now()). */

@@ -315,6 +315,23 @@ export class Pool {
     });
   }
 
+  /**
+   * The inverse search of "What spec do I need?" (src/wasm/require.rs) in
+   * one worker: the core runs the search's simulations one after another
+   * (each a whole evaluation), so one worker does what the CLI does.
+   * `onProgress` hears the simulations done.
+   * @param {any} scenario the movement (signal, fs, runs, seed)
+   * @param {Record<string, any>} request {target, kinds, random_walk?, tau?, rb_direction?, nd?, device?, calibration?}
+   * @param {{signal?: AbortSignal, onProgress?: (evaluations: number) => void}} [options]
+   * @returns {Promise<import('./require.js').Answer>}
+   */
+  require(scenario, request, { signal, onProgress } = {}) {
+    return this.#abortable(signal, async () => {
+      const [m] = await this.start(signal);
+      return m.request({ op: 'require', scenario, request }, [], onProgress ?? null);
+    });
+  }
+
   /** Deliberately panics in a worker (tests of the error path). @param {string} message */
   panic(message) {
     return this.one({ op: 'panic', message });

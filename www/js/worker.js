@@ -13,13 +13,15 @@
 //   {id, op: 'spec',      request}                      → convertSpec (JSON string → parsed): {preset, conversion}
 //   {id, op: 'checkSpec', request}                      → checkSpec: {conversion, report} (ADEV of the spec's simulated noise)
 //   {id, op: 'allan',     fs, omega (Float64Array x y z …, rad/s)} → analyzeAllan: AllanReport
+//   {id, op: 'require',   scenario, request}            → the inverse search (require): {kinds, device, …}
 //   {id, op: 'panic',     message}                      → (tests) a deliberate Rust panic
 //   {id, op: 'studyLoad', key, name, params}            → builds the study's plan: {jobs: [{runs, samples}], run_steps}
 //   {id, op: 'studyRun',  key, tasks (Float64Array: job, start, end …)} → {metrics, curves} (transferred)
 //   {id, op: 'studyReduce', key, parts: [{tasks, metrics, curves}]}     → {table, csv} (the CLI's --json and --csv)
 //
 // While simulating it posts {id, progress} at most every 50 ms: runs done
-// ('simulate') or run-steps done ('studyRun') of the request.
+// ('simulate'), run-steps done ('studyRun') or simulations done ('require')
+// of the request.
 // Every failure is answered {id, error: message}; a Rust panic also sets
 // `fatal` (the instance trapped, the pool replaces this worker).
 import init, * as gd from '../pkg/gyrodrift.js';
@@ -125,6 +127,8 @@ function handle(m) {
       for (let k = 0; k < samples.length; k++) samples[k] = [w[3 * k], w[3 * k + 1], w[3 * k + 2]];
       return [gd.analyzeAllan(JSON.stringify({ fs: m.fs, samples })), []];
     }
+    case 'require':
+      return [gd.require(m.scenario, m.request, throttledProgress(m.id)), []];
     case 'panic':
       gd.debugPanic(m.message);
       return [null, []];

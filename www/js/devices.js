@@ -1,0 +1,235 @@
+// @ts-check
+// "Which device is enough?": device presets (the core's list, meta()) on the
+// calculator's movement at time t, each simulated as the scenario
+// `simulate --device NAME` builds (the pool's plan → simulate, its cache
+// keyed by part scenario), ranked by the median and the p95 of the final θ
+// as `gyrodrift compare --json` ranks them, each with its dominant error
+// type (the headline's largest mean-square share) and its datasheet
+// conversion at the signal's rate (the worker's convertSpec).
+//
+//   devices ☑ + t ─► per device: plan, simulate (all parts), headline, convertSpec
+//               ─► table ranked by median (rank by p95 beside it), "use this", bar chart (SVG)
+
+import * as core from './core.js';
+import * as F from './form.js';
+import { barChart } from './charts.js';
+
+/**
+ * One device's entry, as the CLI's `ranking.devices[]`.
+ * @typedef {{device: string, name: string, median_deg: number, p95_deg: number,
+ *   dominant: string | null, shares: import('./core.js').Share[], conversion: any}} Entry
+ * @typedef {{entries: Entry[], by_median: string[], by_p95: string[], at: number}} Ranking
+ */
+
+/** @param {string} tag @param {(Node | string)[]} children @param {Record<string, string>} [attrs] */
+function el(tag, children = [], attrs = {}) {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
+  e.append(...children);
+  return e;
+}
+
+/** Device ids sorted by `key` ascending (the CLI's `ranked`). @param {Entry[]} entries @param {'median_deg' | 'p95_deg'} key */
+const ranked = (entries, key) =>
+  entries
+    .slice()
+    .sort((a, b) => a[key] - b[key])
+    .map((e) => e.device);
+
+/** The conversion's line named `name` as a span with its unit, or '—'. @param {any} conversion @param {RegExp} name @param {string} testid */
+function line(conversion, name, testid) {
+  const l = conversion?.lines?.find((/** @type {{name: string}} */ x) => name.test(x.name));
+  return l ? F.numberSpan(l.value, l.unit, testid) : '—';
+}
+
+/** Shows ranking `r` in `out`. @param {HTMLElement} out @param {Ranking} r @param {(id: string) => void} useDevice */
+function show(out, r, useDevice) {
+  const kinds = core.meta().kinds;
+  const rows = r.by_median.map((id, i) => {
+    const e = /** @type {Entry} */ (r.entries.find((x) => x.device === id));
+    const use = el('button', ['use this'], { type: 'button', 'data-testid': `dv-use-${id}` });
+    use.addEventListener('click', () => useDevice(id));
+    const dominant = kinds.find((k) => k.code === e.dominant);
+    return el(
+      'tr',
+      [
+        el('td', [String(i + 1)]),
+        el('th', [e.name], { scope: 'row' }),
+        el('td', [F.numberSpan(e.median_deg, '°', `dv-median-${id}`)]),
+        el('td', [F.numberSpan(e.p95_deg, '°', `dv-p95-${id}`)]),
+        el('td', [String(r.by_p95.indexOf(id) + 1)]),
+        el('td', [dominant ? dominant.name : 'none'], { 'data-kind': e.dominant ?? '' }),
+        el('td', [line(e.conversion, /^noise density ND$/, `dv-nd-${id}`)]),
+        el('td', [line(e.conversion, /^bias instability B$/, `dv-bi-${id}`)]),
+        el('td', [use]),
+      ],
+      { 'data-device': id },
+    );
+  });
+  const head = [
+    'rank (median)',
+    'device',
+    'median final θ, °',
+    'p95 final θ, °',
+    'rank (p95)',
+    'dominant error type',
+    'noise density',
+    'bias instability',
+    '',
+  ];
+  const chart = el('div', [], { class: 'chart', 'data-testid': 'dv-chart' });
+  out.replaceChildren(
+    el('p', [`final θ at t = ${r.at} s, ranked by the median over runs (p95 beside it).`], {
+      class: 'help',
+    }),
+    el(
+      'div',
+      [
+        el(
+          'table',
+          [
+            el('thead', [
+              el(
+                'tr',
+                head.map((h) => el('th', [h], { scope: 'col' })),
+              ),
+            ]),
+            el('tbody', rows),
+          ],
+          { 'data-testid': 'dv-table' },
+        ),
+      ],
+      { class: 'table-wrap' },
+    ),
+    chart,
+  );
+  out.hidden = false;
+  barChart(
+    chart,
+    r.by_median.map((id) => {
+      const e = /** @type {Entry} */ (r.entries.find((x) => x.device === id));
+      return { label: e.name, values: [e.median_deg, e.p95_deg] };
+    }),
+    { series: ['median', 'p95'], axisLabel: `final θ at t = ${r.at} s, °` },
+  );
+}
+
+/**
+ * Wires the section: the devices' checkboxes from the core's presets,
+ * Compare (submit) and Cancel.
+ * @param {{pool: () => import('./pool.js').Pool, movement: () => Record<string, any>,
+ *   useDevice: (id: string) => void}} page
+ * @returns {{run: () => Promise<Ranking | null>, last: () => Ranking | null}}
+ */
+export function wire({ pool, movement, useDevice }) {
+  const form = F.byId('dv-form', HTMLFormElement);
+  const fields = F.fields(form);
+  const controls = new F.RunControls(form, 'dv-');
+  const m = core.meta();
+  const first = [m.defaults.device, ...m.presets.map((p) => p.id)]
+    .filter((id, i, a) => a.indexOf(id) === i)
+    .slice(0, 3);
+  F.$('dv-devices').replaceChildren(
+    ...m.presets.map((p) =>
+      el('label', [
+        el('input', [], {
+          type: 'checkbox',
+          name: 'dv_device',
+          value: p.id,
+          'data-testid': `dv-device-${p.id}`,
+          ...(first.includes(p.id) ? { checked: '' } : {}),
+        }),
+        ` ${p.name}`,
+      ]),
+    ),
+  );
+  /** @type {Ranking | null} */
+  let last = null;
+
+  const read = () => {
+    const ids = Array.from(form.querySelectorAll('input[name=dv_device]:checked')).map(
+      (e) => /** @type {HTMLInputElement} */ (e).value,
+    );
+    if (!ids.length)
+      throw Object.assign(new F.InputError('devices: choose at least one'), { field: 'devices' });
+    const at = fields.dv_at.valueAsNumber;
+    if (!(at > 0))
+      throw Object.assign(
+        new F.InputError(`at time t: must be > 0 s (got "${fields.dv_at.value}")`),
+        {
+          field: 'duration',
+        },
+      );
+    const base = movement();
+    return {
+      at,
+      ids,
+      scenarios: ids.map((id) => ({ ...base, duration: at, noise: { device: id } })),
+    };
+  };
+
+  const run = async () => {
+    const input = controls.input(read);
+    if (!input) return null;
+    const done = await controls.run(async (progress, signal) => {
+      const p = pool();
+      controls.phase('planning');
+      /** @type {import('./pool.js').Plan[]} */
+      const plans = [];
+      for (const sc of input.scenarios)
+        plans.push(await p.one({ op: 'plan', scenario: sc }, { signal }));
+      const steps = plans.map((pl) => pl.parts.reduce((a, part) => a + part.runs * pl.samples, 0));
+      const total = steps.reduce((a, b) => a + b, 0);
+      let before = 0;
+      /** @type {Entry[]} */
+      const entries = [];
+      for (let i = 0; i < plans.length; i++) {
+        const id = input.ids[i];
+        const name = m.presets.find((x) => x.id === id)?.name ?? id;
+        const summaries = await p.simulate(input.scenarios[i], plans[i], {
+          signal,
+          onProgress: (d) => progress(before + d, total, ` · ${name}`),
+        });
+        before += steps[i];
+        const h = core.headline(
+          plans[i].parts.map((part, j) => ({ kind: part.kind, summary: summaries[j] })),
+        );
+        const combined = summaries[summaries.length - 1];
+        const conv = await p.one(
+          { op: 'spec', request: JSON.stringify({ device: id, fs: plans[i].fs }) },
+          { signal },
+        );
+        const dominant = h.shares[0]
+          ? core.meta().kinds.find((k) => k.field === h.shares[0].kind)
+          : null;
+        entries.push({
+          device: id,
+          name,
+          median_deg: combined.final_deg.p50,
+          p95_deg: combined.final_deg.p95,
+          dominant: dominant ? dominant.code : null,
+          shares: h.shares,
+          conversion: conv.conversion,
+        });
+      }
+      return entries;
+    });
+    if (!done) return null;
+    const entries = done.out;
+    last = {
+      entries,
+      by_median: ranked(entries, 'median_deg'),
+      by_p95: ranked(entries, 'p95_deg'),
+      at: input.at,
+    };
+    controls.status.textContent = `done in ${done.seconds.toFixed(2)} s`;
+    show(F.$('dv-out'), last, useDevice);
+    return last;
+  };
+  form.addEventListener('submit', (e) => {
+    e.preventDefault();
+    run();
+  });
+  form.addEventListener('input', () => controls.setError(''));
+  return { run, last: () => last };
+}
