@@ -8,54 +8,29 @@
  */
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { execFileSync } from 'node:child_process';
 import { mkdtempSync, writeFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
-import { open, sharedBrowser, assertClose, root } from './browser.js';
+import { open, sharedBrowser, assertClose, gyrodriftJson, staticCsv } from './browser.js';
 
 const env = sharedBrowser();
 const REL = 1e-9; // the issue's bar: page and CLI run the same library code
 
-/** @param {string[]} args */
-function gyrodrift(...args) {
-  return JSON.parse(
-    execFileSync(path.join(root, 'target/release/gyrodrift'), args, {
-      encoding: 'utf8',
-      maxBuffer: 1 << 28,
-    }),
-  );
-}
-
-/**
- * A static recording, °/s: per axis white noise (σ per sample) plus a rate
- * random walk (step per sample) around a bias; a seeded LCG + Box–Muller.
- * @param {number} n @param {number} fs @param {number[]} sigma @param {number[]} step
- */
-function noiseCsv(n, fs, sigma, step) {
-  let st = 2024n;
-  const u = () => {
-    st = (st * 6364136223846793005n + 1442695040888963407n) & ((1n << 64n) - 1n);
-    return (Number(st >> 11n) + 0.5) / 2 ** 53;
-  };
-  const g = () => Math.sqrt(-2 * Math.log(u())) * Math.cos(2 * Math.PI * u());
-  const walk = [0.3, -0.1, 0.7];
-  const rows = ['time_s,gyro_x_dps,gyro_y_dps,gyro_z_dps'];
-  for (let k = 0; k < n; k++) {
-    walk.forEach((_, i) => (walk[i] += step[i] * g()));
-    rows.push(
-      [(k / fs).toFixed(2), ...walk.map((w, i) => (w + sigma[i] * g()).toPrecision(10))].join(','),
-    );
-  }
-  return `${rows.join('\n')}\n`;
-}
+const gyrodrift = gyrodriftJson;
 
 test('fit table equals `gyrodrift allan FILE --json`: N, B, K, their intervals and τ ranges', async () => {
   const dir = mkdtempSync(path.join(tmpdir(), 'gyrodrift-allan-fit-'));
   const file = path.join(dir, 'static.csv');
   const fs = 100; // Hz
   // N = σ/√fs = 0.005 °/√s; K = step·√fs ≈ 0.004 °/s/√s: they cross at √3·N/K ≈ 2 s.
-  writeFileSync(file, noiseCsv(60000, fs, [0.05, 0.05, 0.05], [4e-4, 6e-4, 3e-4]));
+  writeFileSync(
+    file,
+    staticCsv(60000, fs, [0.05, 0.05, 0.05], {
+      bias: [0.3, -0.1, 0.7],
+      step: [4e-4, 6e-4, 3e-4],
+      seed: 2024n,
+    }),
+  );
   const { page, problems } = await open(env.browser.context, `${env.server.url}#noise_mode=spec`);
   try {
     await page.evaluate(() => window.gyrodrift.specReady);

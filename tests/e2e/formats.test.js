@@ -8,7 +8,7 @@ import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
-import { open, sharedBrowser, root } from './browser.js';
+import { sharedBrowser, root, withPage as withPageIn, fillSpec, clearSpec } from './browser.js';
 
 const env = sharedBrowser();
 const FORMATS = ['kalibr', 'vins', 'orbslam3', 'matlab', 'gnss-ins-sim'];
@@ -19,16 +19,8 @@ const cli = (args, id) =>
     encoding: 'utf8',
   });
 
-async function withPage(hash, fn) {
-  const { page, problems } = await open(env.browser.context, `${env.server.url}#${hash}`);
-  try {
-    await page.evaluate(() => window.gyrodrift.specReady);
-    await fn(page);
-  } finally {
-    await page.close();
-  }
-  assert.deepEqual(problems, [], 'console errors or requests outside the origin');
-}
+/** @param {string} hash @param {(page: any) => Promise<void>} fn */
+const withPage = (hash, fn) => withPageIn(env, hash, fn);
 
 /** The text shown for format `id` once the conversion of the current form is in. */
 async function shown(page, id) {
@@ -58,19 +50,15 @@ test('each format shown for a device preset is `gyrodrift spec --device NAME --f
 test('a typed-in spec in every format equals the CLI, and Download saves the same text', async () => {
   await withPage('noise_mode=spec&sig_kind=constant&fs=128', async (page) => {
     await page.getByTestId('sp-device').selectOption('');
-    for (const k of [
+    await clearSpec(page, [
       'noise_density',
       'zero_rate_offset',
       'sensitivity_tolerance',
       'cross_axis',
       'resolution',
       'full_scale',
-    ])
-      await page.getByTestId(`sp-${k}`).fill('');
-    const fill = async (k, v, u) => {
-      await page.getByTestId(`sp-${k}`).fill(v);
-      await page.getByTestId(`sp-${k}-unit`).fill(u);
-    };
+    ]);
+    const fill = (k, v, u) => fillSpec(page, k, v, u);
     await fill('noise_density', '0.008', 'deg/s/rtHz');
     await fill('bias_instability', '8', 'deg/h');
     await fill('correlation_time', '50', 's');

@@ -7,38 +7,29 @@
 // Every page must show no console error and make no request outside its origin.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { execFileSync } from 'node:child_process';
 import { mkdtempSync, writeFileSync, rmSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
-import { open, sharedBrowser, runAndWait, assertClose, assertDeepClose, root } from './browser.js';
+import {
+  open,
+  sharedBrowser,
+  runAndWait,
+  assertClose,
+  assertDeepClose,
+  gyrodriftJson,
+  withPage as withPageIn,
+  fillSpec,
+  clearSpec,
+  staticCsv,
+} from './browser.js';
 
 const env = sharedBrowser();
 const RAD_TO_DEG_H = (180 / Math.PI) * 3600;
 const CONV = 1e-12; // the page's conversions come from the same library code as the CLI's
 
-function gyrodrift(...args) {
-  return JSON.parse(
-    execFileSync(path.join(root, 'target/release/gyrodrift'), args, {
-      encoding: 'utf8',
-      maxBuffer: 1 << 28,
-    }),
-  );
-}
-
-async function withPage(hash, fn) {
-  const { page, problems } = await open(
-    env.browser.context,
-    `${env.server.url}${hash ? `#${hash}` : ''}`,
-  );
-  try {
-    await page.evaluate(() => window.gyrodrift.specReady);
-    await fn(page);
-  } finally {
-    await page.close();
-  }
-  assert.deepEqual(problems, [], 'console errors or requests outside the origin');
-}
+const gyrodrift = gyrodriftJson;
+/** @param {string} hash @param {(page: any) => Promise<void>} fn */
+const withPage = (hash, fn) => withPageIn(env, hash, fn);
 
 /** The conversion table as shown: [{name, value (data-value), shown (text), unit}]. */
 async function shownLines(page) {
@@ -97,19 +88,15 @@ test('conversions shown for the MPU-6050 preset and for a typed-in spec equal `g
     // Typed in: one-sided density, B with τ, a 5 s bias capture, a tolerance — at fs = 128 Hz.
     await page.getByTestId('sp-device').selectOption('');
     await page.locator('[name=fs]').fill('128');
-    const fill = async (k, v, u) => {
-      await page.getByTestId(`sp-${k}`).fill(v);
-      await page.getByTestId(`sp-${k}-unit`).fill(u);
-    };
-    for (const k of [
+    const fill = (k, v, u) => fillSpec(page, k, v, u);
+    await clearSpec(page, [
       'noise_density',
       'zero_rate_offset',
       'sensitivity_tolerance',
       'cross_axis',
       'resolution',
       'full_scale',
-    ])
-      await page.getByTestId(`sp-${k}`).fill('');
+    ]);
     await fill('noise_density', '0.008', 'deg/s/rtHz');
     await page.locator('[name=sp_reading][value=one_sided]').check();
     await fill('bias_instability', '8', 'deg/h');
@@ -226,28 +213,12 @@ test('check my spec: the plotted ADEV is `gyrodrift allan --device` on the same 
   );
 });
 
-/** A static gyro recording, °/s: white noise (σ per axis) around a constant bias; a seeded LCG + Box–Muller. */
-function staticCsv(n, fs, sigma, bias) {
-  let st = 12345n;
-  const u = () => {
-    st = (st * 6364136223846793005n + 1442695040888963407n) & ((1n << 64n) - 1n);
-    return (Number(st >> 11n) + 0.5) / 2 ** 53;
-  };
-  const g = () => Math.sqrt(-2 * Math.log(u())) * Math.cos(2 * Math.PI * u());
-  const rows = ['time_s,gyro_x_dps,gyro_y_dps,gyro_z_dps'];
-  for (let k = 0; k < n; k++)
-    rows.push(
-      [(k / fs).toFixed(2), ...bias.map((b, i) => (b + sigma[i] * g()).toPrecision(10))].join(','),
-    );
-  return `${rows.join('\n')}\n`;
-}
-
 test('static recording → spec: fitted N equals `gyrodrift allan FILE --json`; "use this spec" fills the form', async () => {
   const dir = mkdtempSync(path.join(tmpdir(), 'gyrodrift-static-'));
   const file = path.join(dir, 'static.csv');
   const fs = 100;
   const sigma = [0.05, 0.03, 0.08]; // °/s per sample
-  writeFileSync(file, staticCsv(20000, fs, sigma, [0.4, -0.2, 1.1]));
+  writeFileSync(file, staticCsv(20000, fs, sigma, { bias: [0.4, -0.2, 1.1] }));
   try {
     await withPage('noise_mode=spec', async (page) => {
       await page.getByTestId('rec-input').setInputFiles(file);
