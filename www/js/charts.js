@@ -336,8 +336,8 @@ export function xyChart(el, { title, x, xLabel, yLabel, series, logX = false, he
 export function barChart(el, rows, { series, axisLabel }) {
   const NS = 'http://www.w3.org/2000/svg';
   const colors = ['#1f77b4', '#d35400', '#8e44ad'];
-  const W = 600;
-  const left = 150;
+  const W = Math.max(320, Math.min(800, el.clientWidth || 600)); // px: text stays 12 px on a phone
+  const left = 100;
   const right = 20;
   const barH = 12;
   const rowH = series.length * barH + 12;
@@ -361,8 +361,8 @@ export function barChart(el, rows, { series, axisLabel }) {
   });
   svg.append(node('title', {}, axisLabel));
   series.forEach((s, k) => {
-    svg.append(node('rect', { x: left + 110 * k, y: 6, width: 10, height: 10, fill: colors[k] }));
-    svg.append(node('text', { x: left + 110 * k + 14, y: 15 }, s));
+    svg.append(node('rect', { x: left + 80 * k, y: 6, width: 10, height: 10, fill: colors[k] }));
+    svg.append(node('text', { x: left + 80 * k + 14, y: 15 }, s));
   });
   rows.forEach((r, i) => {
     const y0 = top + i * rowH;

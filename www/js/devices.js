@@ -108,7 +108,7 @@ function show(out, r, useDevice) {
     chart,
     r.by_median.map((id) => {
       const e = /** @type {Entry} */ (r.entries.find((x) => x.device === id));
-      return { label: e.name, values: [e.median_deg, e.p95_deg] };
+      return { label: e.device, values: [e.median_deg, e.p95_deg] };
     }),
     { series: ['median', 'p95'], axisLabel: `final θ at t = ${r.at} s, °` },
   );
