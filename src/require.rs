@@ -299,7 +299,12 @@ impl Knob {
 /// use gyrodrift::require::{knob_for, Knob};
 /// assert_eq!(knob_for(NoiseKind::BiasInstability, None, false, 100.0), Knob::GaussMarkov { tau: 100.0 });
 /// ```
-pub fn knob_for(kind: NoiseKind, rb_direction: Option<[f64; 3]>, random_walk: bool, tau: f64) -> Knob {
+pub fn knob_for(
+    kind: NoiseKind,
+    rb_direction: Option<[f64; 3]>,
+    random_walk: bool,
+    tau: f64,
+) -> Knob {
     match kind {
         NoiseKind::WhiteNoise => Knob::WhiteNoise,
         NoiseKind::ScaleFactor => Knob::ScaleFactor,

@@ -66,7 +66,12 @@ fn knobs(r: &Request) -> Result<Vec<require::Knob>, JsValue> {
                         "is not an error type (wn, bi, sf, rb)",
                     ))
                 })?;
-            Ok(require::knob_for(kind, r.rb_direction, r.random_walk, r.tau))
+            Ok(require::knob_for(
+                kind,
+                r.rb_direction,
+                r.random_walk,
+                r.tau,
+            ))
         })
         .collect()
 }
@@ -108,9 +113,11 @@ pub fn require_levels(
         }
         None => None,
     };
-    let nd = r
-        .nd
-        .or_else(|| device.as_ref().and_then(|d| require::noise_density(&d.2, fs)));
+    let nd = r.nd.or_else(|| {
+        device
+            .as_ref()
+            .and_then(|d| require::noise_density(&d.2, fs))
+    });
     let mut evaluations = 0u32;
     let mut run = |p: &Prepared, n: u64| -> crate::Result<RunSet> {
         let set = p.simulate(0..n, &mut |_| {});
@@ -122,7 +129,8 @@ pub fn require_levels(
     };
     let mut reqs = Vec::with_capacity(knobs.len());
     for knob in &knobs {
-        let mut q = require::search(&signal, knob, &r.target, plain.runs, plain.seed, &mut run).js()?;
+        let mut q =
+            require::search(&signal, knob, &r.target, plain.runs, plain.seed, &mut run).js()?;
         q.datasheet = require::datasheet(knob, q.level, q.interval, fs, nd).js()?;
         reqs.push(q);
     }

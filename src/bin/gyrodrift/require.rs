@@ -112,8 +112,15 @@ fn knobs(a: &RequireArgs) -> Result<Vec<Knob>> {
             let kind = NoiseKind::ALL
                 .into_iter()
                 .find(|n| n.code() == k.trim())
-                .ok_or_else(|| anyhow::anyhow!("--kinds: `{k}` is not an error type (wn, bi, sf, rb)"))?;
-            Ok(require::knob_for(kind, a.rb_direction, a.bi_form == BiForm::Rrw, a.tau))
+                .ok_or_else(|| {
+                    anyhow::anyhow!("--kinds: `{k}` is not an error type (wn, bi, sf, rb)")
+                })?;
+            Ok(require::knob_for(
+                kind,
+                a.rb_direction,
+                a.bi_form == BiForm::Rrw,
+                a.tau,
+            ))
         })
         .collect()
 }
