@@ -24,6 +24,8 @@ const FILES = [
   'js/results.js',
   'js/compare.js',
   'js/estimate.js',
+  'js/require.js',
+  'js/devices.js',
   'vendor/uplot/uPlot.esm.js',
   'vendor/uplot/uPlot.min.css',
   'pkg/gyrodrift.js',
