@@ -440,3 +440,75 @@ fn a_recording_is_cut_to_the_target_time() {
         "{err}"
     );
 }
+
+/// The page's worker runs each evaluation serially on one thread, the CLI
+/// on threads: `search` and `device_advice` must give the same bits either
+/// way (a run's numbers depend on (seed, run) only), so the page equals the
+/// CLI. A gait (random types drawn per run) and a device with all four types.
+#[test]
+fn serial_and_threaded_requirements_and_advice_are_the_same_bits() {
+    use gyrodrift::require::{self, Knob, Metric, Target};
+    use gyrodrift::signal::SignalSource;
+    use gyrodrift::sim::{parallel, Prepared, RunSet};
+    use gyrodrift::{NoiseInput, Scenario};
+    use std::sync::atomic::AtomicU64;
+    let sc = Scenario {
+        duration: Some(20.0),
+        fs: Some(50.0),
+        runs: 40,
+        seed: 3,
+        ..Scenario::new(SignalSource::Gait {
+            model: "shank".into(),
+        })
+    };
+    let target = Target {
+        deg: 5.0,
+        at: 8.0,
+        quantile: 0.9,
+        metric: Metric::Final,
+    };
+    let (plain, signal) = require::movement(&sc, target.at).unwrap();
+    assert_eq!(signal.len(), 400, "the movement lasts the target's time");
+    let mut serial =
+        |p: &Prepared, n: u64| -> gyrodrift::Result<RunSet> { Ok(p.simulate(0..n, &mut |_| {})) };
+    let mut threaded = |p: &Prepared, n: u64| parallel::simulate(p, 0..n, 3, &AtomicU64::new(0));
+    let knobs = [
+        Knob::WhiteNoise,
+        Knob::GaussMarkov { tau: 100.0 },
+        Knob::ScaleFactor,
+    ];
+    let mut reqs = Vec::new();
+    for knob in &knobs {
+        let a =
+            require::search(&signal, knob, &target, plain.runs, plain.seed, &mut serial).unwrap();
+        let b = require::search(
+            &signal,
+            knob,
+            &target,
+            plain.runs,
+            plain.seed,
+            &mut threaded,
+        )
+        .unwrap();
+        assert_eq!(a, b, "{knob:?}");
+        reqs.push(a);
+    }
+    let device = Scenario {
+        noise: NoiseInput::Device {
+            device: "mpu-6050".into(),
+            spec: None,
+            calibration: Default::default(),
+        },
+        ..plain.clone()
+    };
+    let a = require::device_advice(&device, &signal, &reqs, &target, &mut serial).unwrap();
+    let b = require::device_advice(&device, &signal, &reqs, &target, &mut threaded).unwrap();
+    assert_eq!(a, b);
+    // The shares are fractions summing to 1 over the types present.
+    let total: f64 = a.kinds.iter().map(|k| k.share).sum();
+    assert!(
+        a.kinds.iter().all(|k| (0.0..=1.0).contains(&k.share)),
+        "{a:?}"
+    );
+    assert!(total <= 1.0 + 1e-12, "{total}");
+}
