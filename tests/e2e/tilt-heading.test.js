@@ -9,7 +9,9 @@
 // Every page must show no console error and make no request outside its origin.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { open, sharedBrowser, runAndWait, cli, KINDS, assertClose } from './browser.js';
+import { readFileSync } from 'node:fs';
+import path from 'node:path';
+import { open, sharedBrowser, runAndWait, cli, KINDS, assertClose, root } from './browser.js';
 
 const env = sharedBrowser();
 
@@ -136,5 +138,62 @@ test('a bad vertical is an error at its input; setVertical fills it with its sou
     assert.equal(await page.evaluate(() => 'vertical' in window.gyrodrift.scenario()), false);
     await runAndWait(page);
     assert.equal(await page.getByTestId('tilt-heading').isHidden(), true);
+  });
+});
+
+test("a built-in gait offers its model's vertical: the shipped one, and the run splits about it", async () => {
+  const models = JSON.parse(readFileSync(path.join(root, 'src/signal/gait/models.json'), 'utf8'));
+  const shank = models.models.shank;
+  assert.ok(shank?.vertical, 'models.json ships the shank model with a vertical');
+  await withPage(
+    'sig_kind=gait&gait=shank&noise_mode=types&runs=20&seed=2&duration=10&split_on=1&vertical=z',
+    async (page) => {
+      const use = page.getByTestId('vertical-use');
+      await use.waitFor();
+      assert.match(await use.textContent(), /gait:shank/);
+      await use.click();
+      assert.match(await page.getByTestId('vertical-source').textContent(), /gait:shank/);
+      await runAndWait(page);
+      const sc = JSON.parse(await page.getByTestId('scenario-json').textContent());
+      assert.deepEqual(sc.vertical, shank.vertical, "the scenario's vertical is the shipped one");
+      const ref = cli(sc);
+      const c = ref.parts.combined;
+      close(await value(page, 'heading-final-p50-combined'), c.heading.final_deg.p50, 'heading');
+      close(await value(page, 'tilt-final-p50-combined'), c.tilt.final_deg.p50, 'tilt');
+    },
+  );
+});
+
+test("a recording with accelerometer columns offers its still first second's vertical; one without says why", async () => {
+  // 3 s at 100 Hz at rest: gyro 0.001 rad/s, the accelerometer (0.5, -1.2, 9.6) m/s² throughout.
+  const acc = [0.5, -1.2, 9.6];
+  const rows = ['time,gx,gy,gz,acc_x,acc_y,acc_z'];
+  for (let k = 0; k < 300; k++) rows.push(`${(k / 100).toFixed(2)},0.001,0,0,${acc.join(',')}`);
+  const norm = Math.hypot(...acc);
+  const want = acc.map((a) => a / norm);
+  await withPage('noise_mode=types&runs=10&seed=3&split_on=1&vertical=z', async (page) => {
+    await page.getByTestId('csv-input').setInputFiles({
+      name: 'still.csv',
+      mimeType: 'text/csv',
+      buffer: Buffer.from(`${rows.join('\n')}\n`),
+    });
+    const use = page.getByTestId('vertical-use');
+    await use.waitFor();
+    assert.match(await use.textContent(), /accelerometer at rest/);
+    await use.click();
+    await runAndWait(page);
+    const sc = JSON.parse(await page.getByTestId('scenario-json').textContent());
+    sc.vertical.forEach((v, i) => close(v, want[i], `vertical ${'xyz'[i]}`));
+    // the same file without its accelerometer imports, and the page says why there is no vertical
+    const bare = rows.map((r) => r.split(',').slice(0, 4).join(','));
+    await page.getByTestId('csv-input').setInputFiles({
+      name: 'bare.csv',
+      mimeType: 'text/csv',
+      buffer: Buffer.from(`${bare.join('\n')}\n`),
+    });
+    const none = page.getByTestId('vertical-none');
+    await none.waitFor();
+    assert.match(await none.textContent(), /no accelerometer columns/);
+    assert.equal(await use.isHidden(), true);
   });
 });

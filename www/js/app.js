@@ -403,6 +403,48 @@ function gaitHelp() {
     : '';
 }
 
+// ---------------------------------------------------------------- the vertical's sources
+
+/**
+ * Where the chosen signal gives the world's vertical: a built-in gait its
+ * model's (the source recordings' accelerometer at the typical stride's
+ * phase 0), a recording its accelerometer's still first second; else why
+ * not (`none`), or nothing to say.
+ * @returns {{v: number[], source: string} | {none: string} | null}
+ */
+function verticalSource() {
+  const kind = state().sig_kind;
+  if (kind === 'gait') {
+    const g = facts.gait_models.find((m) => m.name === fields.gait.value);
+    return g?.vertical
+      ? {
+          v: g.vertical,
+          source: `the built-in model gait:${g.name} (its accelerometer at phase 0)`,
+        }
+      : null;
+  }
+  const c = kind === 'csv' ? csv.current() : null;
+  if (!c) return null;
+  if (csv.strideAverage())
+    return {
+      none: "No vertical from the recording: its typical stride starts at the stride's phase 0, not at the recording's first second.",
+    };
+  return c.vertical
+    ? { v: c.vertical, source: `the recording's accelerometer at rest (${c.vertical_from})` }
+    : { none: `No vertical from the recording: ${c.vertical_from ?? 'not read'}.` };
+}
+
+/** Offers the chosen signal's vertical beside the vertical input. */
+function offerVertical() {
+  const s = verticalSource();
+  const use = F.byId('vertical-use', HTMLButtonElement);
+  const none = $('vertical-none');
+  use.hidden = !(s && 'v' in s);
+  none.hidden = !(s && 'none' in s);
+  if (s && 'v' in s) use.textContent = `Use ${s.source}`;
+  if (s && 'none' in s) none.textContent = s.none;
+}
+
 // ---------------------------------------------------------------- running
 
 const thePool = F.pagePool(form);
@@ -741,6 +783,7 @@ function resultsCsv(r) {
 function onChange() {
   showHide();
   gaitHelp();
+  offerVertical();
   conversions();
   showCost();
   history.replaceState(null, '', shareUrl());
@@ -760,6 +803,10 @@ function init() {
     if (!e.isTrusted) return;
     $('vertical-source').textContent = '';
     $('vertical-source').hidden = true;
+  });
+  F.byId('vertical-use', HTMLButtonElement).addEventListener('click', () => {
+    const s = verticalSource();
+    if (s && 'v' in s) F.setVertical(form, s.v, s.source);
   });
   fields.threshold_deg.addEventListener('input', drawCharts);
   $('dl-json').addEventListener(

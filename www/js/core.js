@@ -23,7 +23,7 @@ import { wasmModule } from './pool.js';
  * @typedef {{code: string, name: string, field: string}} Kind an error type: `rb`, `residual bias`, `residual_bias`
  * @typedef {{si_unit: string, describe: string, units: string[]}} Dimension
  * @typedef {{name: string, label: string, dimensions: string[]}} SpecField a GyroSpec figure and the dimensions it takes
- * @typedef {{name: string, description: string, attribution: string, mean_magnitude: number, stride_time: number, harmonics: number}} GaitModel
+ * @typedef {{name: string, description: string, attribution: string, mean_magnitude: number, stride_time: number, harmonics: number, vertical?: number[] | null}} GaitModel
  * @typedef {{id: string, name: string, source: string, revision: string, spec: Record<string, any>, notes: string[], missing: string[]}} Preset
  * @typedef {{duration: number, fs: number, runs: number, seed: number, max_runs: number, max_samples: number,
  *   max_run_steps: number, device: string, calibration: {bias_capture: {samples?: number, duration?: string}, describe: string}}} Defaults

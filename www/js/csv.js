@@ -23,7 +23,9 @@ import { importChart } from './charts.js';
  * An imported recording: the file's name and bytes, the importer's report,
  * the rate (Hz), ω (rad/s, x y z per sample) and the typical stride found.
  * @typedef {{name: string, bytes: Uint8Array, report: Record<string, any>, fs: number,
- *   omega: Float64Array, strides: Record<string, any>}} Recording
+ *   omega: Float64Array, strides: Record<string, any>, vertical: number[] | null,
+ *   vertical_from: string | null}} Recording (`vertical`: the world's up from the accelerometer's
+ *   still first second, or null with `vertical_from` saying why)
  */
 
 /**
@@ -198,11 +200,30 @@ function build(panel) {
 // ---------------------------------------------------------------- importing
 
 /** The importer's options: the user's answers. */
-function options() {
+function importOptions() {
   /** @type {Record<string, any>} */
   const o = { ...answers };
   if (o.gyro_cols) o.gyro_cols = [...o.gyro_cols];
   return o;
+}
+
+/**
+ * Imports with the accelerometer asked for (the vertical of its still first
+ * second); a file without accelerometer columns imports as it would
+ * without the question (the importer's error then names field
+ * `accelerometer`, and only that error is retried).
+ * @param {Uint8Array} bytes
+ */
+async function importRecording(bytes) {
+  const pool = hooks.pool();
+  try {
+    const options = { ...importOptions(), accelerometer: true };
+    return await pool.one({ op: 'import', bytes, options, strides: true });
+  } catch (e) {
+    if (errorField(e) !== 'accelerometer') throw e;
+    const r = await pool.one({ op: 'import', bytes, options: importOptions(), strides: true });
+    return { ...r, vertical: null, vertical_from: 'the recording has no accelerometer columns' };
+  }
 }
 
 /**
@@ -217,9 +238,10 @@ async function load(focus) {
   const status = $('csv-status');
   status.textContent = `reading ${name}…`;
   try {
-    const r = await hooks.pool().one({ op: 'import', bytes, options: options(), strides: true });
+    const r = await importRecording(bytes);
     if (mine !== requests) return;
-    loaded = { name, bytes, report: r.report, fs: r.fs, omega: r.omega, strides: r.strides };
+    const { report, fs, omega, strides, vertical, vertical_from } = r;
+    loaded = { name, bytes, report, fs, omega, strides, vertical, vertical_from };
     layout = { columns: r.report.columns, sensors: r.report.sensors };
     failure = null;
   } catch (e) {
