@@ -71,9 +71,11 @@ fn units_in_g() {
         .accelerometer
         .unwrap();
     assert_eq!((a.units, a.units_from), (AccUnit::G, Found::Heuristic));
+    // The mean is a floating-point sum of 100 readings (relative error up
+    // to 100·2⁻⁵³ ≈ 1.1e-14), then normalised: 1e-13 bounds both.
     let v = a.vertical().unwrap();
     assert!(
-        v[0] == 0.0 && (v[1] - 0.6).abs() < 1e-15 && (v[2] - 0.8).abs() < 1e-15,
+        v[0] == 0.0 && (v[1] - 0.6).abs() < 1e-13 && (v[2] - 0.8).abs() < 1e-13,
         "{v:?}"
     );
     let stated = text.replace("acc_x,acc_y,acc_z", "acc_x (g),acc_y (g),acc_z (g)");
