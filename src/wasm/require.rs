@@ -4,7 +4,7 @@
 //! thread), the same calls as `gyrodrift require --json`.
 //!
 //! ```text
-//! require(scenario, {target: {deg, at, quantile, metric}, kinds: ["wn", …],
+//! requirements(scenario, {target: {deg, at, quantile, metric}, kinds: ["wn", …],
 //!         rb_direction?, random_walk?, tau?, nd?, device?, calibration?}, progress?)
 //!   ─► require::movement ─► require::search per kind (+ datasheet) [─► require::device_advice]
 //!   ─► {duration, fs, runs, seed, noise_density_for_capture, kinds: {code: Requirement},
@@ -79,8 +79,10 @@ fn knobs(r: &Request) -> Result<Vec<require::Knob>, JsValue> {
 /// The largest level of each of `request.kinds` alone meeting
 /// `request.target` on `scenario`'s movement (its signal, fs, runs and
 /// seed; its noise is not used), with a device's advice when
-/// `request.device` names one. See the module doc for the shapes.
-#[wasm_bindgen(js_name = require)]
+/// `request.device` names one. See the module doc for the shapes. (Not
+/// exported as `require`: in Node's CommonJS glue that name shadows
+/// `require` itself and the module cannot load.)
+#[wasm_bindgen(js_name = requirements)]
 pub fn require_levels(
     scenario: JsValue,
     request: JsValue,

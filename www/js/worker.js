@@ -133,7 +133,7 @@ function handle(m) {
       return [gd.analyzeAllan(JSON.stringify({ fs: m.fs, samples })), []];
     }
     case 'require':
-      return [gd.require(m.scenario, m.request, throttledProgress(m.id)), []];
+      return [gd.requirements(m.scenario, m.request, throttledProgress(m.id)), []];
     case 'panic':
       gd.debugPanic(m.message);
       return [null, []];
