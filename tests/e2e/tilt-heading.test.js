@@ -178,8 +178,10 @@ test("a recording with accelerometer columns offers its still first second's ver
       buffer: Buffer.from(`${rows.join('\n')}\n`),
     });
     const use = page.getByTestId('vertical-use');
-    await use.waitFor();
-    assert.match(await use.textContent(), /accelerometer at rest/);
+    // until the import answers, the button offers the built-in gait's vertical
+    await page.waitForFunction(() =>
+      /accelerometer at rest/.test(document.querySelector('#vertical-use')?.textContent ?? ''),
+    );
     await use.click();
     await runAndWait(page);
     const sc = JSON.parse(await page.getByTestId('scenario-json').textContent());

@@ -845,6 +845,7 @@ function init() {
   spec.restoreDevice(link);
   showHide();
   gaitHelp();
+  offerVertical();
   const specReady = Promise.resolve(conversions());
   showCost();
   const requirement = requirements.wire({ pool: () => thePool(), movement });
