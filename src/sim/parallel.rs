@@ -26,6 +26,21 @@ use std::sync::atomic::{AtomicU64, Ordering};
 /// Fewest runs per unit of parallel work.
 pub const CHUNK: u64 = 16;
 
+/// Stack of each simulating thread, bytes. The kernel keeps a block of
+/// ideal increments and its lanes' state on the stack (≈ 120 KB); an
+/// unoptimised build copies them several times over and overflows the
+/// 2 MiB default (`cargo run` without `--release`).
+pub const STACK: usize = 16 << 20;
+
+/// A pool of `threads` simulating threads (0 = one per core).
+pub fn pool(threads: usize) -> Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .stack_size(STACK)
+        .build()
+        .map_err(|e| Error::resource(format!("cannot start {threads} threads: {e}")))
+}
+
 /// Simulates `runs` on `threads` threads (0 = all cores); adds to `done`
 /// the runs' worth of run-steps finished (run-steps / samples, for a
 /// progress bar in runs).
@@ -35,10 +50,7 @@ pub fn simulate(
     threads: usize,
     done: &AtomicU64,
 ) -> Result<RunSet> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| Error::resource(format!("cannot start {threads} threads: {e}")))?;
+    let pool = pool(threads)?;
     let count = runs.end.saturating_sub(runs.start);
     // Whole groups of the widest lane count: only the range's last chunk
     // ends in a partial group (whose runs cost nearly a full group each).

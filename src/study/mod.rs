@@ -247,10 +247,7 @@ pub fn run_plan(
     use rayon::prelude::*;
     use std::sync::atomic::Ordering;
     let small = |job: &Job| job.effective_runs() <= crate::sim::parallel::CHUNK;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| Error::resource(format!("cannot start {threads} threads: {e}")))?;
+    let pool = crate::sim::parallel::pool(threads)?;
     let mut out = Vec::with_capacity(plan.jobs.len());
     let mut i = 0;
     while i < plan.jobs.len() {
