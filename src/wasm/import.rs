@@ -15,9 +15,9 @@ use wasm_bindgen::prelude::*;
 /// `segment`, `accelerometer`) or null. Returns `{report, fs (Hz), omega,
 /// vertical, vertical_from}` with ω as a Float64Array of x, y, z per
 /// sample, rad/s; `vertical` the world's up in the sensor frame at the
-/// first sample (`[x, y, z]`, unit length) from the accelerometer's still
-/// first second when `accelerometer` is asked and that second is still,
-/// else null; `vertical_from` says where it came from or why there is none
+/// first sample (`[x, y, z]`, unit length) from the accelerometer's first
+/// still second, carried back, when `accelerometer` is asked and a second
+/// is still, else null; `vertical_from` says where it came from or why there is none
 /// (`report.accelerometer` has the figures); with `strides` also
 /// `strides`: the typical stride's `{report, strides: [[start, end)
 /// samples]}`, or `{error}` (a message) when the recording has no steady
@@ -32,8 +32,9 @@ pub fn import_csv(bytes: &[u8], options: JsValue, strides: bool) -> Result<JsVal
     let vertical = acc.and_then(|a| a.vertical);
     let vertical_from = acc.map(|a| match &a.not_still {
         None => format!(
-            "the mean accelerometer over the first second (lines {}–{}, {} rows)",
-            a.lines[0], a.lines[1], a.rows
+            "the mean accelerometer over the first still second, at {:.2} s (lines {}–{}, {} rows), \
+             carried back to the first sample by the recording's rotation of {:.1}°",
+            a.start, a.lines[0], a.lines[1], a.rows, a.carried_deg
         ),
         Some(why) => why.clone(),
     });

@@ -164,13 +164,20 @@ test("a built-in gait offers its model's vertical: the shipped one, and the run 
   );
 });
 
-test("a recording with accelerometer columns offers its still first second's vertical; one without says why", async () => {
-  // 3 s at 100 Hz at rest: gyro 0.001 rad/s, the accelerometer (0.5, -1.2, 9.6) m/s² throughout.
+test("a recording with accelerometer columns offers its first still second's vertical, carried back; one without says why", async () => {
+  // 4 s at 100 Hz: 1.5 s turning about z at 1 rad/s, then at rest reading (0.5, -1.2, 9.6) m/s².
+  // The still second starts at row 150, and the vertical at the first sample is its
+  // reading turned back by the 1.5 rad: R_z(1.5)·a/|a|.
   const acc = [0.5, -1.2, 9.6];
   const rows = ['time,gx,gy,gz,acc_x,acc_y,acc_z'];
-  for (let k = 0; k < 300; k++) rows.push(`${(k / 100).toFixed(2)},0.001,0,0,${acc.join(',')}`);
+  for (let k = 0; k < 400; k++) {
+    const [w, a] = k < 150 ? [1, [0, 9.8, 0]] : [0, acc];
+    rows.push(`${(k / 100).toFixed(2)},0,0,${w},${a.join(',')}`);
+  }
   const norm = Math.hypot(...acc);
-  const want = acc.map((a) => a / norm);
+  const [x, y, z] = acc.map((a) => a / norm);
+  const [c, s] = [Math.cos(1.5), Math.sin(1.5)];
+  const want = [c * x - s * y, s * x + c * y, z];
   await withPage('noise_mode=types&runs=10&seed=3&split_on=1&vertical=z', async (page) => {
     await page.getByTestId('csv-input').setInputFiles({
       name: 'still.csv',
@@ -182,6 +189,7 @@ test("a recording with accelerometer columns offers its still first second's ver
     await page.waitForFunction(() =>
       /accelerometer at rest/.test(document.querySelector('#vertical-use')?.textContent ?? ''),
     );
+    assert.match(await use.textContent(), /first still second, at 1\.50 s .*rotation of 85\.9°/);
     await use.click();
     await runAndWait(page);
     const sc = JSON.parse(await page.getByTestId('scenario-json').textContent());

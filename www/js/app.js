@@ -408,7 +408,7 @@ function gaitHelp() {
 /**
  * Where the chosen signal gives the world's vertical: a built-in gait its
  * model's (the source recordings' accelerometer at the typical stride's
- * phase 0), a recording its accelerometer's still first second; else why
+ * phase 0), a recording its accelerometer's first still second; else why
  * not (`none`), or nothing to say.
  * @returns {{v: number[], source: string} | {none: string} | null}
  */
@@ -427,7 +427,7 @@ function verticalSource() {
   if (!c) return null;
   if (csv.strideAverage())
     return {
-      none: "No vertical from the recording: its typical stride starts at the stride's phase 0, not at the recording's first second.",
+      none: "No vertical from the recording: its typical stride starts at the stride's phase 0, not at the recording's first sample.",
     };
   return c.vertical
     ? { v: c.vertical, source: `the recording's accelerometer at rest (${c.vertical_from})` }

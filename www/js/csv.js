@@ -24,8 +24,8 @@ import { importChart } from './charts.js';
  * the rate (Hz), ω (rad/s, x y z per sample) and the typical stride found.
  * @typedef {{name: string, bytes: Uint8Array, report: Record<string, any>, fs: number,
  *   omega: Float64Array, strides: Record<string, any>, vertical: number[] | null,
- *   vertical_from: string | null}} Recording (`vertical`: the world's up from the accelerometer's
- *   still first second, or null with `vertical_from` saying why)
+ *   vertical_from: string | null}} Recording (`vertical`: the world's up at the first sample from
+ *   the accelerometer's first still second, or null with `vertical_from` saying why)
  */
 
 /**
@@ -208,8 +208,8 @@ function importOptions() {
 }
 
 /**
- * Imports with the accelerometer asked for (the vertical of its still first
- * second); a file without accelerometer columns imports as it would
+ * Imports with the accelerometer asked for (the vertical from its first
+ * still second); a file without accelerometer columns imports as it would
  * without the question (the importer's error then names field
  * `accelerometer`, and only that error is retried).
  * @param {Uint8Array} bytes

@@ -91,8 +91,9 @@ impl SignalFlags {
 
     /// The world's vertical (up) in the sensor frame at t = 0 from the
     /// accelerometer (`simulate --vertical-from-acc`): a recording's mean
-    /// accelerometer over its first second when it is still
-    /// (`gyrodrift::signal::import::Accelerometer`), a built-in's shipped
+    /// accelerometer over its first still second, carried back to the first
+    /// sample by its own rotation (`gyrodrift::signal::import::Accelerometer`;
+    /// where it came from is printed to stderr), a built-in's shipped
     /// vertical at its typical stride's phase 0 (`Model::vertical`).
     pub fn vertical_from_acc(&self) -> Result<[f64; 3]> {
         let source = self.source()?;
@@ -103,13 +104,18 @@ impl SignalFlags {
                 stride_average,
             } => {
                 if stride_average {
-                    anyhow::bail!("--vertical-from-acc reads the recording's first second; with --stride-average the signal starts at the typical stride's phase 0 instead: give --vertical");
+                    anyhow::bail!("--vertical-from-acc gives the vertical at the recording's first sample; with --stride-average the signal starts at the typical stride's phase 0 instead: give --vertical");
                 }
                 import.accelerometer = true;
                 let im = gyrodrift::signal::import::import_file(std::path::Path::new(&path), &import)
                     .map_err(crate::args::flag_hint)?;
                 let acc = im.report.accelerometer.expect("asked for");
-                Ok(acc.vertical().map_err(|e| e.in_file(path))?)
+                let v = acc.vertical().map_err(|e| e.in_file(path))?;
+                eprintln!(
+                    "vertical from the accelerometer: the still second at {:.2} s (lines {}–{}), carried back to the first sample by the recording's rotation of {:.1}°",
+                    acc.start, acc.lines[0], acc.lines[1], acc.carried_deg
+                );
+                Ok(v)
             }
             SignalSource::Gait { model } => {
                 Ok(gyrodrift::signal::gait::models::vertical(&model)?)

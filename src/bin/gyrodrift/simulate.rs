@@ -65,8 +65,9 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "X,Y,Z|AXIS", value_parser = crate::vertical::parse, allow_hyphen_values = true)]
     vertical: Option<[f64; 3]>,
     /// The vertical from the accelerometer: with --csv, the mean of the recording's
-    /// accelerometer columns over its first second, which must be still (|ω| ≤ 0.1 rad/s,
-    /// |a| within 10 % of g); with --signal gait:NAME, the model's shipped vertical at its
+    /// accelerometer columns over its first still second (|ω| ≤ 0.1 rad/s, |a| within 10 %
+    /// of g throughout), carried back to the first sample by the recording's own rotation
+    /// (stderr says which second and by how much); with --signal gait:NAME, the model's shipped vertical at its
     /// typical stride's phase 0. As --vertical with that vector.
     #[arg(long, conflicts_with_all = ["vertical", "scenario"])]
     vertical_from_acc: bool,

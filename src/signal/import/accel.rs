@@ -1,8 +1,7 @@
 //! The accelerometer columns of a recording, read when the import options
-//! ask (`accelerometer: true`), and the one thing kept of them: the world's
-//! vertical (up) in the sensor frame at the signal's first sample, the
-//! mean accelerometer over the signal's first second when that second is
-//! still.
+//! ask (`accelerometer: true`), and what is kept of them: the world's
+//! vertical (up) in the sensor frame at the signal's first sample, found
+//! by the `still` module from the first still second.
 //!
 //! Columns are found by name as the gyro columns are (`[sensor prefix]
 //! <acc word> <axis> [unit]`, lower-cased alphanumerics): the head before
@@ -17,21 +16,6 @@
 //! magnitude of the mean over the first second says it: 0.5–2 is g,
 //! 4.9–19.6 is m/s² (the report says it was guessed); anything else is not
 //! a gravity reading and no vertical is given.
-//!
-//! The still rule, over the signal's first second (its first ⌈fs⌉ samples
-//! after any resampling, for ω; the file's rows of the same second, from
-//! the first row of the segment used, for the accelerometer): the largest
-//! |ω| is at most [`STILL_MAX_OMEGA`] = 0.1 rad/s (the sensor turns by less
-//! than 0.1 rad ≈ 5.7° over the second) and every |a| is within
-//! [`STILL_MAX_DEVIATION`] = 10 % of g = 9.80665 m/s² (no acceleration but
-//! gravity worth a tenth of it). Then the vertical is the mean of the rows'
-//! accelerometer, normalised: at rest an accelerometer reads +g along up.
-//! A recording whose first second moves gives no vertical and says why
-//! ([`Accelerometer::vertical`]).
-//!
-//! Only the rows of the first second are parsed for it, in a second pass
-//! over the bytes once the segment and the rate are known: nothing per row
-//! is kept.
 //!
 //! ```
 //! use gyrodrift::signal::import::{import_bytes, ImportOptions};
@@ -49,13 +33,8 @@
 
 use super::{list, ColumnInfo, Dialect, Found};
 use crate::error::{Error, Result};
-use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-/// Largest |ω| over a still first second, rad/s.
-pub const STILL_MAX_OMEGA: f64 = 0.1;
-/// Largest ||a| − g| / g over a still first second, fraction.
-pub const STILL_MAX_DEVIATION: f64 = 0.1;
 /// Standard gravity, m/s².
 pub const G: f64 = 9.80665;
 
@@ -79,7 +58,7 @@ impl AccUnit {
         }
     }
 
-    fn parse(text: &str) -> Option<AccUnit> {
+    pub(super) fn parse(text: &str) -> Option<AccUnit> {
         let t: String = text
             .to_lowercase()
             .replace('²', "2")
@@ -94,7 +73,8 @@ impl AccUnit {
     }
 }
 
-/// What the importer read of the accelerometer (see the module doc).
+/// What the importer read of the accelerometer (see the module doc and
+/// the `still` module's).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Accelerometer {
     /// Accelerometer x, y, z columns used.
@@ -103,18 +83,24 @@ pub struct Accelerometer {
     pub units: AccUnit,
     /// How the units were found (`header` or `heuristic`).
     pub units_from: Found,
-    /// First and last line of the rows averaged (1-based).
+    /// First and last line of the rows averaged (1-based): the still
+    /// second's, else the first second's.
     pub lines: [usize; 2],
     /// Rows averaged, count.
     pub rows: usize,
-    /// Their mean, file units (`units`).
+    /// Start of the still second (else of the first), s from the signal's first sample.
+    pub start: f64,
+    /// Their mean carried back to the first sample's frame, file units (`units`).
     pub mean: [f64; 3],
-    /// Largest |ω| over the signal's first second, rad/s.
+    /// The recording's own rotation from its first sample to the still
+    /// second, by which the readings were carried back, deg.
+    pub carried_deg: f64,
+    /// Largest |ω| over that second, rad/s.
     pub max_omega: f64,
-    /// Largest ||a| − g| / g over the rows, fraction.
+    /// Largest ||a| − g| / g over its rows, fraction.
     pub max_deviation: f64,
-    /// The world's up in the sensor frame at the first sample (unit vector), when the
-    /// first second is still.
+    /// The world's up in the sensor frame at the first sample (unit
+    /// vector), when a second is still.
     pub vertical: Option<[f64; 3]>,
     /// Why there is no vertical, when there is none.
     pub not_still: Option<String>,
@@ -122,7 +108,7 @@ pub struct Accelerometer {
 
 impl Accelerometer {
     /// The vertical (unit vector, sensor frame at the signal's first
-    /// sample), or an error saying why the first second gives none
+    /// sample), or an error saying why the recording gives none
     /// (`field`: `accelerometer`).
     pub fn vertical(&self) -> Result<[f64; 3]> {
         self.vertical.ok_or_else(|| {
@@ -235,74 +221,6 @@ pub(super) fn choose(
         ))
         .at_line(header_line)
         .with_field("accelerometer")),
-    }
-}
-
-/// What the still rule is judged on.
-pub(super) struct FirstSecond<'a> {
-    pub cols: [usize; 3],                 // accelerometer x, y, z, 1-based
-    pub stated: Option<AccUnit>,          // unit the names state
-    pub acc: &'a [(usize, Vector3<f64>)], // (line, reading in file units) of the rows of the first second
-    pub max_omega: f64,                   // rad/s, largest |ω| over the signal's first second
-    pub short: bool,                      // the signal is shorter than a second
-}
-
-/// The summary of the first second: units, mean, the still rule and the vertical.
-pub(super) fn summarize(f: FirstSecond, names: &[String]) -> Accelerometer {
-    let n = f.acc.len().max(1) as f64;
-    let mean = f.acc.iter().fold(Vector3::zeros(), |s, (_, a)| s + a) / n;
-    let norm = mean.norm();
-    let plausible = |lo: f64, hi: f64| (lo..=hi).contains(&norm);
-    let (u, units_from) = match f.stated {
-        Some(u) => (u, Found::Header),
-        None if plausible(0.5, 2.0) => (AccUnit::G, Found::Heuristic),
-        None => (AccUnit::MPerS2, Found::Heuristic),
-    };
-    let max_deviation = f
-        .acc
-        .iter()
-        .map(|(_, a)| (a.norm() - u.g()).abs() / u.g())
-        .fold(0.0, f64::max);
-    let not_still = if f.short || f.acc.is_empty() {
-        Some("the signal is shorter than one second".to_string())
-    } else if f.stated.is_none() && !plausible(0.5, 2.0) && !plausible(4.9, 19.6) {
-        Some(format!(
-            "the mean reading's magnitude {norm:.4} is neither about 1 (g) nor about 9.81 (m/s^2): \
-             not a gravity reading"
-        ))
-    } else if f.max_omega > STILL_MAX_OMEGA {
-        Some(format!(
-            "the first second is not still: |ω| reaches {:.4} rad/s, expected at most {STILL_MAX_OMEGA} rad/s",
-            f.max_omega
-        ))
-    } else if max_deviation > STILL_MAX_DEVIATION {
-        Some(format!(
-            "the first second is not still: |a| is {:.1} % off g, expected within {:.0} %",
-            100.0 * max_deviation,
-            100.0 * STILL_MAX_DEVIATION
-        ))
-    } else {
-        None
-    };
-    let vertical = not_still.is_none().then(|| (mean / norm).into());
-    Accelerometer {
-        columns: f
-            .cols
-            .iter()
-            .map(|&i| super::clock::column(names, i))
-            .collect(),
-        units: u,
-        units_from,
-        lines: [
-            f.acc.first().map_or(0, |r| r.0),
-            f.acc.last().map_or(0, |r| r.0),
-        ],
-        rows: f.acc.len(),
-        mean: mean.into(),
-        max_omega: f.max_omega,
-        max_deviation,
-        vertical,
-        not_still,
     }
 }
 

@@ -26,9 +26,10 @@
 //! instead of being interpolated across.
 //!
 //! With `accelerometer: true` the accelerometer columns are found too and
-//! the report's `accelerometer` holds their first second's mean and the
-//! world's vertical when that second is still ([`Accelerometer`], the
-//! still rule in its module doc); nothing per row is kept of them.
+//! the report's `accelerometer` holds the world's vertical at the first
+//! sample, from the recording's first still second carried back by its own
+//! rotation ([`Accelerometer`]; the search and the still rule in the
+//! `still` module's doc); nothing per row is kept of them.
 //!
 //! Units heuristic (when neither the header nor the options say it; the
 //! report flags it and warns): if any |component| exceeds
@@ -61,11 +62,14 @@ mod clock;
 mod columns;
 mod dialect;
 mod rows;
+mod still;
 pub mod timing;
 
-pub use accel::{AccUnit, Accelerometer, STILL_MAX_DEVIATION, STILL_MAX_OMEGA};
+pub use accel::{AccUnit, Accelerometer};
 pub use columns::{gyro_axis, GyroName, GyroUnit, TimeUnit};
 pub use dialect::{sniff_dialect, Dialect, Fact};
+use still::RowClock;
+pub use still::{STILL_MAX_DEVIATION, STILL_MAX_OMEGA};
 pub use timing::{Segment, Timing};
 
 use super::Signal;
@@ -133,8 +137,8 @@ pub struct ImportOptions {
     /// The segment to use (1-based) when long gaps split the recording.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub segment: Option<usize>,
-    /// Read the accelerometer columns too, for the vertical of the first
-    /// second (see [`Accelerometer`]).
+    /// Read the accelerometer columns too, for the vertical at the first
+    /// sample from the first still second (see [`Accelerometer`]).
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub accelerometer: bool,
 }
@@ -227,7 +231,7 @@ pub struct ImportReport {
     pub timing: Option<Timing>,
     /// Largest |ω| component, rad/s.
     pub max_abs: f64,
-    /// The accelerometer's first second and the vertical, when the options ask.
+    /// The accelerometer's still second and the vertical, when the options ask.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub accelerometer: Option<Accelerometer>,
     /// Things to check.
@@ -577,7 +581,7 @@ fn into_signal(bytes: &[u8], table: Table, opts: &ImportOptions) -> Result<Impor
         omega,
         timing,
         dropped,
-        first_second,
+        row_clock,
     } = time_grid(
         axis.as_ref(),
         time,
@@ -590,7 +594,16 @@ fn into_signal(bytes: &[u8], table: Table, opts: &ImportOptions) -> Result<Impor
     drop(counter);
     let max_abs = omega.iter().map(|w| w.amax()).fold(0.0, f64::max);
     let signal = Signal::from_samples(rate.0, omega)?;
-    let acc = |a| first_second_acc(bytes, (&d, &names), a, &signal, first_second);
+    let acc = |(cols, stated)| {
+        let file = still::File {
+            bytes,
+            dialect: &d,
+            names: &names,
+            cols,
+            stated,
+        };
+        still::vertical(file, &signal, &row_clock)
+    };
     let accelerometer = table.acc.map(acc).transpose()?;
     let column = |i: usize| clock::column(&names, i);
     let report = ImportReport {
@@ -636,34 +649,10 @@ fn ignored_columns(
     blank.chain(skipped).collect()
 }
 
-/// The accelerometer over the signal's first second: the cells of its
-/// rows `rows` read again from `bytes`, ω from the signal's samples.
-fn first_second_acc(
-    bytes: &[u8],
-    (d, names): (&Dialect, &[String]),
-    (cols, stated): ([usize; 3], Option<AccUnit>),
-    signal: &Signal,
-    rows: [usize; 2],
-) -> Result<Accelerometer> {
-    let acc = rows::read_cells(bytes, d, names, cols, rows)?;
-    let n = (signal.fs().round() as usize).max(1);
-    let max_omega = (0..n.min(signal.len()))
-        .map(|i| signal.sample(i).norm())
-        .fold(0.0, f64::max);
-    let first = accel::FirstSecond {
-        cols,
-        stated,
-        acc: &acc,
-        max_omega,
-        short: signal.len() < n,
-    };
-    Ok(accel::summarize(first, names))
-}
-
 /// The samples on a uniform grid.
 struct Grid {
     omega: Vec<Vector3<f64>>,        // rad/s, uniform at the rate
-    first_second: [usize; 2],        // rows [lo, hi) of the signal's first second
+    row_clock: RowClock,             // where each row of the used segment falls on the signal
     timing: Option<Timing>,          // of the time axis, if any
     dropped: Option<(usize, usize)>, // the counter read (1-based) and the packets it misses
 }
@@ -679,20 +668,20 @@ fn time_grid(
     opts: &ImportOptions,
     warnings: &mut Vec<String>,
 ) -> Result<Grid> {
-    let first_rows = (rate.0.round() as usize).max(1);
-    let one_per_sample = [0, first_rows.min(omega.len())];
-    let grid = |omega, timing, dropped, first_second| Grid {
+    let one_per_sample = RowClock::one_per_sample(omega.len(), rate.0);
+    let grid = |omega, timing, dropped, row_clock| Grid {
         omega,
         timing,
         dropped,
-        first_second,
+        row_clock,
     };
+    let keep = opts.accelerometer;
     if let Some(a) = axis {
         let mut t = a.timing.clone();
         let (omega, used) =
             clock::on_uniform_grid(&mut t, &time, omega, rate, opts.segment, warnings)?;
-        let first = first_second_rows(&time, used, t.median_dt);
-        return Ok(grid(omega, Some(t), None, first));
+        let rows = RowClock::on_time_axis(time, used, rate.0, keep);
+        return Ok(grid(omega, Some(t), None, rows));
     }
     let Some((col, counts)) = counter else {
         clock::one_segment(opts.segment)?;
@@ -717,20 +706,8 @@ fn time_grid(
         ));
     }
     let (omega, used) = clock::on_uniform_grid(&mut t, &time, omega, rate, opts.segment, warnings)?;
-    let first = first_second_rows(&time, used, t.median_dt);
-    Ok(grid(omega, Some(t), Some((*col, lost)), first))
-}
-
-/// The rows `[lo, hi)` of the first second of the segment `[lo, end)` on
-/// the time axis `time` (s): those less than one second (less a quarter of
-/// the median step `dt`, s) after its first row.
-fn first_second_rows(time: &[f64], [lo, end]: [usize; 2], dt: f64) -> [usize; 2] {
-    let t0 = time[lo];
-    let n = time[lo..end]
-        .iter()
-        .take_while(|&&t| t - t0 < 1.0 - 0.25 * dt)
-        .count();
-    [lo, lo + n]
+    let rows = RowClock::on_time_axis(time, used, rate.0, keep);
+    Ok(grid(omega, Some(t), Some((*col, lost)), rows))
 }
 
 /// The gyro units: given (with a warning when the header says otherwise),
@@ -809,8 +786,12 @@ pub fn accelerometer_rows(bytes: &[u8], opts: &ImportOptions) -> Result<Vec<Vect
     let names = full_names(&d);
     let gyro = choose_gyro(&d, &names, opts, header_line, &mut Vec::new())?;
     let (cols, _) = accel::choose(&d, &names, gyro.sensor.as_deref(), header_line)?;
-    let rows = rows::read_cells(bytes, &d, &names, cols, [0, usize::MAX])?;
-    Ok(rows.into_iter().map(|(_, a)| a).collect())
+    let mut rows = Vec::new();
+    rows::visit_cells(bytes, &d, &names, cols, 0, |_, _, a| {
+        rows.push(a);
+        true
+    })?;
+    Ok(rows)
 }
 
 /// Reads and imports a file (native only).

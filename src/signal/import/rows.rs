@@ -38,13 +38,7 @@ const SAMPLE_TIME_FINE_WRAP: f64 = 4_294_967_296.0; // 2³²
 
 /// Reads the data rows of `bytes` (the whole file) as `d` and `layout` say.
 pub(super) fn read(bytes: &[u8], d: &Dialect, layout: &Layout) -> Result<Rows> {
-    let delim = if d.delimiter == ' ' {
-        b' '
-    } else {
-        d.delimiter as u8
-    };
-    let mut rdr = reader(&bytes[d.data_offset.min(bytes.len())..], delim);
-    let line0 = d.data_line - 1;
+    let (mut rdr, delim, line0) = data_reader(bytes, d);
     let width = layout.names.len();
     let mut rec = csv::ByteRecord::new();
     let mut fields: Vec<usize> = Vec::with_capacity(width + 1);
@@ -92,28 +86,24 @@ pub(super) fn read(bytes: &[u8], d: &Dialect, layout: &Layout) -> Result<Rows> {
     Ok(rows)
 }
 
-/// The cells of columns `cols` (1-based) of the data rows `from..to`
+/// The cells of columns `cols` (1-based) of the data rows from `from`
 /// (0-based, counted as [`read`] counts them), in the file's units, each
-/// with its line: a second pass over `bytes` that parses nothing else.
-pub(super) fn read_cells(
+/// given to `visit` with its line and row until it returns false or the
+/// rows end: a second pass over `bytes` that parses nothing else and keeps
+/// nothing. Errors name the cell and the `accelerometer` option.
+pub(super) fn visit_cells(
     bytes: &[u8],
     d: &Dialect,
     names: &[String],
     cols: [usize; 3],
-    [from, to]: [usize; 2],
-) -> Result<Vec<(usize, Vector3<f64>)>> {
-    let delim = if d.delimiter == ' ' {
-        b' '
-    } else {
-        d.delimiter as u8
-    };
-    let mut rdr = reader(&bytes[d.data_offset.min(bytes.len())..], delim);
-    let line0 = d.data_line - 1;
+    from: usize,
+    mut visit: impl FnMut(usize, usize, Vector3<f64>) -> bool,
+) -> Result<()> {
+    let (mut rdr, delim, line0) = data_reader(bytes, d);
     let mut rec = csv::ByteRecord::new();
     let mut fields: Vec<usize> = Vec::with_capacity(names.len() + 1);
-    let mut out = Vec::with_capacity(to.saturating_sub(from).min(1 << 16));
     let (mut row, mut last_line) = (0, line0 + 1);
-    while row < to && next_record(&mut rdr, &mut rec, line0, last_line)? {
+    while next_record(&mut rdr, &mut rec, line0, last_line)? {
         let line = line0 + rec.position().map_or(1, |p| p.line() as usize);
         last_line = line;
         used_fields(&rec, delim, names.len(), &mut fields);
@@ -127,14 +117,14 @@ pub(super) fn read_cells(
                         .with_field("accelerometer")
                 })
             };
-            out.push((
-                line,
-                Vector3::new(get(cols[0])?, get(cols[1])?, get(cols[2])?),
-            ));
+            let a = Vector3::new(get(cols[0])?, get(cols[1])?, get(cols[2])?);
+            if !visit(line, row, a) {
+                break;
+            }
         }
         row += 1;
     }
-    Ok(out)
+    Ok(())
 }
 
 impl Rows {
@@ -152,6 +142,19 @@ impl Rows {
             last_line: 0,
         }
     }
+}
+
+/// The reader over the data rows of `bytes` (from the first data line), the
+/// delimiter byte, and the line before the first data line (records count
+/// their lines from it).
+fn data_reader<'a>(bytes: &'a [u8], d: &Dialect) -> (csv::Reader<&'a [u8]>, u8, usize) {
+    let delim = if d.delimiter == ' ' {
+        b' '
+    } else {
+        d.delimiter as u8
+    };
+    let rdr = reader(&bytes[d.data_offset.min(bytes.len())..], delim);
+    (rdr, delim, d.data_line - 1)
 }
 
 /// A reader of delimited text without headers, rows of any width.
