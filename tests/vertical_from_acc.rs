@@ -198,21 +198,31 @@ fn refusals_say_why() {
         .unwrap();
     assert_eq!(a.lines[0], 53, "row 51, after the turning sample 50");
     assert!(a.vertical.is_some());
-    // no accelerometer columns: an import error at the header
+    // no accelerometer columns: the gyro imports, and the vertical's error
+    // is at the header
     let none = "time,gx,gy,gz\n".to_string()
-        + &(0..20)
+        + &(0..200)
             .map(|k| format!("{:.2},0,0,0\n", k as f64 / 100.0))
             .collect::<String>();
-    let e = import_bytes(none.as_bytes(), &asked()).unwrap_err();
+    let im = import_bytes(none.as_bytes(), &asked()).unwrap();
+    assert_eq!(im.signal.len(), 200);
+    let e = im.report.accelerometer.unwrap().vertical().unwrap_err();
     assert_eq!(
         (e.field.as_deref(), e.line),
         (Some("accelerometer"), Some(1))
     );
-    assert!(e.message.contains("no accelerometer"), "{e}");
-    // a bad accelerometer cell in the first second names its line and column
+    assert!(
+        e.message.contains("no accelerometer x, y, z columns"),
+        "{e}"
+    );
+    // a bad accelerometer cell in the first second: the gyro imports, and
+    // the vertical's error names its line and column
     let bad = csv(200, |_| 0.0, |_| [0.0, 0.0, 9.8]).replacen("0,0,9.8\n", "0,x,9.8\n", 3);
-    let e = import_bytes(bad.as_bytes(), &asked()).unwrap_err();
-    assert_eq!((e.line, e.column), (Some(2), Some(9)), "{e}");
+    let im = import_bytes(bad.as_bytes(), &asked()).unwrap();
+    assert_eq!(im.signal.len(), 200);
+    let e = im.report.accelerometer.unwrap().vertical().unwrap_err();
+    assert_eq!(e.line, Some(2), "{e}");
+    assert!(e.message.contains("column 9 (`acc_y`)"), "{e}");
 }
 
 /// Folder `name` of ../shared/data.

@@ -30,7 +30,7 @@ pub fn import_csv(bytes: &[u8], options: JsValue, strides: bool) -> Result<JsVal
     let omega: Vec<f64> = im.signal.iter().flat_map(|w| [w.x, w.y, w.z]).collect();
     let acc = im.report.accelerometer.as_ref();
     let vertical = acc.and_then(|a| a.vertical);
-    let vertical_from = acc.map(|a| match &a.not_still {
+    let vertical_from = acc.map(|a| match &a.no_vertical {
         None => format!(
             "the mean accelerometer over the first still second, at {:.2} s (lines {}–{}, {} rows), \
              carried back to the first sample by the recording's rotation of {:.1}°",

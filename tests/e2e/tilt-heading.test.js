@@ -203,7 +203,10 @@ test("a recording with accelerometer columns offers its first still second's ver
     });
     const none = page.getByTestId('vertical-none');
     await none.waitFor();
-    assert.match(await none.textContent(), /no accelerometer columns/);
+    assert.match(
+      await none.textContent(),
+      /no accelerometer x, y, z columns among time, gx, gy, gz/,
+    );
     assert.equal(await use.isHidden(), true);
   });
 });

@@ -209,21 +209,13 @@ function importOptions() {
 
 /**
  * Imports with the accelerometer asked for (the vertical from its first
- * still second); a file without accelerometer columns imports as it would
- * without the question (the importer's error then names field
- * `accelerometer`, and only that error is retried).
+ * still second); a file without accelerometer columns imports all the same,
+ * its `vertical_from` saying why there is no vertical.
  * @param {Uint8Array} bytes
  */
-async function importRecording(bytes) {
-  const pool = hooks.pool();
-  try {
-    const options = { ...importOptions(), accelerometer: true };
-    return await pool.one({ op: 'import', bytes, options, strides: true });
-  } catch (e) {
-    if (errorField(e) !== 'accelerometer') throw e;
-    const r = await pool.one({ op: 'import', bytes, options: importOptions(), strides: true });
-    return { ...r, vertical: null, vertical_from: 'the recording has no accelerometer columns' };
-  }
+function importRecording(bytes) {
+  const options = { ...importOptions(), accelerometer: true };
+  return hooks.pool().one({ op: 'import', bytes, options, strides: true });
 }
 
 /**

@@ -74,7 +74,8 @@ impl AccUnit {
 }
 
 /// What the importer read of the accelerometer (see the module doc and
-/// the `still` module's).
+/// the `still` module's). A file without accelerometer columns imports
+/// all the same: `columns` is empty and `no_vertical` says so.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Accelerometer {
     /// Accelerometer x, y, z columns used.
@@ -102,11 +103,38 @@ pub struct Accelerometer {
     /// The world's up in the sensor frame at the first sample (unit
     /// vector), when a second is still.
     pub vertical: Option<[f64; 3]>,
-    /// Why there is no vertical, when there is none.
-    pub not_still: Option<String>,
+    /// Why there is no vertical, when there is none (no still second, no
+    /// accelerometer columns, …).
+    pub no_vertical: Option<String>,
 }
 
 impl Accelerometer {
+    /// The report of a file whose accelerometer gives no vertical because
+    /// of `why` (no such columns, a cell that does not read): its message,
+    /// with its column, at its line.
+    pub(super) fn absent(why: Error) -> Accelerometer {
+        let line = why.line.unwrap_or(0);
+        let message = match (why.column, &why.column_name) {
+            (Some(c), Some(n)) => format!("column {c} (`{n}`): {}", why.message),
+            (Some(c), None) => format!("column {c}: {}", why.message),
+            _ => why.message.clone(),
+        };
+        Accelerometer {
+            columns: Vec::new(),
+            units: AccUnit::MPerS2,
+            units_from: Found::Heuristic,
+            lines: [line, line],
+            rows: 0,
+            start: 0.0,
+            mean: [0.0; 3],
+            carried_deg: 0.0,
+            max_omega: 0.0,
+            max_deviation: 0.0,
+            vertical: None,
+            no_vertical: Some(message),
+        }
+    }
+
     /// The vertical (unit vector, sensor frame at the signal's first
     /// sample), or an error saying why the recording gives none
     /// (`field`: `accelerometer`).
@@ -114,7 +142,7 @@ impl Accelerometer {
         self.vertical.ok_or_else(|| {
             Error::input(format!(
                 "no vertical from the accelerometer: {}",
-                self.not_still.as_deref().unwrap_or("not read")
+                self.no_vertical.as_deref().unwrap_or("not read")
             ))
             .at_line(self.lines[0])
             .with_field("accelerometer")

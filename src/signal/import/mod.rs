@@ -475,10 +475,10 @@ struct Table {
     dialect: Dialect,
     names: Vec<String>, // every column, `sensor/axis` for two-row headers
     gyro: GyroChoice,   // the gyro columns
-    acc: Option<([usize; 3], Option<AccUnit>)>, // accelerometer x, y, z (1-based) and their stated unit, when asked
-    read: clock::Read,                          // the rows, the time column used, the counter
-    header_line: usize,                         // line of the header (of the first row without one)
-    warnings: Vec<String>,                      // things to check, so far
+    acc: Option<Result<([usize; 3], Option<AccUnit>)>>, // when asked: accelerometer x, y, z (1-based) and their stated unit, or why the file has none
+    read: clock::Read,     // the rows, the time column used, the counter
+    header_line: usize,    // line of the header (of the first row without one)
+    warnings: Vec<String>, // things to check, so far
 }
 
 /// Imports a recording from its bytes. See the module documentation.
@@ -511,15 +511,9 @@ fn read_table(bytes: &[u8], opts: &ImportOptions) -> Result<Table> {
     let header_line = d.header_line.unwrap_or(d.data_line);
     let names = full_names(&d);
     let gyro = choose_gyro(&d, &names, opts, header_line, &mut warnings)?;
-    let acc = match opts.accelerometer {
-        true => Some(accel::choose(
-            &d,
-            &names,
-            gyro.sensor.as_deref(),
-            header_line,
-        )?),
-        false => None,
-    };
+    let acc = opts
+        .accelerometer
+        .then(|| accel::choose(&d, &names, gyro.sensor.as_deref(), header_line));
     let ask = clock::Ask {
         d: &d,
         names: &names,
@@ -563,11 +557,7 @@ fn into_signal(bytes: &[u8], table: Table, opts: &ImportOptions) -> Result<Impor
         ..
     } = rows;
     let rows_read = omega.len();
-    let (units, units_from) = choose_units(opts.units, table.gyro.unit, &omega, &mut warnings);
-    let k = units.to_rad_per_s();
-    if k != 1.0 {
-        omega.iter_mut().for_each(|w| *w *= k);
-    }
+    let (units, units_from) = in_rad_per_s(&mut omega, opts.units, table.gyro.unit, &mut warnings);
     let ignored = ignored_columns(&d, &names, skipped);
     let rate = clock::choose_rate(
         opts.fs,
@@ -594,16 +584,7 @@ fn into_signal(bytes: &[u8], table: Table, opts: &ImportOptions) -> Result<Impor
     drop(counter);
     let max_abs = omega.iter().map(|w| w.amax()).fold(0.0, f64::max);
     let signal = Signal::from_samples(rate.0, omega)?;
-    let acc = |(cols, stated)| {
-        let file = still::File {
-            bytes,
-            dialect: &d,
-            names: &names,
-            cols,
-            stated,
-        };
-        still::vertical(file, &signal, &row_clock)
-    };
+    let acc = |found| accelerometer(bytes, (&d, &names), found, &signal, &row_clock);
     let accelerometer = table.acc.map(acc).transpose()?;
     let column = |i: usize| clock::column(&names, i);
     let report = ImportReport {
@@ -633,6 +614,32 @@ fn into_signal(bytes: &[u8], table: Table, opts: &ImportOptions) -> Result<Impor
         dialect: d,
     };
     Ok(Imported { signal, report })
+}
+
+/// The accelerometer's vertical from the columns `found` (x, y, z, 1-based,
+/// and their stated unit); when the file has none, or a cell of them does
+/// not read, the report says why and the gyro signal imports all the same.
+fn accelerometer(
+    bytes: &[u8],
+    (dialect, names): (&Dialect, &[String]),
+    found: Result<([usize; 3], Option<AccUnit>)>,
+    signal: &Signal,
+    row_clock: &RowClock,
+) -> Result<Accelerometer> {
+    let read = |(cols, stated)| {
+        let file = still::File {
+            bytes,
+            dialect,
+            names,
+            cols,
+            stated,
+        };
+        still::vertical(file, signal, row_clock)
+    };
+    match found.and_then(read) {
+        Err(e) if e.field.as_deref() == Some("accelerometer") => Ok(Accelerometer::absent(e)),
+        read => read,
+    }
 }
 
 /// The blank columns, then the time columns `skipped`.
@@ -708,6 +715,21 @@ fn time_grid(
     let (omega, used) = clock::on_uniform_grid(&mut t, &time, omega, rate, opts.segment, warnings)?;
     let rows = RowClock::on_time_axis(time, used, rate.0, keep);
     Ok(grid(omega, Some(t), Some((*col, lost)), rows))
+}
+
+/// `omega` (file units) in rad/s, and the units it was in (as [`choose_units`]).
+fn in_rad_per_s(
+    omega: &mut [Vector3<f64>],
+    given: Option<GyroUnit>,
+    stated: Option<GyroUnit>,
+    warnings: &mut Vec<String>,
+) -> (GyroUnit, Found) {
+    let (units, from) = choose_units(given, stated, omega, warnings);
+    let k = units.to_rad_per_s();
+    if k != 1.0 {
+        omega.iter_mut().for_each(|w| *w *= k);
+    }
+    (units, from)
 }
 
 /// The gyro units: given (with a warning when the header says otherwise),

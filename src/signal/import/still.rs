@@ -322,7 +322,7 @@ impl<'a> Search<'a> {
             .units
             .or(self.stated.map(|u| (u, Found::Header)))
             .unwrap_or((AccUnit::MPerS2, Found::Heuristic));
-        let not_still = match (&self.found, &self.first) {
+        let no_vertical = match (&self.found, &self.first) {
             (Some(_), _) => None,
             (None, Some(_)) if self.units.is_none() => Some(format!(
                 "the mean reading's magnitude {:.4} is neither about 1 (g) nor about 9.81 \
@@ -340,7 +340,7 @@ impl<'a> Search<'a> {
             )),
         };
         let s = self.found.or(self.first);
-        let vertical = not_still
+        let vertical = no_vertical
             .is_none()
             .then(|| s.as_ref().map(|s| s.mean.normalize().into()))
             .flatten();
@@ -360,7 +360,7 @@ impl<'a> Search<'a> {
             max_omega: s.as_ref().map_or(0.0, |s| s.max_omega),
             max_deviation: s.as_ref().map_or(0.0, |s| s.max_deviation),
             vertical,
-            not_still,
+            no_vertical,
         }
     }
 }
