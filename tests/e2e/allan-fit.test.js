@@ -13,46 +13,49 @@ import assert from 'node:assert/strict';
 import { mkdtempSync, writeFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
-import { open, sharedBrowser, assertClose, gyrodriftJson, staticCsv } from './browser.js';
+import { sharedBrowser, assertClose, gyrodriftJson, staticCsv, withPage } from './browser.js';
 
 const env = sharedBrowser();
 const REL = 1e-9; // the issue's bar: page and CLI run the same library code
 
 const gyrodrift = gyrodriftJson;
 
-test('fit table equals `gyrodrift allan FILE --json`: N, B, K, their intervals and τ ranges', async () => {
+/**
+ * Writes `csv` (a recording at `fs` Hz, °/s in columns 2–4) to a temporary
+ * file, loads it into the page's "from a recording" panel, waits for the fit,
+ * and runs `fn(page, ref)` with the CLI's `gyrodrift allan FILE --json` of
+ * the same file; no console error, no request outside the origin.
+ * @param {string} csv @param {number} fs @param {(page: any, ref: any) => Promise<void>} fn
+ */
+async function withFit(csv, fs, fn) {
   const dir = mkdtempSync(path.join(tmpdir(), 'gyrodrift-allan-fit-'));
-  const file = path.join(dir, 'static.csv');
+  const file = path.join(dir, 'recording.csv');
+  writeFileSync(file, csv);
+  try {
+    await withPage(env, 'noise_mode=spec', async (page) => {
+      await page.getByTestId('rec-input').setInputFiles(file);
+      await page.waitForFunction(
+        () => !document.querySelector('[data-testid=use-spec]').disabled,
+        null,
+        { timeout: 120000 },
+      );
+      const args = ['--fs', String(fs), '--unit', 'dps', '--columns', '2,3,4', '--json'];
+      await fn(page, gyrodrift('allan', file, ...args));
+    });
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+}
+
+test('fit table equals `gyrodrift allan FILE --json`: N, B, K, their intervals and τ ranges', async () => {
   const fs = 100; // Hz
   // N = σ/√fs = 0.005 °/√s; K = step·√fs ≈ 0.004 °/s/√s: they cross at √3·N/K ≈ 2 s.
-  writeFileSync(
-    file,
-    staticCsv(60000, fs, [0.05, 0.05, 0.05], {
-      bias: [0.3, -0.1, 0.7],
-      step: [4e-4, 6e-4, 3e-4],
-      seed: 2024n,
-    }),
-  );
-  const { page, problems } = await open(env.browser.context, `${env.server.url}#noise_mode=spec`);
-  try {
-    await page.evaluate(() => window.gyrodrift.specReady);
-    await page.getByTestId('rec-input').setInputFiles(file);
-    await page.waitForFunction(
-      () => !document.querySelector('[data-testid=use-spec]').disabled,
-      null,
-      { timeout: 120000 },
-    );
-    const ref = gyrodrift(
-      'allan',
-      file,
-      '--fs',
-      String(fs),
-      '--unit',
-      'dps',
-      '--columns',
-      '2,3,4',
-      '--json',
-    );
+  const csv = staticCsv(60000, fs, [0.05, 0.05, 0.05], {
+    bias: [0.3, -0.1, 0.7],
+    step: [4e-4, 6e-4, 3e-4],
+    seed: 2024n,
+  });
+  await withFit(csv, fs, async (page, ref) => {
     assert.ok(
       ref.axes.every((/** @type {any} */ a) => a.fit.n && a.fit.k),
       'the recording has N and K on every axis',
@@ -94,11 +97,7 @@ test('fit table equals `gyrodrift allan FILE --json`: N, B, K, their intervals a
     ]);
     if (process.env.SCREENSHOT)
       await page.screenshot({ path: process.env.SCREENSHOT, fullPage: true });
-  } finally {
-    await page.close();
-    rmSync(dir, { recursive: true, force: true });
-  }
-  assert.deepEqual(problems, [], 'console errors or requests outside the origin');
+  });
 });
 
 /**
@@ -133,30 +132,8 @@ function filteredCsv(n, fs, sigma) {
 }
 
 test('a filtered recording: the band-limited warning is in the fit table, as `gyrodrift allan --json` says', async () => {
-  const dir = mkdtempSync(path.join(tmpdir(), 'gyrodrift-allan-band-'));
-  const file = path.join(dir, 'filtered.csv');
   const fs = 100; // Hz
-  writeFileSync(file, filteredCsv(60000, fs, 0.05));
-  const { page, problems } = await open(env.browser.context, `${env.server.url}#noise_mode=spec`);
-  try {
-    await page.evaluate(() => window.gyrodrift.specReady);
-    await page.getByTestId('rec-input').setInputFiles(file);
-    await page.waitForFunction(
-      () => !document.querySelector('[data-testid=use-spec]').disabled,
-      null,
-      { timeout: 120000 },
-    );
-    const ref = gyrodrift(
-      'allan',
-      file,
-      '--fs',
-      String(fs),
-      '--unit',
-      'dps',
-      '--columns',
-      '2,3,4',
-      '--json',
-    );
+  await withFit(filteredCsv(60000, fs, 0.05), fs, async (page, ref) => {
     const band = ref.axes.map((/** @type {any} */ a) =>
       a.fit.warnings.find((/** @type {any} */ w) => w.kind === 'band_limited'),
     );
@@ -171,9 +148,5 @@ test('a filtered recording: the band-limited warning is in the fit table, as `gy
         `axis ${a.axis}: "${text}" shown`,
       );
     });
-  } finally {
-    await page.close();
-    rmSync(dir, { recursive: true, force: true });
-  }
-  assert.deepEqual(problems, [], 'console errors or requests outside the origin');
+  });
 });
