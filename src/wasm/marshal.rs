@@ -25,6 +25,7 @@ pub(crate) fn js_error(e: &Error) -> JsValue {
     set("kind", kind.map_or(JsValue::NULL, |k| k.into()));
     let text = |v: &Option<String>| v.as_deref().map_or(JsValue::NULL, JsValue::from_str);
     let number = |v: Option<usize>| v.map_or(JsValue::NULL, |n| JsValue::from_f64(n as f64));
+    set("reason", JsValue::from_str(&e.message));
     set("field", text(&e.field));
     set("value", text(&e.value));
     set("file", text(&e.file));

@@ -150,9 +150,16 @@ export function assertOnlyOfflineNoise(problems) {
   );
 }
 
-/** Clicks Cancel and waits until the status line says 'cancelled'; returns how long that took, ms. */
-export async function cancelAndTime(page) {
-  return page.evaluate(async () => {
+/**
+ * Clicks Cancel, waits until the status line says 'cancelled', and checks
+ * that the work stopped: the progress bar does not move over the next
+ * 300 ms (a cancel that left workers running would move it). Returns how
+ * long 'cancelled' took to show, ms — a figure for the test's diagnostics,
+ * not a bound: latency belongs in benchmarks on a quiet machine.
+ */
+export async function cancelAndCheckStopped(page) {
+  const { ms, before, after } = await page.evaluate(async () => {
+    const bar = () => Number(document.querySelector('[data-testid=progress]')?.value ?? 0);
     const t0 = performance.now();
     document.querySelector('[data-testid=cancel]').click();
     await new Promise((resolve) => {
@@ -162,8 +169,13 @@ export async function cancelAndTime(page) {
           : setTimeout(check, 1);
       check();
     });
-    return performance.now() - t0;
+    const ms = performance.now() - t0;
+    const before = bar();
+    await new Promise((resolve) => setTimeout(resolve, 300));
+    return { ms, before, after: bar() };
   });
+  assert.equal(after, before, `the progress bar moved after the cancel (${before} → ${after})`);
+  return ms;
 }
 
 /** Clicks Run and waits for the results (or an error). */

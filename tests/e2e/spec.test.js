@@ -343,15 +343,13 @@ test('bad figures: a unit the field does not take and a negative value name the 
     await page.waitForFunction(() => !document.querySelector('[data-testid=sp-error]').hidden);
     assert.match(
       await page.getByTestId('sp-error').textContent(),
-      /rate noise density ND.*noise_density.*must be ≥ 0/,
+      /rate noise density ND: .*must be ≥ 0/,
     );
-    // Running with it reports the field too (the core's `noise_density`), marks it, and runs nothing.
+    // Running with it reports the field too (the core's `noise_density`): its input is marked,
+    // the message is its label's, and nothing runs.
     await page.getByTestId('run').click();
     await page.waitForFunction(() => !document.querySelector('[data-testid=error]').hidden);
-    assert.match(
-      await page.getByTestId('error').textContent(),
-      /^rate noise density ND: .*noise_density/,
-    );
+    assert.match(await page.getByTestId('error').textContent(), /^rate noise density ND: .*≥ 0/);
     assert.equal(await page.getByTestId('sp-noise_density').getAttribute('aria-invalid'), 'true');
     // A static recording with a bad cell: the importer's error names its line and column.
     const csv = `time_s,gyro_x_dps,gyro_y_dps,gyro_z_dps\n${Array.from({ length: 20 }, (_, k) => `${(k / 100).toFixed(2)},0.1,${k === 5 ? 'x' : '0'},0`).join('\n')}\n`;

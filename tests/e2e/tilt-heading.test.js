@@ -205,7 +205,7 @@ test("a recording with accelerometer columns offers its first still second's ver
     await none.waitFor();
     assert.match(
       await none.textContent(),
-      /no accelerometer x, y, z columns among time, gx, gy, gz/,
+      /no accelerometer x, y, z columns among `time`, `gx`, `gy`, `gz`/,
     );
     assert.equal(await use.isHidden(), true);
   });

@@ -109,6 +109,23 @@ export function errorField(e) {
 }
 
 /**
+ * Error `e`'s message `msg` after its control's `label`. A parameter out of
+ * its domain reads as the label, the core's bare reason and the value given
+ * ("Monte Carlo runs: must be in 1..=1000000 (got 2000000)"), not as the
+ * core's "invalid parameter `runs` = …", which names the field for a reader
+ * of the CLI.
+ * @param {string} label @param {unknown} e @param {string} msg
+ */
+function labelled(label, e, msg) {
+  const err = /** @type {{kind?: unknown, reason?: unknown, value?: unknown}} */ (e);
+  if (err.kind === 'invalid_parameter' && typeof err.reason === 'string') {
+    const got = typeof err.value === 'string' ? ` (got ${err.value})` : '';
+    return `${label}: ${err.reason}${got}`;
+  }
+  return msg.startsWith(label) ? msg : `${label}: ${msg}`;
+}
+
+/**
  * A control's name in messages: its data-label, else the text its label
  * starts with ("Monte Carlo runs", "rate noise density ND").
  * @param {Element} el
@@ -413,7 +430,7 @@ export class RunControls {
       for (const el of inputs) el.setAttribute('aria-invalid', 'true');
       this.marked = inputs;
       const label = inputs.length ? labelText(inputs[0]) : '';
-      if (label && !msg.startsWith(label)) msg = `${label}: ${msg}`;
+      if (label) msg = labelled(label, e, msg);
     }
     this.error.textContent = msg;
     this.error.hidden = !msg;

@@ -151,7 +151,7 @@ function errorDetail(err) {
   /** @type {Record<string, unknown>} */
   const out = {};
   if (err && typeof err === 'object') {
-    for (const k of ['kind', 'field', 'value', 'file', 'line', 'column', 'columnName']) {
+    for (const k of ['kind', 'reason', 'field', 'value', 'file', 'line', 'column', 'columnName']) {
       const v = /** @type {Record<string, unknown>} */ (err)[k];
       if (v !== undefined && v !== null) out[k] = v;
     }
