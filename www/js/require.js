@@ -4,15 +4,16 @@
 // of the pool — the search runs its simulations one after another, the
 // same calls as `gyrodrift require --json`, so the numbers are the CLI's.
 //
-//   form (target °, t s, quantile, metric, kinds, bias-instability form, τ, device)
+//   form (target °, t s, quantile, metric, kinds, residual bias drawn | along X,Y,Z,
+//         bias-instability form, τ, noise density for the capture time, device)
 //     + the calculator's movement (app.js movement(): signal, fs, runs, seed)
 //     ─► pool.require(scenario, request) ─► {kinds: {code: Requirement}, device: {device, advice}}
 //     ─► a table per kind: level and interval (simulation units), datasheet figures;
 //        with a device: its share and factor per kind, what to improve first and by how much
 //
 // Every number shown carries its full value in data-value (F.numberSpan);
-// an error's field (target_deg, at, quantile, tau, kinds, device) marks
-// the control with that data-field.
+// an error's field (target_deg, at, quantile, tau, rb_direction, nd,
+// kinds, device) marks the control with that data-field.
 
 import * as core from './core.js';
 import * as F from './form.js';
@@ -43,6 +44,29 @@ const FIGURE_NAMES = {
   bias_capture_time: 'bias-capture time',
   sensitivity_error: 'sensitivity error',
 };
+
+/**
+ * The residual bias direction typed as `X,Y,Z`, read as the CLI reads
+ * `--rb-direction` (three comma-separated finite numbers); the core
+ * rejects a zero vector (field rb_direction).
+ * @param {string} text
+ * @returns {[number, number, number]}
+ */
+function direction(text) {
+  const items = text.split(',').map((t) => t.trim());
+  /** @param {string} why */
+  const fail = (why) =>
+    Object.assign(new F.InputError(`direction X,Y,Z: ${why} (e.g. 0,0,1)`), {
+      field: 'rb_direction',
+    });
+  if (items.length !== 3) throw fail(`expected three numbers X,Y,Z, got ${items.length}`);
+  const v = items.map((t, i) => {
+    const x = /^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i.test(t) ? Number(t) : NaN;
+    if (!Number.isFinite(x)) throw fail(`item ${i + 1} "${t}" is not a number`);
+    return x;
+  });
+  return [v[0], v[1], v[2]];
+}
 
 /** A kind's name as the core gives it. @param {string} code */
 const kindName = (code) => core.meta().kinds.find((k) => k.code === code)?.name ?? code;
@@ -185,6 +209,13 @@ function show(out, ans) {
       'p',
       [
         `${t.metric === 'rms' ? 'RMS θ' : 'θ'} ≤ ${t.deg}° at ${t.at} s for ${t.quantile * 100} % of runs; ${ans.runs} runs, seed ${ans.seed}, fs ${ans.fs} Hz.`,
+        ...(ans.noise_density_for_capture === null
+          ? []
+          : [
+              ' Bias-capture time for a noise density of ',
+              F.numberSpan(ans.noise_density_for_capture, 'rad/s/√Hz', 'rq-nd-used'),
+              '.',
+            ]),
       ],
       { class: 'help' },
     ),
@@ -241,6 +272,11 @@ export function wire({ pool, movement }) {
       random_walk: fields.rq_bi.value === 'rrw',
       tau: n('rq_tau'),
     };
+    if (fields.rq_rb.value === 'fixed')
+      request.rb_direction = direction(fields.rq_rb_direction.value);
+    const nd = fields.rq_nd.value.trim();
+    // the core's unit parser (a bare number in °/s/√Hz); an error names field `nd`
+    if (nd) request.nd = core.read(nd, '°/s/√Hz', ['noise_density'], 'nd').si;
     if (device.value) {
       request.device = device.value;
       if (fields.rq_uncalibrated.checked) request.calibration = 'uncalibrated';
@@ -279,5 +315,10 @@ export function wire({ pool, movement }) {
     run();
   });
   form.addEventListener('input', () => controls.setError(''));
+  const rbForm = () => {
+    F.$('rq-rb-direction-field').hidden = fields.rq_rb.value !== 'fixed';
+  };
+  fields.rq_rb.addEventListener('change', rbForm);
+  rbForm();
   return { run, last: () => last };
 }

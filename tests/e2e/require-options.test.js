@@ -1,0 +1,158 @@
+// End-to-end tests of the options of "What spec do I need?" (www/js/require.js)
+// and "Which device is enough?" (www/js/devices.js) that the CLI has, in
+// headless Chromium against the CLI as the reference, to 1e-9 relative (REL)
+// from the data-value attributes:
+//   residual bias along a fixed direction = gyrodrift require --rb-direction X,Y,Z --json
+//   the bias-capture time for a typed noise density = gyrodrift require --nd Q --json
+// and bad input marked at its own input.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { sharedBrowser, withPage, gyrodriftJson, assertClose } from './browser.js';
+
+const env = sharedBrowser();
+/** The movement of both sections: a built-in gait at 100 Hz, 100 runs (seconds in the page). */
+const MOVEMENT = 'noise_mode=types&sig_kind=gait&gait=shank&fs=100&runs=100&seed=3';
+const CLI_MOVEMENT = ['--signal', 'gait:shank', '--fs', '100', '--runs', '100', '--seed', '3'];
+
+/** The full value of the number `testid` (its data-value). */
+async function value(page, testid) {
+  const el = page.getByTestId(testid);
+  assert.equal(await el.count(), 1, `${testid} is shown once`);
+  return Number(await el.getAttribute('data-value'));
+}
+
+/** Clicks a section's run button and waits until it is idle again; returns its error text. */
+async function runSection(page, prefix, timeout = 120000) {
+  await page.getByTestId(`${prefix}-run`).click();
+  await page.waitForFunction(
+    (p) => document.querySelector(`[data-testid=${p}-cancel]`).disabled,
+    prefix,
+    { timeout },
+  );
+  return (await page.getByTestId(`${prefix}-error`).textContent()) || '';
+}
+
+/** Fills the requirement form and searches only the residual bias. */
+async function residualBiasOnly(page, { deg, at, quantile }) {
+  await page.getByTestId('rq-target').fill(String(deg));
+  await page.getByTestId('rq-at').fill(String(at));
+  await page.getByTestId('rq-quantile').fill(String(quantile));
+  for (const k of ['wn', 'bi', 'sf']) await page.getByTestId(`rq-kind-${k}`).uncheck();
+}
+
+/** Every number of kind `k`'s table equals the CLI's requirement `r`. */
+async function assertRequirement(page, k, r) {
+  assertClose(await value(page, `rq-level-${k}`), r.level, `${k} level`);
+  assertClose(await value(page, `rq-level-${k}-lo`), r.interval[0], `${k} level low`);
+  assertClose(await value(page, `rq-level-${k}-hi`), r.interval[1], `${k} level high`);
+  assertClose(await value(page, `rq-value-${k}`), r.value_deg, `${k} θ at the level`);
+  for (const [name, f] of Object.entries(r.datasheet)) {
+    const id = `rq-fig-${k}-${name}`;
+    assertClose(await value(page, id), f.value, id);
+    assertClose(await value(page, `${id}-lo`), f.interval[0], `${id} low`);
+    assertClose(await value(page, `${id}-hi`), f.interval[1], `${id} high`);
+  }
+}
+
+/** The controls marked invalid in the requirement form (their data-testid). */
+const marked = (page) =>
+  page.$$eval('#rq-form [aria-invalid=true]', (els) => els.map((e) => e.dataset.testid));
+
+test('a fixed residual bias along X,Y,Z equals `gyrodrift require --rb-direction X,Y,Z --json`', async () => {
+  await withPage(env, MOVEMENT, async (page) => {
+    await residualBiasOnly(page, { deg: 2, at: 20, quantile: 0.9 });
+    assert.equal(await page.getByTestId('rq-rb-direction').isHidden(), true, 'drawn: no direction');
+    await page.getByTestId('rq-rb').selectOption('fixed');
+    await page.getByTestId('rq-rb-direction').fill('1, -2, 0.5');
+    assert.equal(await runSection(page, 'rq'), '');
+    const ref = gyrodriftJson(
+      'require',
+      ...['--target-deg', '2', '--at', '20', '--quantile', '0.9', '--kinds', 'rb'],
+      ...['--rb-direction', '1,-2,0.5'],
+      ...CLI_MOVEMENT,
+      '--json',
+    );
+    assert.deepEqual(ref.kinds.rb.knob, { residual_bias_fixed: { direction: [1, -2, 0.5] } });
+    assert.ok('residual_bias' in ref.kinds.rb.datasheet, 'the fixed form has its |b| figure');
+    await assertRequirement(page, 'rb', ref.kinds.rb);
+    assert.match(await page.locator('#rq-out h3').first().textContent(), /along \(1, -2, 0\.5\)/);
+    // Drawn per run again: a different search, the CLI's without --rb-direction.
+    await page.getByTestId('rq-rb').selectOption('drawn');
+    assert.equal(await runSection(page, 'rq'), '');
+    const drawn = gyrodriftJson(
+      'require',
+      ...['--target-deg', '2', '--at', '20', '--quantile', '0.9', '--kinds', 'rb'],
+      ...CLI_MOVEMENT,
+      '--json',
+    );
+    assert.equal(drawn.kinds.rb.knob, 'residual_bias_drawn');
+    await assertRequirement(page, 'rb', drawn.kinds.rb);
+  });
+});
+
+test('the bias-capture time for a typed 5 mdps/rtHz equals `gyrodrift require --nd 5mdps/rtHz`', async () => {
+  await withPage(env, MOVEMENT, async (page) => {
+    await residualBiasOnly(page, { deg: 2, at: 20, quantile: 0.9 });
+    await page.getByTestId('rq-nd').fill('5 mdps/rtHz');
+    assert.equal(await runSection(page, 'rq'), '');
+    const ref = gyrodriftJson(
+      'require',
+      ...['--target-deg', '2', '--at', '20', '--quantile', '0.9', '--kinds', 'rb'],
+      ...['--nd', '5mdps/rtHz'],
+      ...CLI_MOVEMENT,
+      '--json',
+    );
+    // 5 mdps/√Hz = 5e-3·π/180 rad/s/√Hz (the parser's number, not a copy of it)
+    assertClose(ref.noise_density_for_capture, (5e-3 * Math.PI) / 180, 'the CLI read --nd');
+    assertClose(await value(page, 'rq-nd-used'), ref.noise_density_for_capture, 'noise density');
+    assert.ok('bias_capture_time' in ref.kinds.rb.datasheet, 'a capture time with --nd');
+    await assertRequirement(page, 'rb', ref.kinds.rb);
+    // A bare number is in °/s/√Hz: 0.005 is the same density, so the same capture time.
+    await page.getByTestId('rq-nd').fill('0.005');
+    assert.equal(await runSection(page, 'rq'), '');
+    assertClose(await value(page, 'rq-nd-used'), ref.noise_density_for_capture, 'bare number');
+    const t = ref.kinds.rb.datasheet.bias_capture_time;
+    assertClose(await value(page, 'rq-fig-rb-bias_capture_time'), t.value, 'capture time');
+    // Without a density or a device there is no capture time to give.
+    await page.getByTestId('rq-nd').fill('');
+    assert.equal(await runSection(page, 'rq'), '');
+    assert.equal(await page.getByTestId('rq-fig-rb-bias_capture_time').count(), 0);
+    assert.equal(await page.getByTestId('rq-nd-used').count(), 0);
+  });
+});
+
+test('a bad direction or noise density is marked at its own input with what was expected', async () => {
+  await withPage(env, MOVEMENT, async (page) => {
+    await residualBiasOnly(page, { deg: 2, at: 5, quantile: 0.9 });
+    await page.getByTestId('rq-rb').selectOption('fixed');
+    const bad = [
+      ['0,0,0', /non-zero, finite direction X,Y,Z/],
+      ['1,2', /expected three numbers X,Y,Z, got 2/],
+      ['fast', /expected three numbers X,Y,Z, got 1/],
+      ['1,fast,0', /item 2 "fast" is not a number/],
+      ['1,,0', /item 2 "" is not a number/],
+    ];
+    for (const [text, why] of bad) {
+      await page.getByTestId('rq-rb-direction').fill(text);
+      const error = await runSection(page, 'rq');
+      assert.match(error, why, text);
+      assert.match(error, /^direction X,Y,Z/, `${text}: the error names its input`);
+      assert.deepEqual(await marked(page), ['rq-rb-direction'], text);
+      assert.equal(await page.getByTestId('rq-out').isHidden(), true, `${text}: no answer`);
+    }
+    // typing clears the mark
+    await page.getByTestId('rq-rb-direction').fill('0,0,1');
+    assert.deepEqual(await marked(page), []);
+    for (const [text, why] of [
+      ['fast', /`fast` does not start with a number \(expected e\.g\. `0\.005 deg\/s\/rtHz`\)/],
+      ['8 deg/h', /`deg\/h` is an angular rate; expected a noise density/],
+      ['5 dps', /`dps` is an angular rate; expected a noise density/],
+    ]) {
+      await page.getByTestId('rq-nd').fill(text);
+      const error = await runSection(page, 'rq');
+      assert.match(error, why, text);
+      assert.match(error, /^noise density for the bias-capture time/, `${text}: names its input`);
+      assert.deepEqual(await marked(page), ['rq-nd'], text);
+    }
+  });
+});
