@@ -4,6 +4,7 @@
 // from the data-value attributes:
 //   residual bias along a fixed direction = gyrodrift require --rb-direction X,Y,Z --json
 //   the bias-capture time for a typed noise density = gyrodrift require --nd Q --json
+//   uncalibrated devices = gyrodrift compare --uncalibrated --json
 // and bad input marked at its own input.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -154,5 +155,82 @@ test('a bad direction or noise density is marked at its own input with what was 
       assert.match(error, /^noise density for the bias-capture time/, `${text}: names its input`);
       assert.deepEqual(await marked(page), ['rq-nd'], text);
     }
+  });
+});
+
+/** The comparison table's rows and numbers equal the CLI's `ranking` `ref`. */
+async function assertRanking(page, ref) {
+  const rows = await page.$$eval('[data-testid=dv-table] tbody tr', (rs) =>
+    rs.map((r) => ({
+      device: r.dataset.device,
+      p95Rank: Number(r.children[4].textContent),
+      dominant: r.children[5].dataset.kind,
+    })),
+  );
+  assert.deepEqual(
+    rows.map((r) => r.device),
+    ref.by_median,
+    'ranked by median',
+  );
+  assert.deepEqual(
+    rows
+      .slice()
+      .sort((a, b) => a.p95Rank - b.p95Rank)
+      .map((r) => r.device),
+    ref.by_p95,
+    'ranked by p95',
+  );
+  for (const e of ref.devices) {
+    assertClose(await value(page, `dv-median-${e.device}`), e.median_deg, `${e.device} median`);
+    assertClose(await value(page, `dv-p95-${e.device}`), e.p95_deg, `${e.device} p95`);
+    const row = rows.find((r) => r.device === e.device);
+    assert.equal(row.dominant, e.dominant ?? '', `${e.device} dominant`);
+    const nd = e.conversion.lines.find((l) => l.name === 'noise density ND');
+    assertClose(await value(page, `dv-nd-${e.device}`), nd.value, `${e.device} noise density`);
+    const bi = e.conversion.lines.find((l) => l.name === 'bias instability B');
+    if (bi) assertClose(await value(page, `dv-bi-${e.device}`), bi.value, `${e.device} B`);
+    else assert.equal(await page.getByTestId(`dv-bi-${e.device}`).count(), 0, 'not on the sheet');
+  }
+}
+
+/** Checks exactly `devices` in the comparison. */
+async function chooseDevices(page, devices) {
+  for (const box of await page.$$('#dv-devices input')) await box.uncheck();
+  for (const d of devices) await page.getByTestId(`dv-device-${d}`).check();
+}
+
+test('uncalibrated devices equal `gyrodrift compare --uncalibrated --json`', async () => {
+  const devices = ['mpu-6050', 'bmi270', 'adis16470'];
+  const cliCompare = (...extra) =>
+    gyrodriftJson(
+      'compare',
+      ...['--devices', devices.join(','), '--duration', '20'],
+      ...CLI_MOVEMENT,
+      ...['--json', '--no-curve', ...extra],
+    ).ranking;
+  await withPage(env, MOVEMENT, async (page) => {
+    await chooseDevices(page, devices);
+    await page.getByTestId('dv-at').fill('20');
+    await page.getByTestId('dv-uncalibrated').check();
+    assert.equal(await runSection(page, 'dv'), '');
+    const ref = cliCompare('--uncalibrated');
+    const calibrated = cliCompare();
+    // the case this test is about: the zero-rate offset changes the answer
+    const mpu = (r) => r.devices.find((e) => e.device === 'mpu-6050');
+    assert.ok(mpu(ref).median_deg > 2 * mpu(calibrated).median_deg, 'the offset dominates');
+    await assertRanking(page, ref);
+    assert.match(await page.locator('#dv-out p.help').first().textContent(), /uncalibrated/);
+    // "use this" keeps the calibration: the calculator's noise is the CLI's --uncalibrated device.
+    await page.getByTestId(`dv-use-${ref.by_median[0]}`).click();
+    const sc = await page.evaluate(() => window.gyrodrift.scenario());
+    assert.deepEqual(sc.noise, { device: ref.by_median[0], calibration: 'uncalibrated' });
+    // Calibrated again: the CLI without the flag.
+    await page.getByTestId('dv-uncalibrated').uncheck();
+    assert.equal(await runSection(page, 'dv'), '');
+    await assertRanking(page, calibrated);
+    assert.match(
+      await page.locator('#dv-out p.help').first().textContent(),
+      /bias capture at rest/,
+    );
   });
 });

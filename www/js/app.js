@@ -273,12 +273,22 @@ export function scenario() {
   return { ...rest, noise: errors, runs, seed };
 }
 
-/** Switches the calculator to device preset `id` (datasheet mode) and shows it. @param {string} id */
-function useDevice(id) {
+/**
+ * Switches the calculator to device preset `id` (datasheet mode), uncalibrated
+ * when the comparison was, and shows it.
+ * @param {string} id
+ * @param {boolean} [uncalibrated]
+ */
+function useDevice(id, uncalibrated = false) {
   /** @type {any} */ (fields.noise_mode).value = 'spec';
   const sel = F.byId('sp-device', HTMLSelectElement);
   sel.value = id;
   sel.dispatchEvent(new Event('change', { bubbles: true }));
+  if (uncalibrated) {
+    const bias = fields.sp_bias;
+    bias.value = 'none';
+    bias.dispatchEvent(new Event('change', { bubbles: true }));
+  }
   onChange();
   $('h-noise').scrollIntoView();
 }

@@ -1,7 +1,7 @@
 // @ts-check
 // "Which device is enough?": device presets (the core's list, meta()) on the
 // calculator's movement at time t, each simulated as the scenario
-// `simulate --device NAME` builds (the pool's plan → simulate, its cache
+// `simulate --device NAME [--uncalibrated]` builds (the pool's plan → simulate, its cache
 // keyed by part scenario), ranked by the median and the p95 of the final θ
 // as `gyrodrift compare --json` ranks them, each with its dominant error
 // type (the headline's largest mean-square share) and its datasheet
@@ -18,7 +18,8 @@ import { barChart } from './charts.js';
  * One device's entry, as the CLI's `ranking.devices[]`.
  * @typedef {{device: string, name: string, median_deg: number, p95_deg: number,
  *   dominant: string | null, shares: import('./core.js').Share[], conversion: any}} Entry
- * @typedef {{entries: Entry[], by_median: string[], by_p95: string[], at: number}} Ranking
+ * @typedef {{entries: Entry[], by_median: string[], by_p95: string[], at: number,
+ *   uncalibrated: boolean}} Ranking
  */
 
 /** @param {string} tag @param {(Node | string)[]} children @param {Record<string, string>} [attrs] */
@@ -42,13 +43,20 @@ function line(conversion, name, testid) {
   return l ? F.numberSpan(l.value, l.unit, testid) : '—';
 }
 
-/** Shows ranking `r` in `out`. @param {HTMLElement} out @param {Ranking} r @param {(id: string) => void} useDevice */
+/** How the devices were calibrated, in words (the core's default capture). @param {boolean} uncalibrated */
+function calibrationWords(uncalibrated) {
+  if (uncalibrated) return "uncalibrated: the datasheets' zero-rate offsets as they are";
+  const c = core.meta().defaults.calibration.bias_capture;
+  return `each after ${c.duration ? `a ${c.duration}` : `a ${c.samples}-sample`} bias capture at rest`;
+}
+
+/** Shows ranking `r` in `out`. @param {HTMLElement} out @param {Ranking} r @param {(id: string, uncalibrated: boolean) => void} useDevice */
 function show(out, r, useDevice) {
   const kinds = core.meta().kinds;
   const rows = r.by_median.map((id, i) => {
     const e = /** @type {Entry} */ (r.entries.find((x) => x.device === id));
     const use = el('button', ['use this'], { type: 'button', 'data-testid': `dv-use-${id}` });
-    use.addEventListener('click', () => useDevice(id));
+    use.addEventListener('click', () => useDevice(id, r.uncalibrated));
     const dominant = kinds.find((k) => k.code === e.dominant);
     return el(
       'tr',
@@ -79,9 +87,15 @@ function show(out, r, useDevice) {
   ];
   const chart = el('div', [], { class: 'chart', 'data-testid': 'dv-chart' });
   out.replaceChildren(
-    el('p', [`final θ at t = ${r.at} s, ranked by the median over runs (p95 beside it).`], {
-      class: 'help',
-    }),
+    el(
+      'p',
+      [
+        `final θ at t = ${r.at} s, ranked by the median over runs (p95 beside it); ${calibrationWords(r.uncalibrated)}.`,
+      ],
+      {
+        class: 'help',
+      },
+    ),
     el(
       'div',
       [
@@ -118,7 +132,7 @@ function show(out, r, useDevice) {
  * Wires the section: the devices' checkboxes from the core's presets,
  * Compare (submit) and Cancel.
  * @param {{pool: () => import('./pool.js').Pool, movement: () => Record<string, any>,
- *   useDevice: (id: string) => void}} page
+ *   useDevice: (id: string, uncalibrated: boolean) => void}} page
  * @returns {{run: () => Promise<Ranking | null>, last: () => Ranking | null}}
  */
 export function wire({ pool, movement, useDevice }) {
@@ -161,10 +175,17 @@ export function wire({ pool, movement, useDevice }) {
         },
       );
     const base = movement();
+    /** @type {Record<string, string>} the scenario's calibration (absent: the preset's default) */
+    const calibration = fields.dv_uncalibrated.checked ? { calibration: 'uncalibrated' } : {};
     return {
       at,
       ids,
-      scenarios: ids.map((id) => ({ ...base, duration: at, noise: { device: id } })),
+      calibration,
+      scenarios: ids.map((id) => ({
+        ...base,
+        duration: at,
+        noise: { device: id, ...calibration },
+      })),
     };
   };
 
@@ -196,7 +217,10 @@ export function wire({ pool, movement, useDevice }) {
         );
         const combined = summaries[summaries.length - 1];
         const conv = await p.one(
-          { op: 'spec', request: JSON.stringify({ device: id, fs: plans[i].fs }) },
+          {
+            op: 'spec',
+            request: JSON.stringify({ device: id, fs: plans[i].fs, ...input.calibration }),
+          },
           { signal },
         );
         const dominant = h.shares[0]
@@ -221,6 +245,7 @@ export function wire({ pool, movement, useDevice }) {
       by_median: ranked(entries, 'median_deg'),
       by_p95: ranked(entries, 'p95_deg'),
       at: input.at,
+      uncalibrated: 'calibration' in input.calibration,
     };
     controls.status.textContent = `done in ${done.seconds.toFixed(2)} s`;
     show(F.$('dv-out'), last, useDevice);
