@@ -14,6 +14,10 @@
 //! `progress(evaluations)` is called after each simulation. Errors keep
 //! their field: `target_deg`, `at`, `quantile`, `tau`, `rb_direction`,
 //! `kinds`, `device`.
+//!
+//! `movementAt(scenario, at)` is the same movement for the device
+//! comparison: the scenario lasting `at` s, a recording cut to its first
+//! `at` seconds ([`require::until`]; beyond it, an error with field `at`).
 
 use super::marshal::{from_js, js_error, to_js, OrJs};
 use super::simulation::scenario_from;
@@ -22,6 +26,7 @@ use crate::noise::presets::{self, Calibration};
 use crate::noise::NoiseKind;
 use crate::require::{self, Target};
 use crate::scenario::{NoiseInput, Scenario};
+use crate::signal::SignalSource;
 use crate::sim::{Prepared, RunSet};
 use js_sys::Function;
 use serde::Deserialize;
@@ -158,4 +163,25 @@ pub fn require_levels(
         "device": advice,
         "evaluations": evaluations,
     }))
+}
+
+/// `scenario` lasting `at` (s): a synthetic signal is made for `at`, a
+/// recording (samples) longer than `at` is cut to its first `at` seconds
+/// and one shorter is an error naming `at` and the recording's length
+/// ([`require::until`], the rule of the requirements' movement). Its noise,
+/// runs, seed and vertical are kept.
+#[wasm_bindgen(js_name = movementAt)]
+pub fn movement_at(scenario: JsValue, at: f64) -> Result<JsValue, JsValue> {
+    let mut sc = scenario_from(scenario)?;
+    crate::error::positive("at", at).js()?;
+    sc.duration = Some(at);
+    let signal = sc.build_signal().js()?;
+    if let Some(first) = require::until(&signal, at).js()? {
+        sc.signal = SignalSource::Samples {
+            fs: first.fs(),
+            omega: first.samples().to_vec(),
+            stride_average: false,
+        };
+    }
+    to_js(&sc)
 }

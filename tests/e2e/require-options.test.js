@@ -5,9 +5,13 @@
 //   residual bias along a fixed direction = gyrodrift require --rb-direction X,Y,Z --json
 //   the bias-capture time for a typed noise density = gyrodrift require --nd Q --json
 //   uncalibrated devices = gyrodrift compare --uncalibrated --json
+//   devices on a recording at t = gyrodrift compare --csv (the recording's first t s) --json
 // and bad input marked at its own input.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
+import { mkdtempSync, writeFileSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
 import { sharedBrowser, withPage, gyrodriftJson, assertClose } from './browser.js';
 
 const env = sharedBrowser();
@@ -233,4 +237,70 @@ test('uncalibrated devices equal `gyrodrift compare --uncalibrated --json`', asy
       /bias capture at rest/,
     );
   });
+});
+
+test('devices on a recording at t simulate its first t seconds: `gyrodrift compare --csv` on them', async () => {
+  // A 10 s recording at 100 Hz (a time column, rates in °/s) of a swinging
+  // sensor; the CLI runs a recording its whole length (its --duration is for
+  // synthetic signals), so its reference for t is a file of the first t s.
+  const rows = (n) => [
+    'time_s,gyro_x_dps,gyro_y_dps,gyro_z_dps',
+    ...Array.from({ length: n }, (_, k) => {
+      const t = k / 100;
+      const w = [
+        30 * Math.sin(2 * Math.PI * t),
+        20 * Math.cos(2 * Math.PI * t) + 5,
+        10 * Math.sin(4 * Math.PI * t),
+      ];
+      return `${t.toFixed(2)},${w.map((x) => x.toFixed(5)).join(',')}`;
+    }),
+  ];
+  const dir = mkdtempSync(path.join(tmpdir(), 'gyrodrift-dv-'));
+  const file = (name, n) => {
+    const f = path.join(dir, name);
+    writeFileSync(f, `${rows(n).join('\n')}\n`);
+    return f;
+  };
+  const devices = ['mpu-6050', 'bmi270'];
+  const cliCompare = (csv) =>
+    gyrodriftJson(
+      'compare',
+      ...['--devices', devices.join(','), '--csv', csv, '--runs', '40', '--seed', '3'],
+      ...['--json', '--no-curve'],
+    ).ranking;
+  try {
+    const first4 = cliCompare(file('first4.csv', 400));
+    const whole = cliCompare(file('whole.csv', 1000));
+    assert.notEqual(first4.devices[0].median_deg, whole.devices[0].median_deg, 't matters');
+    await withPage(env, 'noise_mode=types&runs=40&seed=3', async (page) => {
+      await page.getByTestId('csv-input').setInputFiles({
+        name: 'swing.csv',
+        mimeType: 'text/csv',
+        buffer: Buffer.from(`${rows(1000).join('\n')}\n`),
+      });
+      await page.locator('#csv-preview').getByText('gyro_x_dps').waitFor();
+      await chooseDevices(page, devices);
+      await page.getByTestId('dv-at').fill('4');
+      assert.equal(await runSection(page, 'dv'), '');
+      await assertRanking(page, first4);
+      const caption = await page.locator('#dv-out p.help').first().textContent();
+      assert.match(caption, /^final θ at t = 4 s, the recording's first 4 s,/);
+      assert.match(await page.getByTestId('dv-chart').innerHTML(), /final θ at t = 4 s, °/);
+      // t = the recording's length: all of it, as the CLI runs it.
+      await page.getByTestId('dv-at').fill('10');
+      assert.equal(await runSection(page, 'dv'), '');
+      await assertRanking(page, whole);
+      // beyond it: an error at the t input naming the recording's length
+      await page.getByTestId('dv-at').fill('12');
+      assert.match(await runSection(page, 'dv'), /^at time t, s: .*beyond the signal's 10 s/);
+      assert.deepEqual(
+        await page.$$eval('#dv-form [aria-invalid=true]', (els) =>
+          els.map((e) => e.dataset.testid),
+        ),
+        ['dv-at'],
+      );
+    });
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
 });

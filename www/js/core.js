@@ -14,6 +14,7 @@
 //   inUnit(x, '°/h', 'rate')         an SI value in a display unit
 //   typical(field, si, dimension)    a datasheet-range warning, or undefined
 //   headline(parts), crossings(curve, deg), cost(scenario, workers), columnLabel(id)
+//   movementAt(scenario, at)         the scenario lasting at s, a recording cut to its first at s
 
 import init, * as gd from '../pkg/gyrodrift.js';
 import { wasmModule } from './pool.js';
@@ -116,6 +117,16 @@ export const cost = (scenario, workers) => gd.cost(scenario, workers);
  * @returns {number[]}
  */
 export const vertical = (text) => Array.from(gd.parseVertical(text));
+
+/**
+ * `scenario` lasting `at` s as the requirements' movement is: a recording
+ * cut to its first `at` seconds (samples), a synthetic signal made for
+ * `at`; beyond a recording's length, the core's error with field `at`.
+ * @param {Record<string, any>} scenario
+ * @param {number} at
+ * @returns {Record<string, any>}
+ */
+export const movementAt = (scenario, at) => gd.movementAt(scenario, at);
 
 /** A study column's header in words with its unit. @param {string} id */
 export const columnLabel = (id) => gd.columnLabel(id);

@@ -1,6 +1,7 @@
 // @ts-check
 // "Which device is enough?": device presets (the core's list, meta()) on the
-// calculator's movement at time t, each simulated as the scenario
+// calculator's movement at time t (a recording cut to its first t seconds
+// by the core, core.movementAt), each simulated as the scenario
 // `simulate --device NAME [--uncalibrated]` builds (the pool's plan → simulate, its cache
 // keyed by part scenario), ranked by the median and the p95 of the final θ
 // as `gyrodrift compare --json` ranks them, each with its dominant error
@@ -19,7 +20,8 @@ import { barChart } from './charts.js';
  * @typedef {{device: string, name: string, median_deg: number, p95_deg: number,
  *   dominant: string | null, shares: import('./core.js').Share[], conversion: any}} Entry
  * @typedef {{entries: Entry[], by_median: string[], by_p95: string[], at: number,
- *   uncalibrated: boolean}} Ranking
+ *   duration: number, recording: boolean, uncalibrated: boolean}} Ranking
+ *   `at`: t as typed, s; `duration`: the simulated duration, s (the plan's)
  */
 
 /** @param {string} tag @param {(Node | string)[]} children @param {Record<string, string>} [attrs] */
@@ -90,7 +92,7 @@ function show(out, r, useDevice) {
     el(
       'p',
       [
-        `final θ at t = ${r.at} s, ranked by the median over runs (p95 beside it); ${calibrationWords(r.uncalibrated)}.`,
+        `final θ at t = ${F.fmt(r.duration)} s${r.recording ? `, the recording's first ${F.fmt(r.duration)} s` : ''}, ranked by the median over runs (p95 beside it); ${calibrationWords(r.uncalibrated)}.`,
       ],
       {
         class: 'help',
@@ -124,7 +126,7 @@ function show(out, r, useDevice) {
       const e = /** @type {Entry} */ (r.entries.find((x) => x.device === id));
       return { label: e.device, values: [e.median_deg, e.p95_deg] };
     }),
-    { series: ['median', 'p95'], axisLabel: `final θ at t = ${r.at} s, °` },
+    { series: ['median', 'p95'], axisLabel: `final θ at t = ${F.fmt(r.duration)} s, °` },
   );
 }
 
@@ -170,15 +172,17 @@ export function wire({ pool, movement, useDevice }) {
     if (!(at > 0))
       throw Object.assign(
         new F.InputError(`at time t: must be > 0 s (got "${fields.dv_at.value}")`),
-        {
-          field: 'duration',
-        },
+        { field: 'at' },
       );
-    const base = movement();
+    const movement0 = movement();
+    const recording = Boolean(movement0.signal.samples && !movement0.signal.samples.stride_average);
+    // the core cuts a recording to its first t seconds (an error with field `at` beyond it)
+    const base = core.movementAt(movement0, at);
     /** @type {Record<string, string>} the scenario's calibration (absent: the preset's default) */
     const calibration = fields.dv_uncalibrated.checked ? { calibration: 'uncalibrated' } : {};
     return {
       at,
+      recording,
       ids,
       calibration,
       scenarios: ids.map((id) => ({
@@ -236,15 +240,17 @@ export function wire({ pool, movement, useDevice }) {
           conversion: conv.conversion,
         });
       }
-      return entries;
+      return { entries, duration: plans[0].duration };
     });
     if (!done) return null;
-    const entries = done.out;
+    const entries = done.out.entries;
     last = {
       entries,
       by_median: ranked(entries, 'median_deg'),
       by_p95: ranked(entries, 'p95_deg'),
       at: input.at,
+      duration: done.out.duration,
+      recording: input.recording,
       uncalibrated: 'calibration' in input.calibration,
     };
     controls.status.textContent = `done in ${done.seconds.toFixed(2)} s`;
