@@ -257,10 +257,5 @@ export function wire({ pool, movement, useDevice }) {
     show(F.$('dv-out'), last, useDevice);
     return last;
   };
-  form.addEventListener('submit', (e) => {
-    e.preventDefault();
-    run();
-  });
-  form.addEventListener('input', () => controls.setError(''));
-  return { run, last: () => last };
+  return controls.section(run, () => last);
 }

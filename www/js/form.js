@@ -509,6 +509,24 @@ export class RunControls {
       this.cancelButton.disabled = true;
     }
   }
+
+  /**
+   * Wires a section's form to `run`: submit (its Run button, Enter) runs
+   * it, any input clears the error. Returns the section's handle: `run`
+   * and `last` (its last answer, null before one).
+   * @template T
+   * @param {() => Promise<T | null>} run
+   * @param {() => T | null} last
+   * @returns {{run: () => Promise<T | null>, last: () => T | null}}
+   */
+  section(run, last) {
+    this.form.addEventListener('submit', (e) => {
+      e.preventDefault();
+      run();
+    });
+    this.form.addEventListener('input', () => this.setError(''));
+    return { run, last };
+  }
 }
 
 /**

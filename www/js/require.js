@@ -310,15 +310,10 @@ export function wire({ pool, movement }) {
     show(F.$('rq-out'), last);
     return last;
   };
-  form.addEventListener('submit', (e) => {
-    e.preventDefault();
-    run();
-  });
-  form.addEventListener('input', () => controls.setError(''));
   const rbForm = () => {
     F.$('rq-rb-direction-field').hidden = fields.rq_rb.value !== 'fixed';
   };
   fields.rq_rb.addEventListener('change', rbForm);
   rbForm();
-  return { run, last: () => last };
+  return controls.section(run, () => last);
 }
