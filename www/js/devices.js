@@ -1,7 +1,8 @@
 // @ts-check
 // "Which device is enough?": device presets (the core's list, meta()) on the
-// calculator's movement at time t, each simulated as the scenario
-// `simulate --device NAME` builds (the pool's plan → simulate, its cache
+// calculator's movement at time t (a recording cut to its first t seconds
+// by the core, core.movementAt), each simulated as the scenario
+// `simulate --device NAME [--uncalibrated]` builds (the pool's plan → simulate, its cache
 // keyed by part scenario), ranked by the median and the p95 of the final θ
 // as `gyrodrift compare --json` ranks them, each with its dominant error
 // type (the headline's largest mean-square share) and its datasheet
@@ -18,7 +19,9 @@ import { barChart } from './charts.js';
  * One device's entry, as the CLI's `ranking.devices[]`.
  * @typedef {{device: string, name: string, median_deg: number, p95_deg: number,
  *   dominant: string | null, shares: import('./core.js').Share[], conversion: any}} Entry
- * @typedef {{entries: Entry[], by_median: string[], by_p95: string[], at: number}} Ranking
+ * @typedef {{entries: Entry[], by_median: string[], by_p95: string[], at: number,
+ *   duration: number, recording: boolean, uncalibrated: boolean}} Ranking
+ *   `at`: t as typed, s; `duration`: the simulated duration, s (the plan's)
  */
 
 /** @param {string} tag @param {(Node | string)[]} children @param {Record<string, string>} [attrs] */
@@ -42,13 +45,20 @@ function line(conversion, name, testid) {
   return l ? F.numberSpan(l.value, l.unit, testid) : '—';
 }
 
-/** Shows ranking `r` in `out`. @param {HTMLElement} out @param {Ranking} r @param {(id: string) => void} useDevice */
+/** How the devices were calibrated, in words (the core's default capture). @param {boolean} uncalibrated */
+function calibrationWords(uncalibrated) {
+  if (uncalibrated) return "uncalibrated: the datasheets' zero-rate offsets as they are";
+  const c = core.meta().defaults.calibration.bias_capture;
+  return `each after ${c.duration ? `a ${c.duration}` : `a ${c.samples}-sample`} bias capture at rest`;
+}
+
+/** Shows ranking `r` in `out`. @param {HTMLElement} out @param {Ranking} r @param {(id: string, uncalibrated: boolean) => void} useDevice */
 function show(out, r, useDevice) {
   const kinds = core.meta().kinds;
   const rows = r.by_median.map((id, i) => {
     const e = /** @type {Entry} */ (r.entries.find((x) => x.device === id));
     const use = el('button', ['use this'], { type: 'button', 'data-testid': `dv-use-${id}` });
-    use.addEventListener('click', () => useDevice(id));
+    use.addEventListener('click', () => useDevice(id, r.uncalibrated));
     const dominant = kinds.find((k) => k.code === e.dominant);
     return el(
       'tr',
@@ -79,9 +89,15 @@ function show(out, r, useDevice) {
   ];
   const chart = el('div', [], { class: 'chart', 'data-testid': 'dv-chart' });
   out.replaceChildren(
-    el('p', [`final θ at t = ${r.at} s, ranked by the median over runs (p95 beside it).`], {
-      class: 'help',
-    }),
+    el(
+      'p',
+      [
+        `final θ at t = ${F.fmt(r.duration)} s${r.recording ? `, the recording's first ${F.fmt(r.duration)} s` : ''}, ranked by the median over runs (p95 beside it); ${calibrationWords(r.uncalibrated)}.`,
+      ],
+      {
+        class: 'help',
+      },
+    ),
     el(
       'div',
       [
@@ -110,7 +126,7 @@ function show(out, r, useDevice) {
       const e = /** @type {Entry} */ (r.entries.find((x) => x.device === id));
       return { label: e.device, values: [e.median_deg, e.p95_deg] };
     }),
-    { series: ['median', 'p95'], axisLabel: `final θ at t = ${r.at} s, °` },
+    { series: ['median', 'p95'], axisLabel: `final θ at t = ${F.fmt(r.duration)} s, °` },
   );
 }
 
@@ -118,7 +134,7 @@ function show(out, r, useDevice) {
  * Wires the section: the devices' checkboxes from the core's presets,
  * Compare (submit) and Cancel.
  * @param {{pool: () => import('./pool.js').Pool, movement: () => Record<string, any>,
- *   useDevice: (id: string) => void}} page
+ *   useDevice: (id: string, uncalibrated: boolean) => void}} page
  * @returns {{run: () => Promise<Ranking | null>, last: () => Ranking | null}}
  */
 export function wire({ pool, movement, useDevice }) {
@@ -156,15 +172,24 @@ export function wire({ pool, movement, useDevice }) {
     if (!(at > 0))
       throw Object.assign(
         new F.InputError(`at time t: must be > 0 s (got "${fields.dv_at.value}")`),
-        {
-          field: 'duration',
-        },
+        { field: 'at' },
       );
-    const base = movement();
+    const movement0 = movement();
+    const recording = Boolean(movement0.signal.samples && !movement0.signal.samples.stride_average);
+    // the core cuts a recording to its first t seconds (an error with field `at` beyond it)
+    const base = core.movementAt(movement0, at);
+    /** @type {Record<string, string>} the scenario's calibration (absent: the preset's default) */
+    const calibration = fields.dv_uncalibrated.checked ? { calibration: 'uncalibrated' } : {};
     return {
       at,
+      recording,
       ids,
-      scenarios: ids.map((id) => ({ ...base, duration: at, noise: { device: id } })),
+      calibration,
+      scenarios: ids.map((id) => ({
+        ...base,
+        duration: at,
+        noise: { device: id, ...calibration },
+      })),
     };
   };
 
@@ -196,7 +221,10 @@ export function wire({ pool, movement, useDevice }) {
         );
         const combined = summaries[summaries.length - 1];
         const conv = await p.one(
-          { op: 'spec', request: JSON.stringify({ device: id, fs: plans[i].fs }) },
+          {
+            op: 'spec',
+            request: JSON.stringify({ device: id, fs: plans[i].fs, ...input.calibration }),
+          },
           { signal },
         );
         const dominant = h.shares[0]
@@ -212,24 +240,22 @@ export function wire({ pool, movement, useDevice }) {
           conversion: conv.conversion,
         });
       }
-      return entries;
+      return { entries, duration: plans[0].duration };
     });
     if (!done) return null;
-    const entries = done.out;
+    const entries = done.out.entries;
     last = {
       entries,
       by_median: ranked(entries, 'median_deg'),
       by_p95: ranked(entries, 'p95_deg'),
       at: input.at,
+      duration: done.out.duration,
+      recording: input.recording,
+      uncalibrated: 'calibration' in input.calibration,
     };
     controls.status.textContent = `done in ${done.seconds.toFixed(2)} s`;
     show(F.$('dv-out'), last, useDevice);
     return last;
   };
-  form.addEventListener('submit', (e) => {
-    e.preventDefault();
-    run();
-  });
-  form.addEventListener('input', () => controls.setError(''));
-  return { run, last: () => last };
+  return controls.section(run, () => last);
 }
