@@ -185,3 +185,72 @@ pub fn movement_at(scenario: JsValue, at: f64) -> Result<JsValue, JsValue> {
     }
     to_js(&sc)
 }
+
+#[cfg(test)]
+mod tests {
+    //! Run with `cargo test --target wasm32-unknown-unknown --lib` (scripts/test.d/50-browser-wasm.sh).
+    use super::*;
+    use nalgebra::Vector3;
+    use wasm_bindgen_test::*;
+
+    /// A recording of 50 samples at 10 Hz whose sample k is (k, 0, 0) rad/s.
+    fn recording() -> Scenario {
+        Scenario {
+            runs: 9,
+            seed: 4,
+            ..Scenario::new(SignalSource::Samples {
+                fs: 10.0,
+                omega: (0..50).map(|k| Vector3::new(k as f64, 0.0, 0.0)).collect(),
+                stride_average: false,
+            })
+        }
+    }
+
+    /// A recording at t = 2.04 s keeps its first round(2.04·10) = 20 samples
+    /// unchanged, its runs and seed; at its own 5 s it is whole; beyond it
+    /// the error names `at` and the recording's 5 s; a constant signal is
+    /// made for t.
+    #[wasm_bindgen_test]
+    fn a_recording_is_cut_to_its_first_t_seconds() {
+        let sc: Scenario = from_js(
+            movement_at(to_js(&recording()).unwrap(), 2.04).unwrap(),
+            "sc",
+            false,
+        )
+        .unwrap();
+        let SignalSource::Samples { fs, omega, .. } = &sc.signal else {
+            panic!("samples expected, got {:?}", sc.signal)
+        };
+        assert_eq!(*fs, 10.0);
+        assert_eq!(omega.len(), 20);
+        assert!(omega
+            .iter()
+            .enumerate()
+            .all(|(k, w)| *w == Vector3::new(k as f64, 0.0, 0.0)));
+        assert_eq!((sc.runs, sc.seed, sc.duration), (9, 4, Some(2.04)));
+        let whole: Scenario = from_js(
+            movement_at(to_js(&recording()).unwrap(), 5.0).unwrap(),
+            "sc",
+            false,
+        )
+        .unwrap();
+        assert_eq!(whole.signal, recording().signal);
+        let e = movement_at(to_js(&recording()).unwrap(), 6.0)
+            .err()
+            .unwrap();
+        let field = js_sys::Reflect::get(&e, &"field".into()).unwrap();
+        assert_eq!(field.as_string().as_deref(), Some("at"));
+        let msg = js_sys::Error::from(e).message().as_string().unwrap();
+        assert!(msg.contains("beyond the signal's 5 s"), "{msg}");
+        let constant = Scenario::new(SignalSource::Constant {
+            omega: Vector3::new(0.0, 0.0, 1.0),
+        });
+        let c: Scenario = from_js(
+            movement_at(to_js(&constant).unwrap(), 3.0).unwrap(),
+            "sc",
+            false,
+        )
+        .unwrap();
+        assert_eq!((c.signal, c.duration), (constant.signal, Some(3.0)));
+    }
+}
