@@ -314,3 +314,34 @@ fn signal_writes_a_built_in_and_its_fig2_quantities() {
     let (ok, _, err) = util::gyrodrift(&["signal", "lower-back"]);
     assert!(!ok && err.contains("expected gait:NAME"), "{err}");
 }
+
+/// `--duration` with a recording says it is not used (the recording runs
+/// its whole length: the same numbers as without it), and says nothing
+/// for a synthetic signal or without the flag.
+#[test]
+fn duration_with_a_recording_is_said_to_be_unused() {
+    let dir = std::env::temp_dir().join(format!("gyrodrift-duration-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("rec.csv");
+    let rows: String = (0..300)
+        .map(|k| format!("{:.2},0.1,0,-0.2\n", k as f64 / 100.0))
+        .collect();
+    std::fs::write(&file, format!("time,gx,gy,gz\n{rows}")).unwrap();
+    let csv = file.to_str().unwrap();
+    let run = |extra: &[&str]| {
+        let mut args = vec!["simulate", "--wn", "0.001", "--runs", "4", "--json"];
+        args.extend_from_slice(extra);
+        let (ok, out, err) = util::gyrodrift(&args);
+        assert!(ok, "{err}");
+        (out, err)
+    };
+    let (with, err) = run(&["--csv", csv, "--duration", "1"]);
+    assert!(err.contains("--duration 1 is not used"), "{err}");
+    let (without, err) = run(&["--csv", csv]);
+    assert!(!err.contains("is not used"), "{err}");
+    let v = |s: &str| serde_json::from_str::<serde_json::Value>(s).unwrap();
+    assert_eq!(v(&with)["final_deg"], v(&without)["final_deg"]);
+    let (_, err) = run(&["--omega", "0,0,1", "--duration", "1"]);
+    assert!(!err.contains("is not used"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

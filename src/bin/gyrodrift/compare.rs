@@ -32,7 +32,8 @@ pub struct CompareArgs {
     uncalibrated: bool,
     #[command(flatten)]
     signal: SignalFlags,
-    /// Signal duration (the time the devices are ranked at), s [default: 60].
+    /// Duration of a synthetic signal (the time the devices are ranked at), s [default: 60];
+    /// a recording runs its whole length.
     #[arg(long, value_name = "S", allow_hyphen_values = true)]
     duration: Option<f64>,
     #[command(flatten)]
@@ -111,6 +112,7 @@ fn ranked(entries: &[Value], key: &str) -> Vec<Value> {
 }
 
 pub fn main(a: CompareArgs) -> Result<()> {
+    a.signal.warn_unused_duration(a.duration);
     let mut docs = Vec::new();
     let mut entries = Vec::new();
     for name in &a.devices {

@@ -136,6 +136,18 @@ impl SignalFlags {
         self.csv.is_some()
     }
 
+    /// Says on stderr that `duration` (s) is not used when the signal is a
+    /// recording, which runs its whole length (a typical stride of one is
+    /// repeated for the duration, so there it is used).
+    pub fn warn_unused_duration(&self, duration: Option<f64>) {
+        if let (Some(d), Some(path), false) = (duration, &self.csv, self.stride_average) {
+            eprintln!(
+                "warning: --duration {d} is not used: the recording {} runs its whole length (the duration is a synthetic signal's; --stride-average repeats the recording's typical stride for it)",
+                path.display()
+            );
+        }
+    }
+
     /// The scenario's fs from the flags (a recording keeps its own rate).
     pub fn scenario_fs(&self) -> Option<f64> {
         self.fs.filter(|_| self.csv.is_none())

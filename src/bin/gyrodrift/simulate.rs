@@ -31,7 +31,8 @@ pub struct SimulateArgs {
     /// The signal: --omega, --signal gait:NAME or --csv FILE with its import options, and --fs.
     #[command(flatten)]
     signal: SignalFlags,
-    /// Signal duration, s [default: 60].
+    /// Duration of a synthetic signal (constant ω, built-in gait, a typical stride), s
+    /// [default: 60]; a recording runs its whole length.
     #[arg(long, value_name = "S", allow_hyphen_values = true)]
     duration: Option<f64>,
     /// Residual bias b, rad/s per axis (constant, the same in every run).
@@ -142,6 +143,7 @@ fn scenario(a: &SimulateArgs) -> Result<Scenario> {
         }
     };
     if a.duration.is_some() {
+        a.signal.warn_unused_duration(a.duration);
         sc.duration = a.duration;
     }
     if let Some(fs) = a.signal.scenario_fs() {
