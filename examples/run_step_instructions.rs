@@ -1,13 +1,20 @@
 //! Runs the `gyrodrift bench` workload (60 s at 128 Hz, constant ω) for one
 //! error type on one thread, for counting instructions per run-step under
-//! callgrind, which is repeatable on a loaded machine:
+//! callgrind, which is repeatable on a loaded machine. The difference of
+//! two counts, 16 runs and 8 runs, is 8 × 7680 run-steps of the step loop
+//! alone (process start, tables and setup cancel):
 //!
 //! ```text
 //! cargo build --release --example run_step_instructions
-//! valgrind --tool=callgrind --toggle-collect='*run_group*' \
-//!     target/release/examples/run_step_instructions wn 16
-//! # instructions per run-step = Ir / (16 runs × 7680 samples)
+//! for n in 8 16; do
+//!     valgrind --tool=callgrind --dump-instr=yes --compress-pos=no \
+//!         --callgrind-out-file=cg.$n \
+//!         target/release/examples/run_step_instructions wn $n avx2
+//! done
+//! # instructions per run-step = (Ir of 16 runs − Ir of 8 runs) / (8 × 7680)
+//! python3 scripts/run-step-stages.py target/release/examples/run_step_instructions cg.8 cg.16
 //! ```
+//! (the script prints that difference split by stage of the kernel).
 //! Error types: wn (white noise), rb (residual bias), sf (scale factor),
 //! bi (bias instability), all (combined) — the models of `gyrodrift bench`.
 //! A third argument names the kernel's instruction set (avx512, avx2,
