@@ -228,9 +228,26 @@ fn words_and_rectangles<const L: usize>(
     any
 }
 
+/// x_i and x_{i+1} of each lane's layer `i` (≤ 255), by scalar loads: on
+/// the AVX-512 CPUs measured, the loads of 8 lanes cost less than half of
+/// an 8-wide gather; with 4 lanes (AVX2) they cost what a gather does.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn edges<const L: usize>(t: &Tables, i: &[u64; L]) -> ([f64; L], [f64; L]) {
+    debug_assert!(i.iter().all(|&i| i < LAYERS as u64));
+    // SAFETY: every i ≤ 255 (masked by the callers) and `t.x` has
+    // LAYERS + 1 = 257 entries, so both x_i and x_{i+1} are in bounds.
+    unsafe {
+        (
+            std::array::from_fn(|l| *t.x.get_unchecked(i[l] as usize)),
+            std::array::from_fn(|l| *t.x.get_unchecked(i[l] as usize + 1)),
+        )
+    }
+}
+
 /// [`words_and_rectangles`] for 4 lanes in AVX2 registers: the same
 /// Xoshiro256++ step and the same IEEE operations per lane (two table
-/// gathers, u·x_i, |x| < x_{i+1}), so the same bits. `out` holds 4 values
+/// lookups, u·x_i, |x| < x_{i+1}), so the same bits. `out` holds 4 values
 /// per draw; `s` is the lanes' state (word j of lane l at `s[j][l]`).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
@@ -263,16 +280,18 @@ unsafe fn words_and_rectangles_avx2(
         s0 = _mm256_xor_si256(s0, s3);
         s2 = _mm256_xor_si256(s2, t17);
         s3 = _mm256_or_si256(_mm256_slli_epi64::<45>(s3), _mm256_srli_epi64::<19>(s3));
-        // The rectangle test.
-        let i = _mm256_and_si256(bits, layer);
-        // SAFETY: i ≤ 255 (masked above) and `t.x` has LAYERS + 1 = 257
-        // entries, so both x_i and x_{i+1} are in bounds.
-        let (xi, xo) = unsafe {
-            (
-                _mm256_i64gather_pd::<8>(t.x.as_ptr(), i),
-                _mm256_i64gather_pd::<8>(t.x.as_ptr().add(1), i),
+        // The rectangle test, x_i and x_{i+1} by scalar loads (see `edges`).
+        let mut i = [0u64; 4];
+        // SAFETY: `i` is 32 writable bytes; the store is unaligned.
+        unsafe {
+            _mm256_storeu_si256(
+                i.as_mut_ptr() as *mut __m256i,
+                _mm256_and_si256(bits, layer),
             )
         };
+        let (xi, xo) = edges(t, &i);
+        // SAFETY: each array is 32 readable bytes; the loads are unaligned.
+        let (xi, xo) = unsafe { (_mm256_loadu_pd(xi.as_ptr()), _mm256_loadu_pd(xo.as_ptr())) };
         let u = _mm256_sub_pd(
             _mm256_castsi256_pd(_mm256_or_si256(_mm256_srli_epi64::<12>(bits), exponent)),
             three,
@@ -298,7 +317,7 @@ unsafe fn words_and_rectangles_avx2(
 
 /// [`words_and_rectangles`] for 8 lanes in AVX-512F registers: the same
 /// Xoshiro256++ step and the same IEEE operations per lane as the portable
-/// code (two table gathers, u·x_i, |x| < x_{i+1}), so the same bits. `out`
+/// code (two table lookups, u·x_i, |x| < x_{i+1}), so the same bits. `out`
 /// holds 8 values per draw; `s` is the lanes' state (word j of lane l at `s[j][l]`).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
@@ -326,16 +345,13 @@ unsafe fn words_and_rectangles_avx512(
         s0 = _mm512_xor_si512(s0, s3);
         s2 = _mm512_xor_si512(s2, t17);
         s3 = _mm512_rol_epi64::<45>(s3);
-        // The rectangle test.
-        let i = _mm512_and_si512(bits, layer);
-        // SAFETY: i ≤ 255 (masked above) and `t.x` has LAYERS + 1 = 257
-        // entries, so both x_i and x_{i+1} are in bounds.
-        let (xi, xo) = unsafe {
-            (
-                _mm512_i64gather_pd::<8>(i, t.x.as_ptr()),
-                _mm512_i64gather_pd::<8>(i, t.x.as_ptr().add(1)),
-            )
-        };
+        // The rectangle test, x_i and x_{i+1} by scalar loads (see `edges`).
+        let mut i = [0u64; 8];
+        // SAFETY: `i` is 64 writable bytes; the store is unaligned.
+        unsafe { _mm512_storeu_si512(i.as_mut_ptr() as *mut _, _mm512_and_si512(bits, layer)) };
+        let (xi, xo) = edges(t, &i);
+        // SAFETY: each array is 64 readable bytes; the loads are unaligned.
+        let (xi, xo) = unsafe { (_mm512_loadu_pd(xi.as_ptr()), _mm512_loadu_pd(xo.as_ptr())) };
         let u = _mm512_sub_pd(
             _mm512_castsi512_pd(_mm512_or_si512(_mm512_srli_epi64::<12>(bits), exponent)),
             three,
@@ -428,10 +444,17 @@ fn finish_lanes<const L: usize>(
     out: &mut [[f64; L]],
     missed: &[u8; LANE_DRAWS],
 ) {
-    for (o, &m) in out.iter_mut().zip(missed).filter(|(_, &m)| m != 0) {
-        for (l, x) in o.iter_mut().enumerate() {
-            if m & (1 << l) != 0 {
-                *x = finish(t, &mut aux[l], x.to_bits());
+    // The marks 8 rows at a time (most rows have none); the rows in order,
+    // so each lane draws from its aux stream in its own order.
+    for (rows, marks) in out.chunks_mut(8).zip(missed.chunks_exact(8)) {
+        if u64::from_ne_bytes(marks.try_into().expect("8 marks")) == 0 {
+            continue;
+        }
+        for (o, &m) in rows.iter_mut().zip(marks).filter(|(_, &m)| m != 0) {
+            for (l, x) in o.iter_mut().enumerate() {
+                if m & (1 << l) != 0 {
+                    *x = finish(t, &mut aux[l], x.to_bits());
+                }
             }
         }
     }
