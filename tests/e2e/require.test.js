@@ -18,36 +18,18 @@ import {
   assertDeepClose,
   root,
 } from './browser.js';
+import {
+  MOVEMENT,
+  CLI_MOVEMENT,
+  value,
+  runSection,
+  marked,
+  assertRanking,
+  chooseDevices,
+  fillTarget,
+} from './sections.js';
 
 const env = sharedBrowser();
-/** The movement of both sections: a built-in gait at 100 Hz, 100 runs (seconds in the page). */
-const MOVEMENT = 'noise_mode=types&sig_kind=gait&gait=shank&fs=100&runs=100&seed=3';
-const CLI_MOVEMENT = ['--signal', 'gait:shank', '--fs', '100', '--runs', '100', '--seed', '3'];
-
-/** The full value of the number `testid` (its data-value). */
-async function value(page, testid) {
-  const el = page.getByTestId(testid);
-  assert.equal(await el.count(), 1, `${testid} is shown once`);
-  return Number(await el.getAttribute('data-value'));
-}
-
-/** Fills the requirement form. */
-async function fillTarget(page, { deg, at, quantile }) {
-  await page.getByTestId('rq-target').fill(String(deg));
-  await page.getByTestId('rq-at').fill(String(at));
-  await page.getByTestId('rq-quantile').fill(String(quantile));
-}
-
-/** Clicks a section's run button and waits until it is idle again; returns its error text. */
-async function runSection(page, prefix, timeout = 120000) {
-  await page.getByTestId(`${prefix}-run`).click();
-  await page.waitForFunction(
-    (p) => document.querySelector(`[data-testid=${p}-cancel]`).disabled,
-    prefix,
-    { timeout },
-  );
-  return (await page.getByTestId(`${prefix}-error`).textContent()) || '';
-}
 
 test('requirements on a gait with a device equal `gyrodrift require … --device --uncalibrated --json`', async () => {
   await withPage(env, MOVEMENT, async (page) => {
@@ -157,10 +139,6 @@ test('the RMS metric and a random-walk bias instability equal the CLI too', asyn
   });
 });
 
-/** The controls marked invalid in the requirement form (their data-testid). */
-const marked = (page) =>
-  page.$$eval('#rq-form [aria-invalid=true]', (els) => els.map((e) => e.dataset.testid));
-
 test('a bad target, quantile or time is shown at its input; a search can be cancelled', async () => {
   await withPage(env, MOVEMENT, async (page) => {
     await fillTarget(page, { deg: 0, at: 20, quantile: 0.9 });
@@ -203,8 +181,7 @@ test('a bad target, quantile or time is shown at its input; a search can be canc
 test('device comparison equals `gyrodrift compare … --json`: medians, p95s, rankings, dominant types', async () => {
   const devices = ['mpu-6050', 'bmi270', 'adis16470'];
   await withPage(env, MOVEMENT, async (page) => {
-    for (const box of await page.$$('#dv-devices input')) await box.uncheck();
-    for (const d of devices) await page.getByTestId(`dv-device-${d}`).check();
+    await chooseDevices(page, devices);
     await page.getByTestId('dv-at').fill('20');
     assert.equal(await runSection(page, 'dv'), '');
     const ref = gyrodriftJson(
@@ -213,51 +190,7 @@ test('device comparison equals `gyrodrift compare … --json`: medians, p95s, ra
       ...CLI_MOVEMENT,
       ...['--json', '--no-curve'],
     );
-    const rows = await page.$$eval('[data-testid=dv-table] tbody tr', (rs) =>
-      rs.map((r) => ({
-        device: r.dataset.device,
-        rank: Number(r.children[0].textContent),
-        p95Rank: Number(r.children[4].textContent),
-        dominant: r.children[5].dataset.kind,
-      })),
-    );
-    assert.deepEqual(
-      rows.map((r) => r.device),
-      ref.ranking.by_median,
-      'ranked by median',
-    );
-    assert.deepEqual(
-      rows
-        .slice()
-        .sort((a, b) => a.p95Rank - b.p95Rank)
-        .map((r) => r.device),
-      ref.ranking.by_p95,
-      'ranked by p95',
-    );
-    for (const e of ref.ranking.devices) {
-      assertClose(await value(page, `dv-median-${e.device}`), e.median_deg, `${e.device} median`);
-      assertClose(await value(page, `dv-p95-${e.device}`), e.p95_deg, `${e.device} p95`);
-      assert.equal(
-        rows.find((r) => r.device === e.device).dominant,
-        e.dominant ?? '',
-        `${e.device} dominant`,
-      );
-      const nd = e.conversion.lines.find((l) => l.name === 'noise density ND');
-      assertClose(await value(page, `dv-nd-${e.device}`), nd.value, `${e.device} noise density`);
-      const bi = e.conversion.lines.find((l) => l.name === 'bias instability B');
-      if (bi)
-        assertClose(
-          await value(page, `dv-bi-${e.device}`),
-          bi.value,
-          `${e.device} bias instability`,
-        );
-      else
-        assert.equal(
-          await page.getByTestId(`dv-bi-${e.device}`).count(),
-          0,
-          'not on the datasheet',
-        );
-    }
+    await assertRanking(page, ref.ranking);
     // The chart: one pair of bars per device, the unit on its axis.
     const chart = await page.getByTestId('dv-chart').innerHTML();
     assert.match(chart, /final θ at t = 20 s, °/);
