@@ -20,8 +20,8 @@ import { barChart } from './charts.js';
  * @typedef {{device: string, name: string, median_deg: number, p95_deg: number,
  *   dominant: string | null, shares: import('./core.js').Share[], conversion: any}} Entry
  * @typedef {{entries: Entry[], by_median: string[], by_p95: string[], at: number,
- *   duration: number, recording: boolean, uncalibrated: boolean}} Ranking
- *   `at`: t as typed, s; `duration`: the simulated duration, s (the plan's)
+ *   recording: boolean, uncalibrated: boolean}} Ranking
+ *   `at`: t, s — the duration simulated (core.movementAt makes every scenario last it)
  */
 
 /** @param {string} tag @param {(Node | string)[]} children @param {Record<string, string>} [attrs] */
@@ -92,7 +92,7 @@ function show(out, r, useDevice) {
     el(
       'p',
       [
-        `final θ at t = ${F.fmt(r.duration)} s${r.recording ? `, the recording's first ${F.fmt(r.duration)} s` : ''}, ranked by the median over runs (p95 beside it); ${calibrationWords(r.uncalibrated)}.`,
+        `final θ at t = ${F.fmt(r.at)} s${r.recording ? `, the recording's first ${F.fmt(r.at)} s` : ''}, ranked by the median over runs (p95 beside it); ${calibrationWords(r.uncalibrated)}.`,
       ],
       {
         class: 'help',
@@ -126,7 +126,7 @@ function show(out, r, useDevice) {
       const e = /** @type {Entry} */ (r.entries.find((x) => x.device === id));
       return { label: e.device, values: [e.median_deg, e.p95_deg] };
     }),
-    { series: ['median', 'p95'], axisLabel: `final θ at t = ${F.fmt(r.duration)} s, °` },
+    { series: ['median', 'p95'], axisLabel: `final θ at t = ${F.fmt(r.at)} s, °` },
   );
 }
 
@@ -187,7 +187,6 @@ export function wire({ pool, movement, useDevice }) {
       calibration,
       scenarios: ids.map((id) => ({
         ...base,
-        duration: at,
         noise: { device: id, ...calibration },
       })),
     };
@@ -240,16 +239,15 @@ export function wire({ pool, movement, useDevice }) {
           conversion: conv.conversion,
         });
       }
-      return { entries, duration: plans[0].duration };
+      return entries;
     });
     if (!done) return null;
-    const entries = done.out.entries;
+    const entries = done.out;
     last = {
       entries,
       by_median: ranked(entries, 'median_deg'),
       by_p95: ranked(entries, 'p95_deg'),
       at: input.at,
-      duration: done.out.duration,
       recording: input.recording,
       uncalibrated: 'calibration' in input.calibration,
     };
