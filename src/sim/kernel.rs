@@ -31,21 +31,22 @@
 //! `MEASURED = false` fast path is unchanged.
 //!
 //! The fast path uses short series (exact to double precision, see
-//! [`super::quat`]) for every lane; a lane outside their range is redone
-//! with `libm` — for the error angle, `libm`'s atan computed in all lanes
-//! at once ([`super::atan`]). A run's result depends only on the prepared
-//! signal, the noise model, the seed and the run index — never on its
-//! lane, its group, the lane count or the instruction set chosen at run
-//! time ([`Isa`]) — because every lane performs the same IEEE operations
-//! in the same order (Rust never fuses a·b + c).
+//! [`crate::quat`]) for every lane; a lane outside their range is redone
+//! with `libm` (exp), or, for the error angle, with the table-reduced atan
+//! of [`super::atan::atan_sixteenths`] in all lanes at once. A run's
+//! result depends only on the prepared signal, the noise model, the seed
+//! and the run index — never on its lane, its group, the lane count or
+//! the instruction set chosen at run time ([`Isa`]) — because every lane
+//! performs the same IEEE operations in the same order (Rust never fuses
+//! a·b + c).
 
-use super::atan;
+use super::atan::atan_sixteenths;
 use super::ideal::{IdealBlock, IdealIncrements};
 use super::lanes::V;
 use super::runs::RunMetrics;
 use super::split::{SplitRuns, SplitState, VerticalTrack};
 use crate::noise::{LaneNoise, LaneNormals, MeasurementStage, NoiseModel};
-use crate::quat::{angle_from_parts, cos_sinc, SERIES_HALF_ANGLE, SERIES_TAN};
+use crate::quat::{cos_sinc, SERIES_HALF_ANGLE, SERIES_TAN};
 
 /// Samples of noise drawn ahead per run (8 lanes × 128 × 24 B = 24 KiB, in L1).
 pub const BLOCK: usize = 128;
@@ -656,57 +657,45 @@ fn exp_parts<const L: usize>(p2: V<L>) -> (V<L>, V<L>) {
 
 /// θ = 2·atan2(|vec|, |w|) = 4·atan(t), t = |vec| / (|q| + |w|), per lane.
 /// |q| = √(1 + e) is taken as 1 + e/2 (exact to double precision: δq is
-/// renormalised every block, so |e| < 1e-12 and e²/8 vanishes). The atan
-/// series below t = 1/8 (θ < 0.5 rad), [`wide_angles`] beyond — chosen per
-/// lane, as in [`exp_parts`].
+/// renormalised every block, so |e| < 1e-12 and e²/8 vanishes). atan t by
+/// its series below t = 1/8 (θ < 0.5 rad), by [`atan_sixteenths`] beyond —
+/// chosen per lane from that lane's t, as in [`exp_parts`]; a block of
+/// steps whose lanes all lie on one side computes only that side.
 #[inline(always)]
 fn angle<const L: usize>(qw: V<L>, qx: V<L>, qy: V<L>, qz: V<L>) -> V<L> {
     let s2 = qx * qx + qy * qy + qz * qz;
     let aw = qw.abs();
     let norm = 1.0 + 0.5 * ((s2 + aw * aw) - 1.0);
-    let s = s2.sqrt();
-    let t = s / (norm + aw);
-    let t2 = t * t;
-    let mut theta = 4.0
-        * (t * (1.0
-            - t2 * (1.0 / 3.0
-                - t2 * (1.0 / 5.0
-                    - t2 * (1.0 / 7.0
-                        - t2 * (1.0 / 9.0
-                            - t2 * (1.0 / 11.0
-                                - t2 * (1.0 / 13.0 - t2 * (1.0 / 15.0 - t2 * (1.0 / 17.0))))))))));
-    if t.any_ge(SERIES_TAN) {
-        wide_angles(&mut theta, t, s, s2, aw);
+    let t = s2.sqrt() / (norm + aw);
+    if !t.any_ge(SERIES_TAN) {
+        return 4.0 * atan_near(t);
     }
-    theta
+    let far = 4.0 * atan_sixteenths(t);
+    if t.all_ge(SERIES_TAN) {
+        return far;
+    }
+    let near = 4.0 * atan_near(t);
+    V(std::array::from_fn(|l| {
+        if t.0[l] >= SERIES_TAN {
+            far.0[l]
+        } else {
+            near.0[l]
+        }
+    }))
 }
 
-/// Beyond this t the exact t of [`angle_from_parts`] (|q| = √(s² + w²)
-/// rather than 1 + e/2, a relative difference below 1e-12) is surely
-/// beyond the series too: the 2⁻²⁰ margin dwarfs it.
-const SURELY_WIDE: f64 = SERIES_TAN * (1.0 + 1.0 / 1_048_576.0);
-
-/// θ ← [`angle_from_parts`]`(s², |w|)` in the lanes with t ≥ 1/8 (`s` =
-/// |vec|): 2·atan2(s, |w|) for all lanes at once ([`atan::atan2`], `libm`'s
-/// bits), and `angle_from_parts` itself in the rare lanes that the vector
-/// form does not cover (t within 2⁻²⁰ of 1/8, |w| < 2⁻⁶⁰).
+/// atan t by its Taylor series to t¹⁷ per lane, exact to double precision
+/// for t < 1/8 ([`crate::quat::atan_series`], the same operations).
 #[inline(always)]
-fn wide_angles<const L: usize>(theta: &mut V<L>, t: V<L>, s: V<L>, s2: V<L>, aw: V<L>) {
-    let (a, exact) = atan::atan2(s, aw);
-    let wide = 2.0 * a;
-    let mut slow = false;
-    for l in 0..L {
-        let beyond = t.0[l] >= SERIES_TAN;
-        theta.0[l] = if beyond { wide.0[l] } else { theta.0[l] };
-        slow |= beyond & !(exact[l] & (t.0[l] >= SURELY_WIDE));
-    }
-    if slow {
-        for l in 0..L {
-            if t.0[l] >= SERIES_TAN && !(exact[l] && t.0[l] >= SURELY_WIDE) {
-                theta.0[l] = angle_from_parts(s2.0[l], aw.0[l]);
-            }
-        }
-    }
+fn atan_near<const L: usize>(t: V<L>) -> V<L> {
+    let t2 = t * t;
+    t * (1.0
+        - t2 * (1.0 / 3.0
+            - t2 * (1.0 / 5.0
+                - t2 * (1.0 / 7.0
+                    - t2 * (1.0 / 9.0
+                        - t2 * (1.0 / 11.0
+                            - t2 * (1.0 / 13.0 - t2 * (1.0 / 15.0 - t2 * (1.0 / 17.0)))))))))
 }
 
 #[cfg(test)]
@@ -732,7 +721,7 @@ mod tests {
     #[test]
     fn a_run_does_not_depend_on_the_runs_beside_it() {
         // A calm run (θ < 0.5 rad: atan series throughout) computed alone and
-        // beside runs whose error passes 0.5 rad (libm atan2 in their lanes),
+        // beside runs whose error passes 0.5 rad (the reduced atan in their lanes),
         // in a group of 4 and, where the CPU has AVX-512F, of 8.
         let signal = Signal::constant(nalgebra::Vector3::new(0.0, 0.0, 0.3), 20.0, 128.0).unwrap();
         let noise = NoiseModel {
@@ -796,7 +785,7 @@ mod tests {
         let portable = on(Isa::Portable, &p, &runs);
         assert!(
             portable.0.iter().any(|m| m.max > 0.5),
-            "the test reaches the libm angle path"
+            "the test reaches the reduced atan of wide angles"
         );
         for isa in [Isa::Avx2, Isa::Avx512, Isa::Simd128] {
             if !isa.available() {

@@ -124,4 +124,13 @@ impl<const L: usize> V<L> {
         }
         any
     }
+    /// True when every lane is ≥ `t`.
+    #[inline(always)]
+    pub fn all_ge(self, t: f64) -> bool {
+        let mut all = true;
+        for l in 0..L {
+            all &= self.0[l] >= t;
+        }
+        all
+    }
 }
