@@ -646,13 +646,22 @@ fn exp_parts<const L: usize>(p2: V<L>) -> (V<L>, V<L>) {
             - p2 * (1.0 / 120.0
                 - p2 * (1.0 / 5040.0 - p2 * (1.0 / 362880.0 - p2 * (1.0 / 39916800.0)))));
     if p2.any_ge(SERIES_HALF_ANGLE * SERIES_HALF_ANGLE) {
-        for l in 0..L {
-            if p2.0[l] >= SERIES_HALF_ANGLE * SERIES_HALF_ANGLE {
-                (c.0[l], s.0[l]) = cos_sinc(p2.0[l]);
-            }
-        }
+        exp_parts_beyond(&p2, &mut c, &mut s);
     }
     (c, s)
+}
+
+/// The lanes of [`exp_parts`] beyond the series, by `libm`. Out of line:
+/// written in place in the hot loop, the single-lane stores made the
+/// compiler split the cosine series into scalar and half-width pieces.
+#[cold]
+#[inline(never)]
+fn exp_parts_beyond<const L: usize>(p2: &V<L>, c: &mut V<L>, s: &mut V<L>) {
+    for l in 0..L {
+        if p2.0[l] >= SERIES_HALF_ANGLE * SERIES_HALF_ANGLE {
+            (c.0[l], s.0[l]) = cos_sinc(p2.0[l]);
+        }
+    }
 }
 
 /// θ = 2·atan2(|vec|, |w|) = 4·atan(t), t = |vec| / (|q| + |w|), per lane.
