@@ -33,12 +33,24 @@ const V: f64 = 0.004_928_673_233_99;
 #[derive(Debug)]
 pub struct Tables {
     x: [f64; LAYERS + 1],
-    f: [f64; LAYERS + 1],
+    f: [f64; LAYERS + 1], // pdf(x_i) = exp(z_i)
+    z: [f64; LAYERS + 1], // z_i = −x_i²/2, as pdf computes it
+    chord: [f64; LAYERS], // (f_{i+1} − f_i) / (z_{i+1} − z_i)
 }
+
+/// What the wedge test's bounds leave to exp: more than their rounding
+/// (a few ulps of numbers ≤ 1) plus libm's exp error (< 1 ulp).
+const WEDGE_MARGIN: f64 = 1e-14;
 
 #[inline(always)]
 fn pdf(x: f64) -> f64 {
-    libm::exp(-0.5 * x * x)
+    libm::exp(exponent(x))
+}
+
+/// z = −x²/2, the exponent of [`pdf`].
+#[inline(always)]
+fn exponent(x: f64) -> f64 {
+    -0.5 * x * x
 }
 
 /// The tables, built on first use.
@@ -52,11 +64,10 @@ pub fn tables() -> &'static Tables {
             x[i + 1] = libm::sqrt(-2.0 * libm::log(V / x[i] + pdf(x[i])));
         }
         x[LAYERS] = 0.0;
-        let mut f = [0.0; LAYERS + 1];
-        for i in 0..=LAYERS {
-            f[i] = pdf(x[i]);
-        }
-        Tables { x, f }
+        let z = x.map(exponent);
+        let f = z.map(libm::exp);
+        let chord = std::array::from_fn(|i| (f[i + 1] - f[i]) / (z[i + 1] - z[i]));
+        Tables { x, f, z, chord }
     })
 }
 
@@ -130,12 +141,33 @@ fn finish<G: RngCore>(t: &Tables, rng: &mut G, mut bits: u64) -> f64 {
                 }
             }
         }
-        // The wedge between layers i and i + 1.
-        if t.f[i + 1] + (t.f[i] - t.f[i + 1]) * open01(rng) < pdf(x) {
+        if wedge_accepts(t, i, x, open01(rng)) {
             return x;
         }
         bits = rng.next_u64();
     }
+}
+
+/// The wedge test of layer i ≥ 1 (between x_{i+1} ≤ |x| ≤ x_i): whether
+/// y = f_{i+1} + (f_i − f_{i+1})·v lies under pdf(x) = exp(z), z = −x²/2.
+/// exp is convex, so on the layer's span z_i ≤ z ≤ z_{i+1} it lies above
+/// its tangents at both ends and below their chord; a y farther than
+/// [`WEDGE_MARGIN`] from both bounds is decided without exp (nearly every
+/// y: the layers are thin), the rest by exp. The answer is exp's always.
+#[inline(always)]
+fn wedge_accepts(t: &Tables, i: usize, x: f64, v: f64) -> bool {
+    let y = t.f[i + 1] + (t.f[i] - t.f[i + 1]) * v;
+    let z = exponent(x);
+    let (za, zb) = (t.z[i], t.z[i + 1]);
+    let below = (t.f[i] * (1.0 + (z - za))).max(t.f[i + 1] * (1.0 + (z - zb)));
+    if y < below - WEDGE_MARGIN {
+        return true;
+    }
+    let above = t.f[i] + t.chord[i] * (z - za);
+    if y > above + WEDGE_MARGIN {
+        return false;
+    }
+    y < libm::exp(z)
 }
 
 /// Most draws [`sample_lanes`] makes in one call.
@@ -478,6 +510,61 @@ mod tests {
         // Layer 255's area matches V (the recursion closes).
         let top = t.x[LAYERS - 1] * (1.0 - t.f[LAYERS - 1]);
         assert!((top / V - 1.0).abs() < 1e-6, "{top} vs {V}");
+    }
+
+    #[test]
+    fn the_wedge_bounds_decide_as_exp_does() {
+        // Every layer 1..=255, x uniform over its span (both signs) and v
+        // uniform, then y placed on pdf(x) itself and a few ulps either side
+        // (the draws the bounds must leave to exp): the bounded test agrees
+        // with y < pdf(x) on every one, and settles most uniform draws.
+        use crate::rng::{stream, Source};
+        let t = tables();
+        let mut rng = stream(11, 0, Source::WhiteNoise);
+        let mut u01 = || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        let (mut settled, mut draws) = (0usize, 0usize);
+        for i in 1..LAYERS {
+            let (lo, hi) = (t.x[i + 1], t.x[i]);
+            for k in 0..4_000 {
+                let x = (lo + (hi - lo) * u01()) * if k % 2 == 0 { 1.0 } else { -1.0 };
+                let v = u01();
+                let y = t.f[i + 1] + (t.f[i] - t.f[i + 1]) * v;
+                assert_eq!(
+                    wedge_accepts(t, i, x, v),
+                    y < pdf(x),
+                    "layer {i}, x {x:e}, v {v}"
+                );
+                draws += 1;
+                let z = exponent(x);
+                let below =
+                    (t.f[i] * (1.0 + (z - t.z[i]))).max(t.f[i + 1] * (1.0 + (z - t.z[i + 1])));
+                let above = t.f[i] + t.chord[i] * (z - t.z[i]);
+                settled += (y < below - WEDGE_MARGIN || y > above + WEDGE_MARGIN) as usize;
+                // v putting y on pdf(x), then neighbours of that v.
+                let on = (pdf(x) - t.f[i + 1]) / (t.f[i] - t.f[i + 1]);
+                for d in [-64i64, -3, -1, 0, 1, 3, 64] {
+                    let v = f64::from_bits((on.to_bits() as i64 + d) as u64).clamp(0.0, 1.0);
+                    let y = t.f[i + 1] + (t.f[i] - t.f[i + 1]) * v;
+                    assert_eq!(
+                        wedge_accepts(t, i, x, v),
+                        y < pdf(x),
+                        "layer {i}, x {x:e}, v {v}"
+                    );
+                }
+            }
+            for x in [lo, hi] {
+                for v in [0.0, 0.5, 1.0 - f64::EPSILON] {
+                    let y = t.f[i + 1] + (t.f[i] - t.f[i + 1]) * v;
+                    assert_eq!(wedge_accepts(t, i, x, v), y < pdf(x), "layer {i} edge");
+                }
+            }
+        }
+        let share = settled as f64 / draws as f64;
+        assert!(
+            share > 0.99,
+            "the bounds settle {share} of uniform wedge draws"
+        );
+        println!("wedge bounds settle {share} of uniform wedge draws");
     }
 
     #[test]
