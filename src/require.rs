@@ -714,27 +714,35 @@ pub fn evaluate(
 }
 
 /// The movement of `sc` for a target at `at` (s), without noise: its
-/// scenario lasting `at` and its signal. A recording longer than `at` is
-/// cut to its first `at` seconds and carried as samples (so a device's
-/// parts run on the same samples); one shorter is an error naming `at`.
+/// scenario lasting `at` and its signal ([`lasting`]).
 pub fn movement(sc: &Scenario, at: f64) -> Result<(Scenario, Signal)> {
-    let mut plain = Scenario {
+    let plain = Scenario {
         noise: NoiseInput::default(),
         duration: Some(at),
         vertical: None,
         ..sc.clone()
     };
     plain.validate()?;
-    let mut signal = plain.build_signal()?;
+    lasting(plain, at)
+}
+
+/// `sc` lasting `at` (s) and its signal. A recording longer than `at` is
+/// cut to its first `at` seconds and carried as samples (so a device's
+/// parts run on the same samples); one shorter is an error naming `at`
+/// ([`until`]). The requirements' movement and the page's device
+/// comparison at t both come from here.
+pub fn lasting(mut sc: Scenario, at: f64) -> Result<(Scenario, Signal)> {
+    sc.duration = Some(at);
+    let mut signal = sc.build_signal()?;
     if let Some(first) = until(&signal, at)? {
-        plain.signal = SignalSource::Samples {
+        sc.signal = SignalSource::Samples {
             fs: first.fs(),
             omega: first.samples().to_vec(),
             stride_average: false,
         };
         signal = first;
     }
-    Ok((plain, signal))
+    Ok((sc, signal))
 }
 
 /// The noise density (rad/s/√Hz) of `model`'s white noise at `fs` (Hz),

@@ -17,7 +17,7 @@
 //!
 //! `movementAt(scenario, at)` is the same movement for the device
 //! comparison: the scenario lasting `at` s, a recording cut to its first
-//! `at` seconds ([`require::until`]; beyond it, an error with field `at`).
+//! `at` seconds ([`require::lasting`]; beyond it, an error with field `at`).
 
 use super::marshal::{from_js, js_error, to_js, OrJs};
 use super::simulation::scenario_from;
@@ -26,7 +26,6 @@ use crate::noise::presets::{self, Calibration};
 use crate::noise::NoiseKind;
 use crate::require::{self, Target};
 use crate::scenario::{NoiseInput, Scenario};
-use crate::signal::SignalSource;
 use crate::sim::{Prepared, RunSet};
 use js_sys::Function;
 use serde::Deserialize;
@@ -168,21 +167,13 @@ pub fn require_levels(
 /// `scenario` lasting `at` (s): a synthetic signal is made for `at`, a
 /// recording (samples) longer than `at` is cut to its first `at` seconds
 /// and one shorter is an error naming `at` and the recording's length
-/// ([`require::until`], the rule of the requirements' movement). Its noise,
+/// ([`require::lasting`], as the requirements' movement). Its noise,
 /// runs, seed and vertical are kept.
 #[wasm_bindgen(js_name = movementAt)]
 pub fn movement_at(scenario: JsValue, at: f64) -> Result<JsValue, JsValue> {
-    let mut sc = scenario_from(scenario)?;
+    let sc = scenario_from(scenario)?;
     crate::error::positive("at", at).js()?;
-    sc.duration = Some(at);
-    let signal = sc.build_signal().js()?;
-    if let Some(first) = require::until(&signal, at).js()? {
-        sc.signal = SignalSource::Samples {
-            fs: first.fs(),
-            omega: first.samples().to_vec(),
-            stride_average: false,
-        };
-    }
+    let (sc, _) = require::lasting(sc, at).js()?;
     to_js(&sc)
 }
 
@@ -190,6 +181,7 @@ pub fn movement_at(scenario: JsValue, at: f64) -> Result<JsValue, JsValue> {
 mod tests {
     //! Run with `cargo test --target wasm32-unknown-unknown --lib` (scripts/test.d/50-browser-wasm.sh).
     use super::*;
+    use crate::signal::SignalSource;
     use nalgebra::Vector3;
     use wasm_bindgen_test::*;
 
