@@ -405,11 +405,18 @@ fn cli_vertical_from_acc_equals_vertical() {
         args.extend_from_slice(extra);
         let (ok, out, err) = util::gyrodrift(&args);
         assert!(ok, "{err}");
-        out
+        (out, err)
     };
-    let from_acc = run(&["--vertical-from-acc"]);
+    let (from_acc, said) = run(&["--vertical-from-acc"]);
     assert!(from_acc.contains("\"tilt\"") && from_acc.contains("\"heading\""));
-    assert_eq!(from_acc, run(&["--vertical", &given]));
+    assert_eq!(from_acc, run(&["--vertical", &given]).0);
+    // Where it came from, in the words the page's offer uses (its first
+    // still second is its first second).
+    assert!(
+        said.contains("vertical from the accelerometer: the mean accelerometer over the first still second, at 0.00 s (lines ")
+            && said.contains(" rows), carried back to the first sample by the recording's rotation of "),
+        "{said}"
+    );
 }
 
 /// The built-ins' vertical: shipped for every model, unit length, and for

@@ -30,14 +30,7 @@ pub fn import_csv(bytes: &[u8], options: JsValue, strides: bool) -> Result<JsVal
     let omega: Vec<f64> = im.signal.iter().flat_map(|w| [w.x, w.y, w.z]).collect();
     let acc = im.report.accelerometer.as_ref();
     let vertical = acc.and_then(|a| a.vertical);
-    let vertical_from = acc.map(|a| match &a.no_vertical {
-        None => format!(
-            "the mean accelerometer over the first still second, at {:.2} s (lines {}–{}, {} rows), \
-             carried back to the first sample by the recording's rotation of {:.1}°",
-            a.start, a.lines[0], a.lines[1], a.rows, a.carried_deg
-        ),
-        Some(why) => why.clone(),
-    });
+    let vertical_from = acc.map(|a| a.describe());
     let out = Obj::new()
         .set("report", to_js(&im.report)?)?
         .num("fs", im.signal.fs())?

@@ -111,10 +111,7 @@ impl SignalFlags {
                     .map_err(crate::args::flag_hint)?;
                 let acc = im.report.accelerometer.expect("asked for");
                 let v = acc.vertical().map_err(|e| e.in_file(path))?;
-                eprintln!(
-                    "vertical from the accelerometer: the still second at {:.2} s (lines {}–{}), carried back to the first sample by the recording's rotation of {:.1}°",
-                    acc.start, acc.lines[0], acc.lines[1], acc.carried_deg
-                );
+                eprintln!("vertical from the accelerometer: {}", acc.describe());
                 Ok(v)
             }
             SignalSource::Gait { model } => {

@@ -135,6 +135,21 @@ impl Accelerometer {
         }
     }
 
+    /// Where the vertical comes from — "the mean accelerometer over the
+    /// first still second, at 1.34 s (lines 137–236, 100 rows), carried
+    /// back to the first sample by the recording's rotation of 3.9°" — or
+    /// why there is none: what the CLI prints and the page offers.
+    pub fn describe(&self) -> String {
+        match &self.no_vertical {
+            None => format!(
+                "the mean accelerometer over the first still second, at {:.2} s (lines {}–{}, {} rows), \
+                 carried back to the first sample by the recording's rotation of {:.1}°",
+                self.start, self.lines[0], self.lines[1], self.rows, self.carried_deg
+            ),
+            Some(why) => why.clone(),
+        }
+    }
+
     /// The vertical (unit vector, sensor frame at the signal's first
     /// sample), or an error saying why the recording gives none
     /// (`field`: `accelerometer`).
