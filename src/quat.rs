@@ -88,9 +88,15 @@ pub fn atan2_pos(s: f64, w: f64) -> f64 {
 }
 
 /// atan t by its Taylor series up to t¹⁷, exact to double precision for
-/// t < 1/8 (the first omitted term is below 2⁻⁵⁴ relative).
+/// t < 1/8 (the first omitted term is below 2⁻⁵⁴ relative). Generic so the
+/// kernel evaluates it on all its lanes at once (`T` = `V<L>`) with the
+/// same operations as on one `f64`.
 #[inline(always)]
-pub fn atan_series(t: f64) -> f64 {
+pub fn atan_series<T>(t: T) -> T
+where
+    T: Copy + std::ops::Mul<Output = T> + std::ops::Mul<f64, Output = T>,
+    f64: std::ops::Sub<T, Output = T>,
+{
     let t2 = t * t;
     t * (1.0
         - t2 * (1.0 / 3.0

@@ -46,7 +46,7 @@ use super::lanes::V;
 use super::runs::RunMetrics;
 use super::split::{SplitRuns, SplitState, VerticalTrack};
 use crate::noise::{LaneNoise, LaneNormals, MeasurementStage, NoiseModel};
-use crate::quat::{cos_sinc, SERIES_HALF_ANGLE, SERIES_TAN};
+use crate::quat::{atan_series, cos_sinc, SERIES_HALF_ANGLE, SERIES_TAN};
 
 /// Samples of noise drawn ahead per run (8 lanes × 128 × 24 B = 24 KiB, in L1).
 pub const BLOCK: usize = 128;
@@ -677,13 +677,13 @@ fn angle<const L: usize>(qw: V<L>, qx: V<L>, qy: V<L>, qz: V<L>) -> V<L> {
     let norm = 1.0 + 0.5 * ((s2 + aw * aw) - 1.0);
     let t = s2.sqrt() / (norm + aw);
     if !t.any_ge(SERIES_TAN) {
-        return 4.0 * atan_near(t);
+        return 4.0 * atan_series(t);
     }
     let far = 4.0 * atan_sixteenths(t);
     if t.all_ge(SERIES_TAN) {
         return far;
     }
-    let near = 4.0 * atan_near(t);
+    let near = 4.0 * atan_series(t);
     V(std::array::from_fn(|l| {
         if t.0[l] >= SERIES_TAN {
             far.0[l]
@@ -691,20 +691,6 @@ fn angle<const L: usize>(qw: V<L>, qx: V<L>, qy: V<L>, qz: V<L>) -> V<L> {
             near.0[l]
         }
     }))
-}
-
-/// atan t by its Taylor series to t¹⁷ per lane, exact to double precision
-/// for t < 1/8 ([`crate::quat::atan_series`], the same operations).
-#[inline(always)]
-fn atan_near<const L: usize>(t: V<L>) -> V<L> {
-    let t2 = t * t;
-    t * (1.0
-        - t2 * (1.0 / 3.0
-            - t2 * (1.0 / 5.0
-                - t2 * (1.0 / 7.0
-                    - t2 * (1.0 / 9.0
-                        - t2 * (1.0 / 11.0
-                            - t2 * (1.0 / 13.0 - t2 * (1.0 / 15.0 - t2 * (1.0 / 17.0)))))))))
 }
 
 #[cfg(test)]
