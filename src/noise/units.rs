@@ -169,9 +169,12 @@ impl Unit {
     /// self^(half/2). A resulting exponent beyond ±MAX_EXPONENT is refused
     /// (no physical unit has one; it keeps the integer arithmetic exact).
     fn pow_halves(self, half: i32) -> Result<Unit, String> {
+        // unsigned_abs: a power beyond i32 arrives saturated at i32::MIN,
+        // whose abs() overflows.
+        const BOUND: u32 = 2 * MAX_EXPONENT as u32;
         let exp = self.exp.map(|e| {
             e.checked_mul(half)
-                .filter(|x| x.abs() <= 2 * MAX_EXPONENT && half.abs() <= 2 * MAX_EXPONENT)
+                .filter(|x| x.unsigned_abs() <= BOUND && half.unsigned_abs() <= BOUND)
         });
         let Some(exp) = exp.into_iter().collect::<Option<Vec<i32>>>() else {
             return Err(format!(
@@ -760,7 +763,16 @@ mod tests {
             .to_string();
         assert!(e.contains("has no unit"), "{e}");
         // The fuzzer's find: a huge power overflowed the exponent arithmetic.
-        for text in ["7 hz^62212222222222222", "1 (s^64)^64 deg", "1 %^1000000"] {
+        // And a huge negative one, saturated at i32::MIN (the scenario fuzzer's
+        // second find, fuzz/corpus/scenario keeps it).
+        for text in [
+            "7 hz^62212222222222222",
+            "1 (s^64)^64 deg",
+            "1 %^1000000",
+            "1 %^-100000000000",
+            "1445444447H^-00000200000001039549404e-0*",
+            "1 s^-3000000000",
+        ] {
             let e = parse(text, &Dimension::ALL).unwrap_err();
             assert!(e.contains("beyond ±100"), "{text}: {e}");
         }
