@@ -158,16 +158,23 @@ fn finish<G: RngCore>(t: &Tables, rng: &mut G, mut bits: u64) -> f64 {
 fn wedge_accepts(t: &Tables, i: usize, x: f64, v: f64) -> bool {
     let y = t.f[i + 1] + (t.f[i] - t.f[i + 1]) * v;
     let z = exponent(x);
-    let (za, zb) = (t.z[i], t.z[i + 1]);
-    let below = (t.f[i] * (1.0 + (z - za))).max(t.f[i + 1] * (1.0 + (z - zb)));
+    let (below, above) = wedge_bounds(t, i, z);
     if y < below - WEDGE_MARGIN {
         return true;
     }
-    let above = t.f[i] + t.chord[i] * (z - za);
     if y > above + WEDGE_MARGIN {
         return false;
     }
     y < libm::exp(z)
+}
+
+/// exp(z) on layer i's span lies between these: the larger of its
+/// tangents at the layer's ends, and their chord.
+#[inline(always)]
+fn wedge_bounds(t: &Tables, i: usize, z: f64) -> (f64, f64) {
+    let (za, zb) = (t.z[i], t.z[i + 1]);
+    let below = (t.f[i] * (1.0 + (z - za))).max(t.f[i + 1] * (1.0 + (z - zb)));
+    (below, t.f[i] + t.chord[i] * (z - za))
 }
 
 /// Most draws [`sample_lanes`] makes in one call.
@@ -535,10 +542,7 @@ mod tests {
                     "layer {i}, x {x:e}, v {v}"
                 );
                 draws += 1;
-                let z = exponent(x);
-                let below =
-                    (t.f[i] * (1.0 + (z - t.z[i]))).max(t.f[i + 1] * (1.0 + (z - t.z[i + 1])));
-                let above = t.f[i] + t.chord[i] * (z - t.z[i]);
+                let (below, above) = wedge_bounds(t, i, exponent(x));
                 settled += (y < below - WEDGE_MARGIN || y > above + WEDGE_MARGIN) as usize;
                 // v putting y on pdf(x), then neighbours of that v.
                 let on = (pdf(x) - t.f[i + 1]) / (t.f[i] - t.f[i + 1]);
