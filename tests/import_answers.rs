@@ -113,17 +113,57 @@ fn two_sensors_without_a_time_column_ask_for_a_sensor_then_a_rate() {
 #[test]
 fn mt_manager_export_with_an_empty_sample_time_fine_column() {
     let bytes = fixture("mtmanager_empty_sampletimefine.txt");
-    let e = asks_for(&bytes, &ImportOptions::default(), "fs");
+    // Without VelInc nothing states the rate: it is asked for, at the header.
+    let text = String::from_utf8(bytes.clone()).unwrap();
+    let e = asks_for(
+        text.replace("VelInc_", "dV_").as_bytes(),
+        &ImportOptions::default(),
+        "fs",
+    );
     let m = e.to_string();
     assert!(
         m.contains("line 13") && m.contains("`SampleTimeFine` is empty") && m.contains("give fs"),
         "{m}"
     );
+    // Increments that are not Acc × one interval: asked for, saying why.
+    let e = asks_for(
+        text.replacen("\t0.098100\t", "\t0.2\t", 100).as_bytes(),
+        &ImportOptions::default(),
+        "fs",
+    );
+    assert!(
+        e.to_string()
+            .contains("VelInc / Acc is not one sample interval"),
+        "{e}"
+    );
+    // With them, 0.0981 m/s over 9.81 m/s² is 0.01 s: the rate typed below, flagged as guessed.
+    let guessed = import_bytes(&bytes, &ImportOptions::default()).unwrap();
+    assert_eq!(
+        (guessed.report.fs, guessed.report.fs_from),
+        (100.0, Found::Heuristic)
+    );
+    let w = guessed
+        .report
+        .warnings
+        .iter()
+        .find(|w| w.contains("VelInc"));
+    assert!(
+        w.is_some_and(|w| w.contains("100 Hz")
+            && w.contains("over 800 rows")
+            && w.contains("give fs")),
+        "{:?}",
+        guessed.report.warnings
+    );
     let im = import(
         "mtmanager_empty_sampletimefine.txt",
         &opts(|o| o.fs = Some(100.0)),
     );
+    assert!(
+        im.signal.samples() == guessed.signal.samples(),
+        "the same samples"
+    );
     let r = &im.report;
+    assert_eq!(r.fs_from, Found::Explicit);
     assert_eq!(
         r.ignored_columns
             .iter()
@@ -435,18 +475,35 @@ fn stride_average_of_samples_equals_that_of_the_file() {
     assert!(text.contains("\"stride_average\":true"), "{text}");
 }
 
-/// The real MT Manager export (Moving Reality, pp12): no rate and an empty
-/// SampleTimeFine; with the rate its 14,789 rows import as they are.
+/// The real MT Manager exports (Moving Reality, pp12): no time, an empty
+/// SampleTimeFine, no rate above the header; their README gives 100 Hz,
+/// which VelInc / Acc says, and at it the 14,789 rows import as they are.
 #[test]
 #[ignore = "needs ../shared/data"]
-fn the_shared_mt_manager_export_imports_with_a_rate() {
-    let f = concat!(
+fn the_shared_mt_manager_exports_import_at_the_rate_of_their_increments() {
+    let dir = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../shared/data/gait-movingreality/pp12_1Reg_rightshank.txt"
+        "/../shared/data/gait-movingreality"
     );
-    let bytes = std::fs::read(f).expect("../shared/data/gait-movingreality is there");
-    asks_for(&bytes, &ImportOptions::default(), "fs");
-    let im = import_bytes(&bytes, &opts(|o| o.fs = Some(100.0))).unwrap();
+    let read = |site: &str| {
+        std::fs::read(format!("{dir}/pp12_1Reg_{site}.txt"))
+            .expect("../shared/data/gait-movingreality is there")
+    };
+    let typed = opts(|o| o.fs = Some(100.0));
+    for site in ["leftshank", "lumbar", "rightshank"] {
+        let bytes = read(site);
+        let guessed = import_bytes(&bytes, &ImportOptions::default()).unwrap();
+        let r = &guessed.report;
+        assert_eq!((r.fs, r.fs_from), (100.0, Found::Heuristic), "{site}");
+        let im = import_bytes(&bytes, &typed).unwrap();
+        assert!(
+            im.signal.samples() == guessed.signal.samples(),
+            "{site}: the same samples"
+        );
+    }
+    let f = format!("{dir}/pp12_1Reg_rightshank.txt");
+    let f = f.as_str();
+    let im = import_bytes(&read("rightshank"), &typed).unwrap();
     let r = &im.report;
     assert_eq!(
         (r.rows, r.samples, r.dropped_packets),

@@ -167,26 +167,30 @@ test('two sensors without a time column: choose the sensor, type its rate, run =
   assert.deepEqual(problems, []);
 });
 
-test('an MT Manager export with an empty SampleTimeFine: type 100 Hz, run = CLI --fs 100', async () => {
+test('an MT Manager export with an empty SampleTimeFine: its rate read off VelInc / Acc, shown as guessed; run = CLI', async () => {
   const file = fixture('mtmanager_empty_sampletimefine.txt');
   const { page, problems } = await open(
     env.browser.context,
     `${env.server.url}#noise_mode=types&runs=40`,
   );
   await page.getByTestId('csv-input').setInputFiles(file);
-  await errorSays(page, /`SampleTimeFine` is empty.*give fs/);
-  await assertErrorsInPanel(page);
-  assert.equal(await page.getByTestId('csv-fs').getAttribute('aria-invalid'), 'true');
-  await page.getByTestId('csv-fs').fill('100');
-  await found(page, '100 Hz (as you set it)');
+  // No time, no rate above the header: the increments say 0.0981 m/s over 9.81 m/s² = 0.01 s.
+  await found(page, '100 Hz (guessed — check it)');
+  assert.equal(await page.getByTestId('csv-fs').inputValue(), '100');
+  assert.notEqual(await page.getByTestId('csv-fs').getAttribute('aria-invalid'), 'true');
   const text = await page.locator('#csv-preview').textContent();
   for (const t of [
     'SampleTimeFine (col 2): empty',
     'DeviceId: 00B4F00D',
     'Coordinate system: ENU',
     '2 dropped packet(s)',
+    'sampling rate 100 Hz read off VelInc / Acc',
   ])
     assert.ok(text.includes(t), `found table lacks ${t}: ${text}`);
+  await runEqualsCli(page, file, []);
+  // Typed, the rate is the user's.
+  await page.getByTestId('csv-fs').fill('100');
+  await found(page, '100 Hz (as you set it)');
   await runEqualsCli(page, file, ['--fs', '100']);
   // The panel's long column list wraps on a phone: nothing wider than 390 px.
   await page.setViewportSize({ width: 390, height: 844 });
@@ -235,14 +239,17 @@ test('a phone export: choose the three gyro columns, the time column is found; r
   assert.deepEqual(problems, []);
 });
 
-/** Uploads `file`, answers `fs`, ticks the typical stride and checks the run against the CLI. */
+/**
+ * Uploads an MT Manager export `file` (its rate `fs` guessed from VelInc / Acc), confirms
+ * `fs`, ticks the typical stride and checks the run against the CLI.
+ */
 async function strideAverage(file, fs) {
   const { page, problems } = await open(
     env.browser.context,
     `${env.server.url}#noise_mode=types&runs=40`,
   );
   await page.getByTestId('csv-input').setInputFiles(file);
-  await errorSays(page, /give fs/);
+  await found(page, `${fs} Hz (guessed — check it)`);
   await page.getByTestId('csv-fs').fill(String(fs));
   await found(page, `${fs} Hz (as you set it)`);
   const box = page.getByTestId('csv-stride-average');

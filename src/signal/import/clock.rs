@@ -7,8 +7,9 @@
 //! time columns by preference (blank ones ignored) ─► rows::read ─► seconds from the first row
 //!   └─ a cell that is not a number, time that does not increase, an unusable step:
 //!      skipped (listed as ignored, with a warning) for the next, or for a given or stated rate
-//! no time column: the packet counter, at a given rate, is the time axis (dropped packets = gaps)
-//! rate: given │ preamble │ time axis       segments: split at gaps > 0.1 s and > 3 median steps
+//! no time column: the packet counter, at the rate, is the time axis (dropped packets = gaps)
+//! rate: given │ preamble │ time axis │ Xsens VelInc / Acc (`increments`)
+//! segments: split at gaps > 0.1 s and > 3 median steps
 //! the chosen segment (default: the longest) ─► as read when regular, else linear resampling
 //! ```
 //!
@@ -246,29 +247,48 @@ fn guess_time_unit(time: &[f64], name: &str, warnings: &mut Vec<String>) -> Resu
     Ok(u)
 }
 
+/// Where a sampling rate may come from, in the order they are used.
+pub(super) struct RateSources<'a> {
+    pub given: Option<f64>,         // Hz, the options' fs
+    pub preamble: Option<f64>,      // Hz, stated above the header
+    pub timing: Option<&'a Timing>, // the time column's
+    // Hz read off VelInc / Acc (`increments`), or why it could not be
+    pub increments: Option<std::result::Result<f64, String>>,
+}
+
 /// The sampling rate: given, else stated in the preamble, else read off
-/// the time column; an error without any (naming the time columns that
-/// were `ignored`).
+/// the time column, else off the increments; an error without any (naming
+/// the time columns that were `ignored`, and why the increments did not
+/// answer).
 pub(super) fn choose_rate(
-    given: Option<f64>,
-    preamble: Option<f64>,
-    timing: Option<&Timing>,
+    s: RateSources,
     header_line: usize,
     ignored: &[IgnoredColumn],
 ) -> Result<(f64, Found)> {
-    match (given, preamble, timing) {
-        (Some(f), _, _) => Ok((f, Found::Explicit)),
-        (None, Some(f), _) => Ok((f, Found::Preamble)),
-        (None, None, Some(t)) => Ok((timing::rate_of(t), Found::TimeColumn)),
-        (None, None, None) => {
+    match s {
+        RateSources { given: Some(f), .. } => Ok((f, Found::Explicit)),
+        RateSources {
+            preamble: Some(f), ..
+        } => Ok((f, Found::Preamble)),
+        RateSources {
+            timing: Some(t), ..
+        } => Ok((timing::rate_of(t), Found::TimeColumn)),
+        RateSources {
+            increments: Some(Ok(f)),
+            ..
+        } => Ok((f, Found::Heuristic)),
+        RateSources { increments, .. } => {
             let why: Vec<String> = ignored
                 .iter()
                 .filter(|c| columns::time_column(&c.name).is_some())
                 .map(|c| format!("; `{}` is {}", c.name, c.reason))
                 .collect();
+            let velinc = increments
+                .and_then(|r| r.err())
+                .map_or(String::new(), |e| format!("; {e}"));
             Err(Error::input(format!(
                 "no sampling rate: no time column (looked for SampleTimeFine, time…, timestamp, \
-                 …_time, seconds_elapsed, t{}) and no rate in the lines above the header; give fs",
+                 …_time, seconds_elapsed, t{}) and no rate in the lines above the header{velinc}; give fs",
                 why.concat()
             ))
             .at_line(header_line)

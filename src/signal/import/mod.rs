@@ -13,7 +13,8 @@
 //!       ─► columns (gyro x, y, z of one sensor; time candidates; packet counter; units in names)
 //!       ─► clock::read_rows: rows::read, a csv::Reader over the data rows (only the used cells
 //!          are parsed), with the first usable time column = Table (file units)  read_table
-//!       ─► units (header | explicit | heuristic), rate (explicit | preamble | time column)
+//!       ─► units (header | explicit | heuristic),
+//!          rate (explicit | preamble | time column | increments: Xsens VelInc / Acc)
 //!       ─► time axis (time column, or counter at a given rate) ─► segments (long gaps)
 //!       ─► the segment on a uniform grid (short gaps, jitter ─► resample)
 //!       ─► Signal + ImportReport                                            into_signal
@@ -61,6 +62,7 @@ mod accel;
 mod clock;
 mod columns;
 mod dialect;
+mod increments;
 mod rows;
 mod still;
 pub mod timing;
@@ -559,12 +561,14 @@ fn into_signal(bytes: &[u8], table: Table, opts: &ImportOptions) -> Result<Impor
     let rows_read = omega.len();
     let (units, units_from) = in_rad_per_s(&mut omega, opts.units, table.gyro.unit, &mut warnings);
     let ignored = ignored_columns(&d, &names, skipped);
-    let rate = clock::choose_rate(
-        opts.fs,
-        d.preamble_fs,
-        axis.as_ref().map(|a| &a.timing),
-        table.header_line,
+    let rate = sampling_rate(
+        bytes,
+        (&d, &names),
+        &table.gyro,
+        axis.as_ref(),
+        (opts, table.header_line),
         &ignored,
+        &mut warnings,
     )?;
     let counter = counter.map(|c| (c, counts));
     let Grid {
@@ -616,6 +620,34 @@ fn into_signal(bytes: &[u8], table: Table, opts: &ImportOptions) -> Result<Impor
     Ok(Imported { signal, report })
 }
 
+/// The sampling rate ([`clock::choose_rate`]): an Xsens export's
+/// increments are read only when nothing states one (a warning says so).
+fn sampling_rate(
+    bytes: &[u8],
+    (d, names): (&Dialect, &[String]),
+    gyro: &GyroChoice,
+    axis: Option<&clock::TimeAxis>,
+    (opts, header_line): (&ImportOptions, usize),
+    ignored: &[IgnoredColumn],
+    warnings: &mut Vec<String>,
+) -> Result<(f64, Found)> {
+    let stated = opts.fs.or(d.preamble_fs).is_some() || axis.is_some();
+    let sensor = gyro.sensor.as_deref();
+    let increments = (!stated)
+        .then(|| increments::rate(bytes, d, names, sensor, header_line))
+        .flatten();
+    if let Some(Ok(r)) = &increments {
+        warnings.push(r.warning());
+    }
+    let sources = clock::RateSources {
+        given: opts.fs,
+        preamble: d.preamble_fs,
+        timing: axis.map(|a| &a.timing),
+        increments: increments.map(|r| r.map(|r| r.fs)),
+    };
+    clock::choose_rate(sources, header_line, ignored)
+}
+
 /// The accelerometer's vertical from the columns `found` (x, y, z, 1-based,
 /// and their stated unit); when the file has none, or a cell of them does
 /// not read, the report says why and the gyro signal imports all the same.
@@ -665,7 +697,7 @@ struct Grid {
 }
 
 /// The samples on a uniform grid at the rate: on the time column's axis,
-/// else on the counter's at a given rate, else the rows one per sample.
+/// else on the counter's at a given or guessed rate, else the rows one per sample.
 fn time_grid(
     axis: Option<&clock::TimeAxis>,
     time: Vec<f64>,
@@ -695,7 +727,14 @@ fn time_grid(
         return Ok(grid(omega, None, None, one_per_sample));
     };
     let lost = clock::dropped(counts);
-    if rate.1 != Found::Explicit {
+    // A stated rate keeps the rows one per sample; one given, or read off
+    // the increments (the rate the user would type), lets the counter place them.
+    let placed = match rate.1 {
+        Found::Explicit => "given",
+        Found::Heuristic => "guessed",
+        _ => "",
+    };
+    if placed.is_empty() {
         clock::one_segment(opts.segment)?;
         if lost > 0 {
             warnings.push(format!(
@@ -708,7 +747,7 @@ fn time_grid(
     let (time, mut t, _) = clock::counter_axis(counts, rate.0);
     if lost > 0 {
         warnings.push(format!(
-            "the packet counter places the samples at the given {} Hz: {lost} dropped packet(s) in {} gap(s)",
+            "the packet counter places the samples at the {placed} {} Hz: {lost} dropped packet(s) in {} gap(s)",
             rate.0, t.gaps
         ));
     }
