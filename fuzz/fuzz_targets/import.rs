@@ -43,11 +43,17 @@ fuzz_target!(|data: &[u8]| {
             ColumnRef::Name("gz".into()),
         ]);
     }
+    // The page always asks for the accelerometer; half the inputs here do.
+    opts.accelerometer = flags.count_ones() % 2 == 1;
     let _ = file_columns(body);
     if let Ok(im) = import_bytes(body, &opts) {
         assert!(im.signal.iter().all(|w| w.iter().all(|c| c.is_finite())));
         assert!(im.signal.fs() > 0.0 && im.signal.fs().is_finite());
         assert_eq!(im.report.samples, im.signal.len());
+        if let Some(Ok(v)) = im.report.accelerometer.as_ref().map(|a| a.vertical()) {
+            let norm = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            assert!((norm - 1.0).abs() < 1e-9, "the vertical {v:?} is a unit vector");
+        }
         if flags & 32 != 0 && im.signal.len() < 20_000 {
             let _ = typical_stride(&im.signal, &StrideOptions::default());
         }

@@ -15,7 +15,7 @@
 //!          are parsed), with the first usable time column = Table (file units)  read_table
 //!       ─► units (header | explicit | heuristic),
 //!          rate (explicit | preamble | time column | increments: Xsens VelInc / Acc)
-//!       ─► time axis (time column, or counter at a given rate) ─► segments (long gaps)
+//!       ─► time axis (time column, or counter at a given or guessed rate) ─► segments (long gaps)
 //!       ─► the segment on a uniform grid (short gaps, jitter ─► resample)
 //!       ─► Signal + ImportReport                                            into_signal
 //! ```
