@@ -52,7 +52,10 @@ fuzz_target!(|data: &[u8]| {
         assert_eq!(im.report.samples, im.signal.len());
         if let Some(Ok(v)) = im.report.accelerometer.as_ref().map(|a| a.vertical()) {
             let norm = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-            assert!((norm - 1.0).abs() < 1e-9, "the vertical {v:?} is a unit vector");
+            assert!(
+                (norm - 1.0).abs() < 1e-9,
+                "the vertical {v:?} is a unit vector"
+            );
         }
         if flags & 32 != 0 && im.signal.len() < 20_000 {
             let _ = typical_stride(&im.signal, &StrideOptions::default());
