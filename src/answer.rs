@@ -1,11 +1,12 @@
 //! The answer a user reads first, from the summaries of a scenario's
-//! parts (each error type alone, then combined: [`crate::Scenario::breakdown`]):
-//! the headline sentence, each type's share of the combined error, and
-//! when θ(t) first passes a threshold. The CLI prints and writes these and
-//! the page shows them, so both say the same.
+//! parts (each error type alone, the measurement stage alone, then
+//! combined: [`crate::Scenario::breakdown`]): the headline sentence, each
+//! part's share of the combined error, and when θ(t) first passes a
+//! threshold. The CLI prints and writes these and the page shows them, so
+//! both say the same.
 //!
 //! ```text
-//! [(kind, Summary)] ─ headline ─► Headline {median, p95 of the final θ, shares, sentence}
+//! [(Part, Summary)] ─ headline ─► Headline {median, p95 of the final θ, shares, sentence}
 //! Curve + threshold ─ crossings ─► Crossings {mean, median, p95: first time θ ≥ threshold}
 //! ```
 //!
@@ -17,12 +18,19 @@
 //! ratio of each type's RMS to the root-sum-square does not sum to 100 %
 //! (its squares do), which is why it is not used.
 //!
+//! Each type alone is simulated on an ideal measurement
+//! ([`crate::noise::NoiseModel::components`]). A model's measurement stage
+//! (misalignment, full scale, resolution) is a part of its own, simulated
+//! alone ([`Part::MeasurementStage`]), and has its share by the same rule,
+//! so a device's cross-axis sensitivity on a fast movement is named as
+//! such instead of swelling every type's part.
+//!
 //! ```
-//! use gyrodrift::{answer, Scenario};
+//! use gyrodrift::{answer, scenario::Part, Scenario};
 //! let sc = Scenario::from_json(r#"{"signal": {"constant": {"omega": [0, 0, 0]}},
 //!     "noise": {"residual_bias": [0.004, 0, 0]}}"#).unwrap();
 //! let s = sc.run().unwrap();
-//! let h = answer::headline(&[(None, &s)]).unwrap();
+//! let h = answer::headline(&[(Part::Combined, &s)], &[]).unwrap();
 //! assert_eq!(h.text, "After 60 s: 13.8° (one run: the errors are deterministic)");
 //! let c = answer::crossings(&s.curve, 5.0).unwrap();
 //! assert!((c.mean_s.unwrap() - 5f64.to_radians() / 0.004).abs() < 1e-9); // θ = |b|·t
@@ -31,6 +39,7 @@
 use crate::error::{Error, Result};
 use crate::noise::units::round_significant;
 use crate::noise::NoiseKind;
+use crate::scenario::Part;
 use crate::sim::{Curve, Summary};
 use serde::{Deserialize, Serialize};
 
@@ -42,6 +51,17 @@ pub struct Share {
     /// Mean square of the final θ with this type alone, degrees².
     pub mean_square_deg2: f64,
     /// Its share of the sum of the types' mean squares, fraction (0–1).
+    pub share: f64,
+}
+
+/// The measurement stage's share of the combined final error.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StageShare {
+    /// What the stage has (`misalignment`, `full scale`, `resolution`).
+    pub names: Vec<String>,
+    /// Mean square of the final θ with the stage alone, degrees².
+    pub mean_square_deg2: f64,
+    /// Its share of the sum of the parts' mean squares, fraction (0–1).
     pub share: f64,
 }
 
@@ -81,22 +101,27 @@ pub struct Headline {
     /// Each type's mean-square share, largest first (empty without the
     /// types alone, or when every type is error-free).
     pub shares: Vec<Share>,
+    /// The measurement stage's share, when the parts have the stage alone
+    /// ([`Part::MeasurementStage`]; with `shares`, the shares sum to 1).
+    pub measurement_stage: Option<StageShare>,
     /// The sentence, in pieces.
     pub sentence: Vec<Piece>,
     /// The sentence with its numbers rounded to 3 significant digits.
     pub text: String,
 }
 
-/// The headline of the parts `(kind, summary)` of a scenario (kind `None`:
-/// the combined part). None when there is no part.
-pub fn headline(parts: &[(Option<NoiseKind>, &Summary)]) -> Option<Headline> {
+/// The headline of the parts `(part, summary)` of a scenario whose model's
+/// measurement stage has `stage`
+/// ([`crate::noise::NoiseModel::measurement_stage_names`]; for its words).
+/// None when there is no part.
+pub fn headline(parts: &[(Part, &Summary)], stage: &[&str]) -> Option<Headline> {
     let main = parts
         .iter()
-        .find(|(k, _)| k.is_none())
+        .find(|(p, _)| *p == Part::Combined)
         .or_else(|| parts.last())?
         .1;
-    let shares = shares(parts);
-    let sentence = sentence(main, &shares);
+    let (shares, measurement_stage) = shares(parts, stage);
+    let sentence = sentence(main, &shares, measurement_stage.as_ref());
     Some(Headline {
         duration: main.duration,
         runs: main.runs,
@@ -104,19 +129,25 @@ pub fn headline(parts: &[(Option<NoiseKind>, &Summary)]) -> Option<Headline> {
         p95_deg: main.final_deg.p95,
         text: text(&sentence),
         shares,
+        measurement_stage,
         sentence,
     })
 }
 
-/// The mean-square share of the final θ of each type alone, largest first.
-fn shares(parts: &[(Option<NoiseKind>, &Summary)]) -> Vec<Share> {
+/// The mean-square share of the final θ of each type alone, largest
+/// first, and the measurement stage's, over the sum of all of them.
+fn shares(parts: &[(Part, &Summary)], stage: &[&str]) -> (Vec<Share>, Option<StageShare>) {
     let alone: Vec<(NoiseKind, f64)> = parts
         .iter()
-        .filter_map(|(k, s)| k.map(|k| (k, mean_square(s))))
+        .filter_map(|(p, s)| p.kind().map(|k| (k, mean_square(s))))
         .collect();
-    let total: f64 = alone.iter().map(|(_, m)| m).sum();
+    let stage_ms = parts
+        .iter()
+        .find(|(p, _)| *p == Part::MeasurementStage)
+        .map(|(_, s)| mean_square(s));
+    let total = alone.iter().map(|(_, m)| m).sum::<f64>() + stage_ms.unwrap_or(0.0);
     if total.is_nan() || total <= 0.0 {
-        return Vec::new();
+        return (Vec::new(), None);
     }
     let mut out: Vec<Share> = alone
         .into_iter()
@@ -127,7 +158,12 @@ fn shares(parts: &[(Option<NoiseKind>, &Summary)]) -> Vec<Share> {
         })
         .collect();
     out.sort_by(|a, b| b.share.total_cmp(&a.share));
-    out
+    let stage_share = stage_ms.map(|m| StageShare {
+        names: stage.iter().map(|n| n.to_string()).collect(),
+        mean_square_deg2: m,
+        share: m / total,
+    });
+    (out, stage_share)
 }
 
 /// E[θ_N²] over the runs of `s`, degrees²: mean² + the population variance.
@@ -137,7 +173,7 @@ fn mean_square(s: &Summary) -> f64 {
     f.mean * f.mean + f.sd * f.sd * (n - 1.0) / n
 }
 
-fn sentence(main: &Summary, shares: &[Share]) -> Vec<Piece> {
+fn sentence(main: &Summary, shares: &[Share], stage: Option<&StageShare>) -> Vec<Piece> {
     let words = |t: &str| Piece::Text { text: t.into() };
     let number = |value: f64, unit: &str, what: &str| Piece::Number {
         value,
@@ -162,23 +198,39 @@ fn sentence(main: &Summary, shares: &[Share]) -> Vec<Piece> {
             number(main.final_deg.p95, "°", "p95"),
         ]);
     }
-    match shares {
+    match segments(shares, stage).as_slice() {
         [] => {}
-        [only] => p.push(words(&format!("; {} alone", only.kind.name()))),
-        [first, ..] => {
-            let lead = if first.share >= 0.5 {
+        [(name, _)] => p.push(words(&format!("; {name} alone"))),
+        [(name, share), ..] => {
+            let lead = if *share >= 0.5 {
                 "; mostly "
             } else {
                 "; largest share: "
             };
             p.extend([
-                words(&format!("{lead}{} (", first.kind.name())),
-                number(100.0 * first.share, "%", "share"),
+                words(&format!("{lead}{name} (")),
+                number(100.0 * share, "%", "share"),
                 words(")"),
             ]);
         }
     }
     p
+}
+
+/// The shares' names and fractions, largest first: each type's, and the
+/// measurement stage's when it adds anything ("the measurement stage:
+/// misalignment, resolution").
+fn segments(shares: &[Share], stage: Option<&StageShare>) -> Vec<(String, f64)> {
+    let mut out: Vec<(String, f64)> = shares
+        .iter()
+        .map(|s| (s.kind.name().to_string(), s.share))
+        .collect();
+    if let Some(st) = stage.filter(|st| st.share > 0.0) {
+        let name = format!("the measurement stage: {}", st.names.join(", "));
+        out.push((name, st.share));
+    }
+    out.sort_by(|a, b| b.1.total_cmp(&a.1));
+    out
 }
 
 /// The pieces as one line, numbers to 3 significant digits ("3.9°", "60 s", "71.4 %").
@@ -257,7 +309,7 @@ mod tests {
     use super::*;
     use crate::Scenario;
 
-    fn parts(noise: &str, runs: u64) -> Vec<(Option<NoiseKind>, Summary)> {
+    fn parts(noise: &str, runs: u64) -> Vec<(Part, Summary)> {
         let sc = Scenario::from_json(&format!(
             r#"{{"signal": {{"constant": {{"omega": [0.3, 0.2, 0.1]}}}}, "duration": 10, "fs": 100,
                 "noise": {noise}, "runs": {runs}, "seed": 3}}"#
@@ -279,8 +331,8 @@ mod tests {
             r#"{"white_noise": 0.05, "bias_instability": {"random_walk": {"step": 0.0005}}}"#,
             64,
         );
-        let refs: Vec<(Option<NoiseKind>, &Summary)> = p.iter().map(|(k, s)| (*k, s)).collect();
-        let h = headline(&refs).unwrap();
+        let refs: Vec<(Part, &Summary)> = p.iter().map(|(k, s)| (*k, s)).collect();
+        let h = headline(&refs, &[]).unwrap();
         let combined = &p.last().unwrap().1;
         assert_eq!(
             (h.median_deg, h.p95_deg),
@@ -289,7 +341,7 @@ mod tests {
         assert_eq!(h.shares.len(), 2);
         assert!((h.shares.iter().map(|s| s.share).sum::<f64>() - 1.0).abs() < 1e-12);
         for s in &h.shares {
-            let alone = &p.iter().find(|(k, _)| *k == Some(s.kind)).unwrap().1;
+            let alone = &p.iter().find(|(k, _)| *k == Part::Alone(s.kind)).unwrap().1;
             let f = &alone.final_deg;
             let want = f.mean * f.mean + f.sd * f.sd * 63.0 / 64.0;
             assert!((s.mean_square_deg2 - want).abs() < 1e-12 * want);

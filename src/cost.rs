@@ -35,7 +35,8 @@
 //! `node scripts/bench-wasm.mjs` (60 s at 128 Hz, 200 runs, best of 3) on
 //! the project's 2-core machine under load (load average ≈ 5): rb 30, sf
 //! 32, wn 43, bi 67, combined 82, and 20 more when a misalignment,
-//! saturation or quantisation stage runs. They err on the slow side.
+//! saturation or quantisation stage runs (the stage alone: rb's 30 and
+//! those 20). They err on the slow side.
 //!
 //! ```
 //! use gyrodrift::Scenario;
@@ -50,7 +51,7 @@
 
 use crate::error::Result;
 use crate::noise::{NoiseKind, NoiseModel};
-use crate::scenario::Scenario;
+use crate::scenario::{Part, Scenario};
 use crate::signal::{sample_count, SignalSource, DEFAULT_DURATION, DEFAULT_FS, KEEP_SYNTHESIZED};
 use crate::sim::WAVE;
 use serde::Serialize;
@@ -69,7 +70,7 @@ pub const CURVE_BYTES_PER_POINT: u64 = 8;
 /// One part of a scenario (a type alone, or combined).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PartCost {
-    /// `rb`, `sf`, `wn`, `bi` or `combined`.
+    /// The part's code ([`Part::code`]): `rb`, `sf`, `wn`, `bi`, `ms` or `combined`.
     pub kind: &'static str,
     /// Effective Monte Carlo runs.
     pub runs: u64,
@@ -170,33 +171,29 @@ impl Scenario {
 
 /// The parts of `model` as [`Scenario::breakdown`] lists them.
 fn part_costs(model: &NoiseModel, runs: u64, samples: usize) -> Vec<PartCost> {
-    let measured =
-        model.misalignment.is_some() || model.full_scale.is_some() || model.resolution.is_some();
-    let part = |kind: Option<NoiseKind>, m: &NoiseModel| {
-        let runs = m.effective_runs(runs);
-        PartCost {
-            kind: kind.map_or("combined", NoiseKind::code),
-            runs,
-            run_steps: runs * samples as u64,
-            ns_per_run_step: builtin_ns(kind) + if measured { 20.0 } else { 0.0 },
-        }
-    };
-    let components = model.components();
-    let mut out: Vec<PartCost> = components.iter().map(|(k, m)| part(Some(*k), m)).collect();
-    if components.len() != 1 {
-        out.push(part(None, model));
-    }
-    out
+    Part::split(model.clone())
+        .into_iter()
+        .map(|(part, m)| {
+            let runs = m.effective_runs(runs);
+            let stage = if m.has_measurement_stage() { 20.0 } else { 0.0 };
+            PartCost {
+                kind: part.code(),
+                runs,
+                run_steps: runs * samples as u64,
+                ns_per_run_step: builtin_ns(part) + stage,
+            }
+        })
+        .collect()
 }
 
 /// One wasm worker's ns per run-step by type (see the module's doc).
-fn builtin_ns(kind: Option<NoiseKind>) -> f64 {
-    match kind {
-        Some(NoiseKind::ResidualBias) => 30.0,
-        Some(NoiseKind::ScaleFactor) => 32.0,
-        Some(NoiseKind::WhiteNoise) => 43.0,
-        Some(NoiseKind::BiasInstability) => 67.0,
-        None => 82.0,
+fn builtin_ns(part: Part) -> f64 {
+    match part {
+        Part::Alone(NoiseKind::ResidualBias) | Part::MeasurementStage => 30.0,
+        Part::Alone(NoiseKind::ScaleFactor) => 32.0,
+        Part::Alone(NoiseKind::WhiteNoise) => 43.0,
+        Part::Alone(NoiseKind::BiasInstability) => 67.0,
+        Part::Combined => 82.0,
     }
 }
 
@@ -224,7 +221,7 @@ mod tests {
         assert_eq!(c.parts.len(), parts.len());
         for (pc, (kind, part)) in c.parts.iter().zip(&parts) {
             let p = part.prepare().unwrap();
-            assert_eq!(pc.kind, kind.map_or("combined", NoiseKind::code));
+            assert_eq!(pc.kind, kind.code());
             assert_eq!(pc.runs, p.effective_runs(part.runs));
             assert_eq!(pc.run_steps, pc.runs * signal.len() as u64);
         }

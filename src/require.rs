@@ -50,7 +50,7 @@ use crate::error::{Error, Result};
 use crate::noise::spec::{flicker_floor_factor, BiasCapture, GyroSpec, GAUSS_MARKOV_ADEV_PEAK};
 use crate::noise::units::{self, Dimension, Quantity};
 use crate::noise::{BiasInstability, NoiseKind, NoiseModel, PerAxis, ResidualBias};
-use crate::scenario::{NoiseInput, Scenario};
+use crate::scenario::{NoiseInput, Part, Scenario};
 use crate::signal::{Signal, SignalSource};
 use crate::sim::{Prepared, RunSet, Summary};
 use crate::stats::descriptive::percentile_sorted;
@@ -765,23 +765,18 @@ pub fn device_advice(
     run: &mut Runner<'_>,
 ) -> Result<Advice> {
     let model = sc.noise_model(signal.fs())?;
-    let mut parts: Vec<(Option<NoiseKind>, Summary)> = Vec::new();
+    let mut parts: Vec<(Part, Summary)> = Vec::new();
     for (kind, part) in sc.breakdown()? {
         let p = part.prepare_with(signal)?;
         let set = run(&p, p.effective_runs(part.runs))?;
         parts.push((kind, p.summarize(&set)));
     }
-    let refs: Vec<(Option<NoiseKind>, &Summary)> = parts.iter().map(|(k, s)| (*k, s)).collect();
-    let shares = crate::answer::headline(&refs)
+    let refs: Vec<(Part, &Summary)> = parts.iter().map(|(k, s)| (*k, s)).collect();
+    let shares = crate::answer::headline(&refs, &model.measurement_stage_names())
         .map(|h| h.shares)
         .unwrap_or_default();
     let combined = evaluate(signal, &model, target, sc.runs, sc.seed, run)?;
-    let stage = NoiseModel {
-        misalignment: model.misalignment,
-        full_scale: model.full_scale,
-        resolution: model.resolution,
-        ..Default::default()
-    };
+    let stage = model.measurement_stage();
     let measurement = if stage.has_measurement_stage() {
         Some(evaluate(signal, &stage, target, 1, sc.seed, run)?[0])
     } else {

@@ -175,37 +175,108 @@ impl Scenario {
         Ok(p.summarize(&set))
     }
 
-    /// One scenario per error type present in the noise model (each alone),
-    /// followed by the combined one when more than one type is present (or
-    /// when none is). Each keeps the seed, so a type's draws are the same
+    /// One scenario per error type present in the noise model (each alone,
+    /// on an ideal measurement: [`NoiseModel::components`]); then, when
+    /// the model also has a measurement stage, the stage alone; then the
+    /// combined one when it differs from the only part (more than one
+    /// part, or none). Each keeps the seed, so a type's draws are the same
     /// alone and combined. The noise is resolved at the signal's rate.
-    pub fn breakdown(&self) -> Result<Vec<(Option<NoiseKind>, Scenario)>> {
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use gyrodrift::scenario::Part;
+    /// use gyrodrift::noise::NoiseKind;
+    /// use gyrodrift::Scenario;
+    /// let sc = Scenario::from_json(r#"{"signal": {"constant": {"omega": [0, 0, 1]}},
+    ///     "noise": {"white_noise": 0.01, "resolution": 0.001}}"#).unwrap();
+    /// let parts: Vec<Part> = sc.breakdown().unwrap().into_iter().map(|(p, _)| p).collect();
+    /// assert_eq!(parts, [Part::Alone(NoiseKind::WhiteNoise), Part::MeasurementStage, Part::Combined]);
+    /// ```
+    pub fn breakdown(&self) -> Result<Vec<(Part, Scenario)>> {
         let fs = self.build_signal()?.fs();
         let model = self.noise_model(fs)?;
-        let parts = model.components();
-        let combined = parts.len() > 1;
-        let mut out: Vec<(Option<NoiseKind>, Scenario)> = parts
+        Ok(Part::split(model)
             .into_iter()
-            .map(|(k, noise)| {
-                (
-                    Some(k),
-                    Scenario {
-                        noise: noise.into(),
-                        ..self.clone()
-                    },
-                )
-            })
-            .collect();
-        if combined || out.is_empty() {
-            out.push((
-                None,
-                Scenario {
-                    noise: model.into(),
+            .map(|(part, noise)| {
+                let sc = Scenario {
+                    noise: noise.into(),
                     ..self.clone()
-                },
-            ));
+                };
+                (part, sc)
+            })
+            .collect())
+    }
+}
+
+/// A part of a scenario's [`Scenario::breakdown`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Part {
+    /// One error type alone, on an ideal measurement.
+    Alone(NoiseKind),
+    /// The model's misalignment, full scale and resolution alone, with no
+    /// error type ([`NoiseModel::measurement_stage`]): one run.
+    MeasurementStage,
+    /// Everything in the model.
+    Combined,
+}
+
+impl Part {
+    /// Short code used by the CLI's JSON and the page: the type's (`rb`,
+    /// `sf`, `wn`, `bi`), `ms` or `combined`.
+    pub fn code(self) -> &'static str {
+        match self {
+            Part::Alone(k) => k.code(),
+            Part::MeasurementStage => "ms",
+            Part::Combined => "combined",
         }
-        Ok(out)
+    }
+
+    /// In words: the paper's name of the type, `measurement stage`, or
+    /// `all combined`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Part::Alone(k) => k.name(),
+            Part::MeasurementStage => "measurement stage",
+            Part::Combined => "all combined",
+        }
+    }
+
+    /// The parts of `model` and each one's noise, in the order of
+    /// [`Scenario::breakdown`] (which says what they are).
+    pub fn split(model: NoiseModel) -> Vec<(Part, NoiseModel)> {
+        let mut out: Vec<(Part, NoiseModel)> = model
+            .components()
+            .into_iter()
+            .map(|(k, noise)| (Part::Alone(k), noise))
+            .collect();
+        if model.has_measurement_stage() && !out.is_empty() {
+            out.push((Part::MeasurementStage, model.measurement_stage()));
+        }
+        if out.len() != 1 {
+            out.push((Part::Combined, model));
+        }
+        out
+    }
+
+    /// The part of code `code` ([`Part::code`]), if any.
+    pub fn from_code(code: &str) -> Option<Part> {
+        match code {
+            "ms" => Some(Part::MeasurementStage),
+            "combined" => Some(Part::Combined),
+            c => NoiseKind::ALL
+                .into_iter()
+                .find(|k| k.code() == c)
+                .map(Part::Alone),
+        }
+    }
+
+    /// The error type of a part alone.
+    pub fn kind(self) -> Option<NoiseKind> {
+        match self {
+            Part::Alone(k) => Some(k),
+            _ => None,
+        }
     }
 }
 

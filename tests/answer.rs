@@ -4,7 +4,8 @@
 
 use crate::util::{assert_close, gyrodrift};
 use gyrodrift::answer;
-use gyrodrift::Scenario;
+use gyrodrift::scenario::Part;
+use gyrodrift::{Scenario, Summary};
 use serde_json::Value;
 
 fn json(args: &[&str]) -> Value {
@@ -234,4 +235,83 @@ fn cost_counts_the_run_steps_the_cli_simulates() {
         .sum();
     let sc = Scenario::from_json(&v["scenario"].to_string()).unwrap();
     assert_eq!(sc.cost().unwrap().run_steps, steps);
+}
+
+/// The parts of `sc` simulated (each type alone, the measurement stage
+/// alone, then combined) and their headline.
+fn headline_of(sc: &Scenario) -> (Vec<(Part, Summary)>, answer::Headline) {
+    let parts: Vec<_> = sc
+        .breakdown()
+        .unwrap()
+        .into_iter()
+        .map(|(k, s)| (k, s.run().unwrap()))
+        .collect();
+    let refs: Vec<_> = parts.iter().map(|(k, s)| (*k, s)).collect();
+    let stage = sc
+        .noise_model(parts[0].1.fs)
+        .unwrap()
+        .measurement_stage_names();
+    let h = answer::headline(&refs, &stage).unwrap();
+    (parts, h)
+}
+
+/// A misalignment M = diag(1, 1, 1 + ε) on ω = (0, 0, 1) rad/s measures
+/// |ω̃| = 1 + ε about the same axis: alone, θ = ε·t exactly, so the stage's
+/// final mean square is (ε·T)², and its share beside white noise is that
+/// over the sum with white noise's. The sentence names the stage. The
+/// shares rest on mean squares adding: the combined mean square is the
+/// sum within Monte Carlo error (the white noise's error along ω adds to
+/// ε·T; the cross term 2·ε·T·mean(θ_z) has SD 2·ε·T·(θ_WN,rms/√3)/√R ≈
+/// 2.2 % of (ε·T)² here, θ_WN,rms ≈ √(3σ²Δt²N) = 0.44°, R = 400: 10 % is
+/// 4.5 SD).
+#[test]
+fn a_misalignment_that_outweighs_white_noise_is_named_as_the_measurement_stage() {
+    let eps: f64 = 1e-3;
+    let sc = Scenario::from_json(&format!(
+        r#"{{"signal": {{"constant": {{"omega": [0, 0, 1]}}}}, "duration": 20, "fs": 100,
+            "runs": 400, "seed": 11, "noise": {{"white_noise": 0.01,
+            "misalignment": [[1, 0, 0], [0, 1, 0], [0, 0, {}]]}}}}"#,
+        1.0 + eps
+    ))
+    .unwrap();
+    let want = (eps * 20.0).to_degrees().powi(2);
+    let (parts, h) = headline_of(&sc);
+    let codes: Vec<&str> = parts.iter().map(|(p, _)| p.code()).collect();
+    assert_eq!(codes, ["wn", "ms", "combined"]);
+    assert_eq!(parts[1].1.runs, 1, "the stage alone is deterministic");
+    let st = h.measurement_stage.as_ref().expect("the model has a stage");
+    assert_eq!(st.names, ["misalignment"]);
+    assert_close!(st.mean_square_deg2, want, rel = 1e-9);
+    let wn = &h.shares[0];
+    assert_close!(st.share, want / (want + wn.mean_square_deg2), rel = 1e-12);
+    assert_close!(st.share + wn.share, 1.0, rel = 1e-12);
+    assert!(st.share > 0.8, "{st:?}");
+    let f = &parts[2].1.final_deg;
+    let combined = f.mean * f.mean + f.sd * f.sd * 399.0 / 400.0;
+    let sum = want + wn.mean_square_deg2;
+    assert!((combined - sum).abs() < 0.1 * want, "{combined} vs {sum}");
+    assert!(
+        h.text
+            .contains("; mostly the measurement stage: misalignment ("),
+        "{}",
+        h.text
+    );
+}
+
+/// Without a measurement stage nothing is added: the headline is the
+/// types' shares alone (their sum is 1), with `measurement_stage` absent.
+#[test]
+fn without_a_measurement_stage_the_shares_are_the_types_alone() {
+    let sc = Scenario::from_json(
+        r#"{"signal": {"constant": {"omega": [0.3, 0.2, 0.1]}}, "duration": 10, "fs": 100,
+            "runs": 64, "noise": {"white_noise": 0.05, "residual_bias": [0.001, 0, 0]}}"#,
+    )
+    .unwrap();
+    let (_, h) = headline_of(&sc);
+    assert!(h.measurement_stage.is_none());
+    assert_close!(
+        h.shares.iter().map(|s| s.share).sum::<f64>(),
+        1.0,
+        rel = 1e-12
+    );
 }

@@ -276,3 +276,61 @@ fn shank_and_lumbar_signals_keep_the_recordings_mean_rate() {
     let m = from15.iter().map(|w| w.norm()).sum::<f64>() / from15.len() as f64;
     assert_close!(m, 2.22, abs = 0.005);
 }
+
+/// The shared right-shank walk (148 s at 100 Hz, fast: mean |ω| 2.1 rad/s)
+/// with the MPU-9250 preset (2 % cross-axis sensitivity, 3 % scale factor,
+/// 16.4 LSB/(°/s), ±2000 °/s): white noise alone follows its closed form
+/// E[θ_N²] ≈ Σ_i σ_i²·Δt²·N (independent of ω; 200 runs: the mean square of 600
+/// squared normal components has a relative SD of √(2/600) ≈ 6 %, so 20 %
+/// is > 3 SD), two orders below the combined error, and the headline names
+/// the measurement stage (alone: misalignment, full scale, resolution),
+/// which has most of the parts' mean square.
+#[test]
+#[ignore = "needs ../shared/data"]
+fn on_the_shank_walk_the_mpu_9250s_cross_axis_sensitivity_is_named_not_its_white_noise() {
+    let path = movingreality_data().join("pp12_1Reg_rightshank.txt");
+    let (ok, out, err) = util::gyrodrift(&[
+        "simulate",
+        "--csv",
+        path.to_str().unwrap(),
+        "--device",
+        "mpu-9250",
+        "--breakdown",
+        "--runs",
+        "200",
+        "--json",
+        "--no-curve",
+    ]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let wn = &v["parts"]["wn"];
+    let sigma2: f64 = wn["noise"]["white_noise"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s.as_f64().unwrap().powi(2))
+        .sum();
+    let (n, fs) = (wn["samples"].as_f64().unwrap(), wn["fs"].as_f64().unwrap());
+    let want = (sigma2 * n / (fs * fs)).sqrt().to_degrees().powi(2);
+    let f = &wn["final_deg"];
+    let (m, sd) = (f["mean"].as_f64().unwrap(), f["sd"].as_f64().unwrap());
+    let ms = m * m + sd * sd * 199.0 / 200.0;
+    assert!(
+        (ms / want - 1.0).abs() < 0.2,
+        "white noise alone: {ms} deg² vs {want}"
+    );
+    let h = &v["headline"];
+    let st = &h["measurement_stage"];
+    assert!(st["share"].as_f64().unwrap() > 0.5, "{h}");
+    let combined = v["parts"]["combined"]["final_deg"]["p50"].as_f64().unwrap();
+    assert!(combined > 50.0 * ms.sqrt(), "{combined}° combined");
+    assert_eq!(
+        v["parts"]["ms"]["runs"], 1,
+        "the stage alone is deterministic"
+    );
+    let text = h["text"].as_str().unwrap();
+    assert!(
+        text.contains("; mostly the measurement stage: misalignment, full scale, resolution ("),
+        "{text}"
+    );
+}

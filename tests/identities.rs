@@ -162,10 +162,7 @@ fn scenario_breakdown_lists_each_type_then_combined() {
         })
     };
     let parts = sc.breakdown().unwrap();
-    let codes: Vec<&str> = parts
-        .iter()
-        .map(|(k, _)| k.map_or("combined", |k| k.code()))
-        .collect();
+    let codes: Vec<&str> = parts.iter().map(|(k, _)| k.code()).collect();
     assert_eq!(codes, ["rb", "sf", "wn", "bi", "combined"]);
     // Scenario JSON round-trips.
     let back = Scenario::from_json(&sc.to_json()).unwrap();

@@ -4,8 +4,10 @@
 
 use crate::util::*;
 use gyrodrift::noise::{NoiseModel, ResidualBias};
+use gyrodrift::scenario::Part;
 use gyrodrift::signal::Signal;
 use gyrodrift::sim::{run, Prepared};
+use gyrodrift::Scenario;
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 
 const FS: f64 = 128.0;
@@ -238,8 +240,10 @@ fn invalid_sensor_parameters_are_rejected_by_name() {
 }
 
 #[test]
-fn each_part_of_a_breakdown_keeps_the_measurement_stage() {
-    // Misalignment, saturation and quantisation belong to the sensor, not to one error type.
+fn each_part_of_a_breakdown_is_its_type_alone_and_the_combined_keeps_the_measurement_stage() {
+    // A part measures what its error source does; misalignment, saturation
+    // and quantisation act in the combined part (and in `measurement_stage`,
+    // which holds nothing else).
     let noise = model(|n| {
         n.white_noise = Some(0.01.into());
         n.residual_bias = Some(ResidualBias::Fixed([0.001, 0.0, 0.0].into()));
@@ -249,11 +253,31 @@ fn each_part_of_a_breakdown_keeps_the_measurement_stage() {
     let parts = noise.components();
     assert_eq!(parts.len(), 2);
     for (_, p) in &parts {
-        assert_eq!(
-            (p.full_scale, p.resolution),
-            (noise.full_scale, noise.resolution)
-        );
+        assert!(!p.has_measurement_stage(), "{p:?}");
     }
+    let stage = noise.measurement_stage();
+    assert!(stage.components().is_empty());
+    assert_eq!(
+        (stage.misalignment, stage.full_scale, stage.resolution),
+        (None, noise.full_scale, noise.resolution)
+    );
+    assert_eq!(
+        noise.measurement_stage_names(),
+        ["full scale", "resolution"]
+    );
+    // One type and a stage: the stage alone, then the combined part (the sensor).
+    let sc = Scenario::from_json(
+        r#"{"signal": {"constant": {"omega": [0, 0, 1]}}, "duration": 2,
+            "noise": {"white_noise": 0.01, "resolution": 0.001}}"#,
+    )
+    .unwrap();
+    let parts = sc.breakdown().unwrap();
+    let codes: Vec<&str> = parts.iter().map(|(p, _)| p.code()).collect();
+    assert_eq!(codes, ["wn", "ms", "combined"]);
+    let fs = sc.build_signal().unwrap().fs();
+    let stage = parts[1].1.noise_model(fs).unwrap();
+    assert_eq!(stage, sc.noise_model(fs).unwrap().measurement_stage());
+    assert_eq!(parts[1].0, Part::MeasurementStage);
     assert!(
         !model(|n| n.misalignment = Some([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]))
             .is_empty()

@@ -390,16 +390,24 @@ fn compare_equals_separate_simulate_device_runs_bit_for_bit() {
     for (e, doc) in entries.iter().zip(docs) {
         assert_eq!(f(&e["median_deg"]), f(&doc["final_deg"]["p50"]));
         assert_eq!(f(&e["p95_deg"]), f(&doc["final_deg"]["p95"]));
+        // the dominant part is the largest share: a type's, or the measurement stage's (`ms`)
         let top = &e["shares"][0];
-        assert_eq!(
-            e["dominant"].as_str(),
+        let stage = e["measurement_stage"]["share"].as_f64();
+        let want = if stage.is_some_and(|s| s > f(&top["share"])) {
+            Some("ms")
+        } else {
             top["kind"].as_str().map(|k| match k {
                 "white_noise" => "wn",
                 "scale_factor" => "sf",
                 "residual_bias" => "rb",
                 _ => "bi",
             })
-        );
+        };
+        assert_eq!(e["dominant"].as_str(), want, "{}", e["device"]);
+        if e["device"] == "mpu-6050" {
+            // its 2 % cross-axis sensitivity on the shank outweighs every type alone
+            assert_eq!(want, Some("ms"));
+        }
         assert!(e["conversion"]["lines"]
             .as_array()
             .is_some_and(|l| !l.is_empty()));

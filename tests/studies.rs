@@ -200,3 +200,38 @@ fn zero_runs_is_an_error_naming_runs() {
         assert!(e.to_string().contains("runs"), "{e}");
     }
 }
+
+/// The budget's parts are the breakdown's: with a misalignment M =
+/// diag(1, 1, 1 + ε) on the constant ω = (0, 0, 1) rad/s, the measurement
+/// stage alone (`ms`, one run) is a drift θ = ε·t about ω, so its RMS over
+/// k = 1..N is ε·Δt·√((N+1)(2N+1)/6) (DESIGN's closed form), and it enters
+/// the root-sum-square beside the types alone.
+#[test]
+fn the_budget_has_the_measurement_stage_as_a_part_of_its_own() {
+    use gyrodrift::noise::NoiseModel;
+    use gyrodrift::study::budget;
+    use gyrodrift::study::SignalSpec;
+    let eps = 1e-3;
+    let p = budget::Params {
+        signal: SignalSpec::constant("z", nalgebra::Vector3::new(0.0, 0.0, 1.0), 10.0, 100.0),
+        noise: NoiseModel {
+            white_noise: Some(0.01.into()),
+            misalignment: Some([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0 + eps]]),
+            ..Default::default()
+        },
+        runs: 16,
+        seed: 1,
+    };
+    let plan = budget::Budget::plan(&p).unwrap();
+    let t = budget::Budget::reduce(&p, &plan, &run_plan(&plan, 1, &Default::default()).unwrap())
+        .unwrap();
+    let parts: Vec<&str> = t.rows.iter().map(|r| r.part.as_str()).collect();
+    assert_eq!(parts, ["wn", "ms", "combined"]);
+    let ms = &t.rows[1];
+    assert_eq!(ms.runs, 1);
+    let n = 1000.0;
+    let want = (eps * 0.01 * ((n + 1.0) * (2.0 * n + 1.0) / 6.0f64).sqrt()).to_degrees();
+    assert_close!(ms.rms_mean_deg, want, rel = 1e-9);
+    let rss = (t.rows[0].rms_mean_deg.powi(2) + want.powi(2)).sqrt();
+    assert_close!(t.rss_deg, rss, rel = 1e-9);
+}

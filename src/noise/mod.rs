@@ -24,7 +24,8 @@
 //!
 //! [`NoiseModel::validate`] rejects negative σ, τ ≤ 0 and non-finite values,
 //! naming the parameter. [`NoiseModel::components`] splits a combined model
-//! into each type alone (the per-type tables of the calculator).
+//! into each type alone on an ideal measurement (the per-type tables of the
+//! calculator); [`NoiseModel::measurement_stage`] is what is left.
 //!
 //! ```
 //! use gyrodrift::noise::{NoiseModel, BiasInstability, NoiseKind};
@@ -354,25 +355,57 @@ impl NoiseModel {
         self.misalignment.is_some() || self.full_scale.is_some() || self.resolution.is_some()
     }
 
-    /// Each of the paper's error types present in the model, alone, in
-    /// [`NoiseKind::ALL`] order. Misalignment, saturation and quantisation
-    /// are properties of the measurement rather than error sources to
-    /// isolate: each part keeps them (so no part measures more ideally than
-    /// the sensor can).
-    pub fn components(&self) -> Vec<(NoiseKind, NoiseModel)> {
-        let sensor = NoiseModel {
+    /// The model's misalignment, saturation and quantisation alone (none
+    /// of the four error types): deterministic, so it runs once.
+    pub fn measurement_stage(&self) -> NoiseModel {
+        NoiseModel {
             misalignment: self.misalignment,
             full_scale: self.full_scale,
             resolution: self.resolution,
             ..Default::default()
-        };
+        }
+    }
+
+    /// What the measurement stage has, in the datasheet's words and in the
+    /// stage's order (empty without one): `misalignment`, `full scale`
+    /// (saturation), `resolution` (quantisation). Properties, not claims:
+    /// a full scale the movement never reaches is listed too.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use gyrodrift::noise::NoiseModel;
+    /// let m = NoiseModel { full_scale: Some(34.9.into()), resolution: Some(1e-3.into()), ..Default::default() };
+    /// assert_eq!(m.measurement_stage_names(), ["full scale", "resolution"]);
+    /// assert!(NoiseModel::default().measurement_stage_names().is_empty());
+    /// ```
+    pub fn measurement_stage_names(&self) -> Vec<&'static str> {
+        [
+            (self.misalignment.is_some(), "misalignment"),
+            (self.full_scale.is_some(), "full scale"),
+            (self.resolution.is_some(), "resolution"),
+        ]
+        .into_iter()
+        .filter_map(|(has, name)| has.then_some(name))
+        .collect()
+    }
+
+    /// Each of the paper's error types present in the model, alone, in
+    /// [`NoiseKind::ALL`] order, on an ideal measurement: misalignment,
+    /// saturation and quantisation are left out of every part, so a part
+    /// measures what its error source does. (With them in, a 2 % cross-axis
+    /// sensitivity on a fast movement would make every part degrees worse
+    /// than its source alone, and the shares would name the wrong type.)
+    /// What [`Self::measurement_stage`] adds is its own share in
+    /// [`crate::answer::Headline`].
+    pub fn components(&self) -> Vec<(NoiseKind, NoiseModel)> {
         let mut out = Vec::new();
         if let Some(rb) = &self.residual_bias {
             out.push((
                 NoiseKind::ResidualBias,
                 NoiseModel {
                     residual_bias: Some(rb.clone()),
-                    ..sensor.clone()
+                    ..Default::default()
                 },
             ));
         }
@@ -381,7 +414,7 @@ impl NoiseModel {
                 NoiseKind::ScaleFactor,
                 NoiseModel {
                     scale_factor: Some(*sf),
-                    ..sensor.clone()
+                    ..Default::default()
                 },
             ));
         }
@@ -390,7 +423,7 @@ impl NoiseModel {
                 NoiseKind::WhiteNoise,
                 NoiseModel {
                     white_noise: Some(*wn),
-                    ..sensor.clone()
+                    ..Default::default()
                 },
             ));
         }
@@ -399,7 +432,7 @@ impl NoiseModel {
                 NoiseKind::BiasInstability,
                 NoiseModel {
                     bias_instability: Some(bi.clone()),
-                    ..sensor.clone()
+                    ..Default::default()
                 },
             ));
         }

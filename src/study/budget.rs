@@ -2,7 +2,8 @@
 //! root-sum-square of the parts — how far the usual "add the parts in
 //! quadrature" estimate is from the combined simulation. Every part keeps
 //! the study seed, so a type draws the same noise alone and combined
-//! (as [`crate::Scenario::breakdown`]).
+//! (as [`crate::Scenario::breakdown`], whose parts these are: each type
+//! alone, and a measurement stage alone when the model has one).
 //!
 //! ```
 //! use gyrodrift::study::Study as _;
@@ -17,6 +18,7 @@
 use super::{check_outputs, homogeneous, max_level, Job, JobOutput, Plan, SignalSpec};
 use crate::error::{Error, Result};
 use crate::noise::{BiasInstability, NoiseModel, ResidualBias};
+use crate::scenario::Part;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -59,7 +61,7 @@ impl Default for Params {
 /// One part.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Row {
-    /// Part: rb, sf, wn, bi or combined.
+    /// Part: rb, sf, wn, bi, ms (the measurement stage) or combined.
     pub part: String,
     /// Runs simulated.
     pub runs: u64,
@@ -100,7 +102,7 @@ impl super::Study for Budget {
     /// One job per part, then the combined one, all with the study seed.
     fn plan(p: &Params) -> Result<Plan> {
         p.noise.validate()?;
-        let parts = p.noise.components();
+        let parts = alone(&p.noise);
         if parts.is_empty() {
             return Err(Error::param("noise", "{}", "name at least one error type"));
         }
@@ -128,11 +130,9 @@ impl super::Study for Budget {
     /// Parts, combined, RSS.
     fn reduce(p: &Params, plan: &Plan, out: &[JobOutput]) -> Result<Table> {
         check_outputs(plan, out)?;
-        let names: Vec<&str> = p
-            .noise
-            .components()
+        let names: Vec<&str> = alone(&p.noise)
             .iter()
-            .map(|(k, _)| k.code())
+            .map(|(part, _)| part.code())
             .chain(["combined"])
             .collect();
         let parts = &out[..out.len() - 1];
@@ -178,4 +178,13 @@ impl super::Study for Budget {
         set(&mut p.runs, &o.runs);
         set(&mut p.seed, &o.seed);
     }
+}
+
+/// The parts of `noise` alone, as [`crate::Scenario::breakdown`] lists them
+/// before the combined one.
+fn alone(noise: &NoiseModel) -> Vec<(Part, NoiseModel)> {
+    Part::split(noise.clone())
+        .into_iter()
+        .filter(|(part, _)| *part != Part::Combined)
+        .collect()
 }

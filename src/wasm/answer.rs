@@ -4,7 +4,7 @@
 //! figure's typical-range warning.
 //!
 //! ```text
-//! headline([{kind, summary}, …])            ─► answer::Headline   (as `simulate --breakdown --json`'s "headline")
+//! headline([{kind, summary}, …], scenario)  ─► answer::Headline   (as `simulate --breakdown --json`'s "headline")
 //! crossings(curve, threshold_deg)           ─► answer::Crossings  (as `simulate --threshold-deg`)
 //! cost(scenario)                            ─► cost::Cost + {peak_bytes_per_copy…}
 //! checkTypical(field, si, dimension)        ─► a warning, or undefined (spec::Field::check)
@@ -14,36 +14,42 @@ use super::marshal::{from_js, to_js, usage, OrJs};
 use crate::answer;
 use crate::noise::spec::Field;
 use crate::noise::units::Dimension;
-use crate::noise::NoiseKind;
+use crate::scenario::Part;
 use crate::sim::{Curve, Summary};
 use serde::Deserialize;
 use wasm_bindgen::prelude::*;
 
 #[derive(Deserialize)]
-struct Part {
-    kind: String,     // rb | sf | wn | bi | combined (the plan's kinds)
+struct PartSummary {
+    kind: String,     // rb | sf | wn | bi | ms | combined (the plan's kinds)
     summary: Summary, // degrees
 }
 
 /// The headline of a run's parts `[{kind, summary}]` (the plan's kinds and
-/// the summaries `summarize` returned): median and p95 of the final θ,
-/// each type's mean-square share, the sentence.
+/// the summaries `summarize` returned) of `scenario` (whose noise says
+/// whether there is a measurement stage): median and p95 of the final θ,
+/// each type's mean-square share and the stage's, the sentence.
 #[wasm_bindgen]
-pub fn headline(parts: JsValue) -> Result<JsValue, JsValue> {
-    let parts: Vec<Part> = from_js(parts, "headline parts", false)?;
+pub fn headline(parts: JsValue, scenario: JsValue) -> Result<JsValue, JsValue> {
+    let parts: Vec<PartSummary> = from_js(parts, "headline parts", false)?;
+    let sc = super::simulation::scenario_from(scenario)?;
+    let fs = parts.first().map_or(0.0, |p| p.summary.fs);
     let mut kinds = Vec::with_capacity(parts.len());
     for p in &parts {
-        let kind = NoiseKind::ALL.into_iter().find(|k| k.code() == p.kind);
-        if kind.is_none() && p.kind != "combined" {
-            return Err(usage(format!("unknown part kind `{}`", p.kind)));
+        match Part::from_code(&p.kind) {
+            Some(part) => kinds.push(part),
+            None => return Err(usage(format!("unknown part kind `{}`", p.kind))),
         }
-        kinds.push(kind);
     }
-    let refs: Vec<(Option<NoiseKind>, &Summary)> = kinds
+    let refs: Vec<(Part, &Summary)> = kinds
         .into_iter()
         .zip(parts.iter().map(|p| &p.summary))
         .collect();
-    match answer::headline(&refs) {
+    if refs.is_empty() {
+        return Err(usage("headline: no part"));
+    }
+    let stage = sc.noise_model(fs).js()?.measurement_stage_names();
+    match answer::headline(&refs, &stage) {
         Some(h) => to_js(&h),
         None => Err(usage("headline: no part")),
     }
@@ -99,10 +105,11 @@ mod tests {
     fn answers_through_wasm_equal_the_core() {
         let sc = Scenario::from_json(
             r#"{"signal": {"constant": {"omega": [0.3, 0.2, 0.1]}}, "duration": 5, "fs": 64,
-                "noise": {"residual_bias": [0.002, 0, 0], "white_noise": 0.05}, "runs": 12}"#,
+                "noise": {"residual_bias": [0.002, 0, 0], "white_noise": 0.05, "resolution": 0.001},
+                "runs": 12}"#,
         )
         .unwrap();
-        let parts: Vec<(Option<NoiseKind>, Summary)> = sc
+        let parts: Vec<(Part, Summary)> = sc
             .breakdown()
             .unwrap()
             .into_iter()
@@ -110,12 +117,17 @@ mod tests {
             .collect();
         let js_parts: Vec<serde_json::Value> = parts
             .iter()
-            .map(|(k, s)| serde_json::json!({"kind": k.map_or("combined", NoiseKind::code), "summary": s}))
+            .map(|(k, s)| serde_json::json!({"kind": k.code(), "summary": s}))
             .collect();
-        let refs: Vec<(Option<NoiseKind>, &Summary)> = parts.iter().map(|(k, s)| (*k, s)).collect();
-        let want = answer::headline(&refs).unwrap();
-        let got: answer::Headline =
-            serde_json::from_value(json(headline(to_js(&js_parts).unwrap()).unwrap())).unwrap();
+        let refs: Vec<(Part, &Summary)> = parts.iter().map(|(k, s)| (*k, s)).collect();
+        let stage = sc.noise_model(64.0).unwrap().measurement_stage_names();
+        assert_eq!(stage, ["resolution"]);
+        let want = answer::headline(&refs, &stage).unwrap();
+        assert!(want.measurement_stage.is_some());
+        let got: answer::Headline = serde_json::from_value(json(
+            headline(to_js(&js_parts).unwrap(), to_js(&sc).unwrap()).unwrap(),
+        ))
+        .unwrap();
         assert_eq!(got, want);
         let curve = &parts.last().unwrap().1.curve;
         let c: answer::Crossings =

@@ -7,10 +7,11 @@ use super::marshal::to_js;
 use crate::noise::spec::FIELDS;
 use crate::noise::units::Dimension;
 use crate::noise::NoiseKind;
+use crate::scenario::Part;
 use serde_json::{json, Value};
 use wasm_bindgen::prelude::*;
 
-/// `{version, kinds, dimensions, spec_fields, gait_models, presets,
+/// `{version, kinds, parts, dimensions, spec_fields, gait_models, presets,
 /// studies, defaults}` — see [`meta_json`].
 #[wasm_bindgen]
 pub fn meta() -> Result<JsValue, JsValue> {
@@ -21,6 +22,8 @@ pub fn meta() -> Result<JsValue, JsValue> {
 /// - `kinds`: `[{code, name, field}]` in table order (`rb`, `sf`, `wn`, `bi`);
 ///   `field` is the kind's key in a scenario's `noise` and a study's
 ///   `kinds` (`white_noise`), and the first part of an error's `field`;
+/// - `parts`: `[{code, name}]` of a breakdown's parts that are not one
+///   kind alone (`ms`, the measurement stage; `combined`);
 /// - `dimensions`: `{NAME: {si_unit, describe, units: [spellings]}}`;
 /// - `spec_fields`: `[{name, label, dimensions, typical: [{dimension, min, max, unit}]}]` of `GyroSpec`;
 /// - `gait_models`: `[{name, description, attribution, mean_magnitude (rad/s), stride_time (s), harmonics,
@@ -37,6 +40,7 @@ pub fn meta_json() -> Value {
     json!({
         "version": env!("CARGO_PKG_VERSION"),
         "kinds": NoiseKind::ALL.map(|k| json!({"code": k.code(), "name": k.name(), "field": k})),
+        "parts": parts(),
         "dimensions": dimensions(),
         "spec_fields": FIELDS,
         "gait_models": gait_models(),
@@ -60,6 +64,13 @@ pub fn meta_json() -> Value {
             },
         },
     })
+}
+
+/// The parts of a breakdown that are not one kind alone, `[{code, name}]`.
+fn parts() -> Vec<Value> {
+    [Part::MeasurementStage, Part::Combined]
+        .map(|p| json!({"code": p.code(), "name": p.name()}))
+        .to_vec()
 }
 
 fn dimensions() -> Value {
@@ -109,6 +120,8 @@ mod tests {
         assert_eq!(m["kinds"].as_array().unwrap().len(), 4);
         assert_eq!(m["kinds"][2]["code"], "wn");
         assert_eq!(m["kinds"][2]["field"], "white_noise");
+        assert_eq!(m["parts"][0]["code"], Part::MeasurementStage.code());
+        assert_eq!(m["parts"][1]["name"], "all combined");
         assert_eq!(m["spec_fields"].as_array().unwrap().len(), FIELDS.len());
         let nd = &m["dimensions"]["noise_density"];
         assert_eq!(nd["si_unit"], "rad/s/√Hz");

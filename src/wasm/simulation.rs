@@ -3,7 +3,7 @@
 //! merged and summarised exactly as `gyrodrift simulate --breakdown`.
 //!
 //! ```text
-//! main thread: plan(scenario) ─► parts (each error type alone + combined, as Scenario::breakdown)
+//! main thread: plan(scenario) ─► parts (each error type alone, the measurement stage, combined: Scenario::breakdown)
 //! worker:      new Simulation(scenario, part) (once per part) ─► simulate(a, b, progress)
 //!              ─► {first_run, count, curve_len, metrics: Float64Array, curves: Float64Array
 //!                  [, tilt_metrics, heading_metrics, tilt_curves, heading_curves]}  (the split: with a vertical only)
@@ -19,7 +19,6 @@
 //! its summaries gain `tilt` and `heading`, as the CLI's JSON.
 
 use super::marshal::{from_js, get_f64s, get_num, to_js, usage, Obj, OrJs};
-use crate::noise::NoiseKind;
 use crate::scenario::Scenario;
 use crate::sim::split::SplitRuns;
 use crate::sim::{Prepared, RunMetrics, RunSet};
@@ -35,7 +34,7 @@ pub(crate) fn scenario_from(value: JsValue) -> Result<Scenario, JsValue> {
 
 #[derive(Serialize)]
 struct PartPlan {
-    kind: &'static str, // rb | sf | wn | bi | combined
+    kind: &'static str, // rb | sf | wn | bi | ms | combined (Part::code)
     name: &'static str, // the paper's name
     runs: u64,          // effective Monte Carlo runs (1 when deterministic)
     scenario: Scenario, // this part alone (as the CLI's breakdown)
@@ -73,8 +72,8 @@ pub fn plan(scenario: JsValue) -> Result<JsValue, JsValue> {
     for (kind, s) in sc.breakdown().js()? {
         let model = s.noise_model(signal.fs()).js()?;
         parts.push(PartPlan {
-            kind: kind.map_or("combined", NoiseKind::code),
-            name: kind.map_or("all combined", NoiseKind::name),
+            kind: kind.code(),
+            name: kind.name(),
             runs: model.effective_runs(s.runs),
             scenario: s,
         });

@@ -129,15 +129,22 @@ test('the default page opens on a named device, calibrated; its headline equals 
     assert.equal(p95.text, `${sig3(combined.final_deg.p95)}°`);
     const headline = await page.getByTestId('headline').textContent();
     assert.match(headline, /^After 60 s: typically .*\(median\), 95 % of runs below .*; mostly /);
-    // The shares bar: one segment per type, the CLI's mean-square shares, summing to 1.
+    // The shares bar: one segment per type and one for the device's measurement stage
+    // (misalignment, full scale, resolution) when it adds anything, the CLI's mean-square
+    // shares, largest first, summing to 1.
     const segs = await page.$$eval('[data-testid=shares] .share-bar span', (ss) =>
       ss.map((s) => [s.dataset.kind, Number(s.dataset.value)]),
     );
+    /** @type {[string, number][]} */
+    const want = ref.headline.shares.map((s) => [s.kind, s.share]);
+    const stage = ref.headline.measurement_stage;
+    if (stage && stage.share > 0) want.push(['measurement_stage', stage.share]);
+    want.sort((a, b) => b[1] - a[1]);
     assert.deepEqual(
       segs.map(([k]) => k),
-      ref.headline.shares.map((s) => s.kind),
+      want.map(([k]) => k),
     );
-    segs.forEach(([k, v], i) => assertClose(v, ref.headline.shares[i].share, `share of ${k}`));
+    segs.forEach(([k, v], i) => assertClose(v, want[i][1], `share of ${k}`));
     assertClose(
       segs.reduce((a, [, v]) => a + v, 0),
       1,
@@ -206,6 +213,28 @@ test('threshold: the crossing times equal the downloaded θ(t) curve’s and `si
     );
     const none = simulate(sc, '--threshold-deg', String(far)).parts.combined.threshold;
     assert.deepEqual([none.mean_s, none.median_s, none.p95_s], [null, null, null]);
+  });
+});
+
+test('a device with cross-axis sensitivity: the measurement stage is a part of its own, in the table, the shares bar and the headline, as the CLI', async () => {
+  await withPage(calculator('runs=40&duration=10'), async (page) => {
+    await page.getByTestId('sp-device').selectOption('mpu-6050');
+    await runAndWait(page);
+    const sc = await page.evaluate(() => window.gyrodrift.result().scenario);
+    const ref = simulate(sc);
+    assert.equal(ref.parts.ms.runs, 1, 'the stage alone runs once');
+    assert.equal(await page.getByTestId('headline').textContent(), ref.headline.text);
+    assert.match(ref.headline.text, /the measurement stage: misalignment, full scale, resolution/);
+    const rms = await shown(page, 'rms-mean-ms');
+    assertClose(rms.value, ref.parts.ms.rms_deg.mean, 'the stage alone: RMS mean');
+    const seg = page.locator('[data-testid=shares] .share-bar span[data-kind=measurement_stage]');
+    assertClose(
+      Number(await seg.getAttribute('data-value')),
+      ref.headline.measurement_stage.share,
+      'the stage share',
+    );
+    const legend = await page.getByTestId('shares').textContent();
+    assert.match(legend, /measurement stage \(misalignment, full scale, resolution\)/);
   });
 });
 

@@ -601,7 +601,7 @@ let charts = [];
 /** Shows result `r`: headline, shares, warnings, table, caption, scenario JSON, charts. @param {Result} r */
 function render(r) {
   results.showHeadline($('headline'), r.headline);
-  results.showShares($('shares'), r.headline.shares);
+  results.showShares($('shares'), r.headline);
   results.showWarnings($('warnings'), r.plan.parts, r.summaries);
   results.showTable(F.byId('table', HTMLTableElement).tBodies[0], r.plan.parts, r.summaries);
   results.showTiltHeading(

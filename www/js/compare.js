@@ -11,6 +11,7 @@
 import * as core from './core.js';
 import { compareChart, saveButton } from './charts.js';
 import { $, byId, fmt, numberSpan } from './form.js';
+import { shareSegments } from './results.js';
 
 /**
  * One kept run.
@@ -117,10 +118,9 @@ function showPinned() {
         e.dataset.testid = testid;
         return e;
       };
-      const top = k.headline.shares[0];
-      const kind = top && core.meta().kinds.find((x) => x.field === top.kind);
+      const top = shareSegments(k.headline)[0];
       const share = document.createElement('span');
-      if (top) share.append(`${kind?.name ?? top.kind} `, numberSpan(100 * top.share, '%'));
+      if (top) share.append(`${top.name} `, numberSpan(100 * top.share, '%'));
       else share.append('—');
       tr.append(
         th,

@@ -13,7 +13,7 @@
 //   read('5 mdps/rtHz', '°/s/√Hz', ['noise_density']) → a value box with the unit box beside it
 //   inUnit(x, '°/h', 'rate')         an SI value in a display unit
 //   typical(field, si, dimension)    a datasheet-range warning, or undefined
-//   headline(parts), crossings(curve, deg), cost(scenario, workers), columnLabel(id)
+//   headline(parts, scenario), crossings(curve, deg), cost(scenario, workers), columnLabel(id)
 //   movementAt(scenario, at)         the scenario lasting at s, a recording cut to its first at s
 
 import init, * as gd from '../pkg/gyrodrift.js';
@@ -28,15 +28,16 @@ import { wasmModule } from './pool.js';
  * @typedef {{id: string, name: string, source: string, revision: string, spec: Record<string, any>, notes: string[], missing: string[]}} Preset
  * @typedef {{duration: number, fs: number, runs: number, seed: number, max_runs: number, max_samples: number,
  *   max_run_steps: number, device: string, calibration: {bias_capture: {samples?: number, duration?: string}, describe: string}}} Defaults
- * @typedef {{version: string, kinds: Kind[], dimensions: Record<string, Dimension>,
+ * @typedef {{version: string, kinds: Kind[], parts: {code: string, name: string}[], dimensions: Record<string, Dimension>,
  *   spec_fields: SpecField[], gait_models: GaitModel[], presets: Preset[],
  *   studies: {name: string, about: string}[], defaults: Defaults}} Meta
  * @typedef {{si: number, dimension: string, si_unit: string}} Parsed
  * @typedef {Parsed & {value: number, unit: string, typed_unit: boolean}} Reading a value box read with its unit box
  * @typedef {{value: number, unit: string, what: string} | {text: string}} Piece a piece of the headline: a number with its unit, or words
  * @typedef {{kind: string, mean_square_deg2: number, share: number}} Share a type's mean-square share of the final error
+ * @typedef {{names: string[], mean_square_deg2: number, share: number}} StageShare the measurement stage's share
  * @typedef {{duration: number, runs: number, median_deg: number, p95_deg: number, shares: Share[],
- *   sentence: Piece[], text: string}} Headline src/answer.rs
+ *   measurement_stage: StageShare | null, sentence: Piece[], text: string}} Headline src/answer.rs
  * @typedef {{threshold_deg: number, mean_s: number | null, median_s: number | null, p95_s: number | null}} Crossings
  * @typedef {{kind: string, runs: number, run_steps: number, ns_per_run_step: number}} PartCost
  * @typedef {{samples: number, fs: number, parts: PartCost[], run_steps: number, prepared_bytes: number,
@@ -100,8 +101,11 @@ export function read(text, unit, dimensions, field) {
  */
 export const typical = (field, si, dimension) => gd.checkTypical(field, si, dimension);
 
-/** The headline of a run's parts. @param {{kind: string, summary: any}[]} parts @returns {Headline} */
-export const headline = (parts) => gd.headline(parts);
+/**
+ * The headline of a run's parts (the plan's kinds, their summaries) of `scenario`.
+ * @param {{kind: string, summary: any}[]} parts @param {any} scenario @returns {Headline}
+ */
+export const headline = (parts, scenario) => gd.headline(parts, scenario);
 
 /** First crossings of `deg` by a summary's curve. @param {any} curve @param {number} deg @returns {Crossings} */
 export const crossings = (curve, deg) => gd.crossings(curve, deg);

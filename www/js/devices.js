@@ -14,6 +14,7 @@
 import * as core from './core.js';
 import * as F from './form.js';
 import { barChart } from './charts.js';
+import { shareSegments } from './results.js';
 
 /**
  * One device's entry, as the CLI's `ranking.devices[]`.
@@ -59,7 +60,7 @@ function show(out, r, useDevice) {
     const e = /** @type {Entry} */ (r.entries.find((x) => x.device === id));
     const use = el('button', ['use this'], { type: 'button', 'data-testid': `dv-use-${id}` });
     use.addEventListener('click', () => useDevice(id, r.uncalibrated));
-    const dominant = kinds.find((k) => k.code === e.dominant);
+    const dominant = [...kinds, ...core.meta().parts].find((k) => k.code === e.dominant);
     return el(
       'tr',
       [
@@ -217,6 +218,7 @@ export function wire({ pool, movement, useDevice }) {
         before += steps[i];
         const h = core.headline(
           plans[i].parts.map((part, j) => ({ kind: part.kind, summary: summaries[j] })),
+          plans[i].scenario,
         );
         const combined = summaries[summaries.length - 1];
         const conv = await p.one(
@@ -226,9 +228,11 @@ export function wire({ pool, movement, useDevice }) {
           },
           { signal },
         );
-        const dominant = h.shares[0]
-          ? core.meta().kinds.find((k) => k.field === h.shares[0].kind)
-          : null;
+        const top = shareSegments(h)[0];
+        const dominant =
+          top?.key === 'measurement_stage'
+            ? { code: 'ms' }
+            : top && core.meta().kinds.find((k) => k.field === top.key);
         entries.push({
           device: id,
           name,

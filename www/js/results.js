@@ -25,10 +25,14 @@ const COLOURS = {
   scale_factor: '#27ae60',
   white_noise: '#d35400',
   bias_instability: '#8e44ad',
+  measurement_stage: '#7f8c8d',
 };
 
-/** A kind's name as the core gives it (meta().kinds). @param {string} field */
-const kindName = (field) => core.meta().kinds.find((k) => k.field === field)?.name ?? field;
+/** A kind's name as the core gives it (meta().kinds, or a part's: meta().parts). @param {string} key a kind's field or a part's code */
+const kindName = (key) =>
+  core.meta().kinds.find((k) => k.field === key)?.name ??
+  core.meta().parts.find((p) => p.code === key)?.name ??
+  key;
 
 /**
  * The headline of a run: its parts (plan order) and their summaries.
@@ -36,7 +40,10 @@ const kindName = (field) => core.meta().kinds.find((k) => k.field === field)?.na
  * @param {any[]} summaries
  */
 export function headlineOf(plan, summaries) {
-  return core.headline(plan.parts.map((p, i) => ({ kind: p.kind, summary: summaries[i] })));
+  return core.headline(
+    plan.parts.map((p, i) => ({ kind: p.kind, summary: summaries[i] })),
+    plan.scenario,
+  );
 }
 
 /**
@@ -56,13 +63,34 @@ export function showHeadline(el, h) {
 }
 
 /**
- * Each type's mean-square share of the combined final error as one bar of
- * segments, with a legend; hidden when there are no shares.
- * @param {HTMLElement} el
- * @param {import('./core.js').Share[]} shares
+ * The segments of headline `h`'s shares bar, largest first: each type's
+ * share and the measurement stage's (misalignment, full scale, resolution
+ * alone), when it has any.
+ * @param {import('./core.js').Headline} h
+ * @returns {{key: string, name: string, share: number}[]}
  */
-export function showShares(el, shares) {
-  el.hidden = shares.length < 2;
+export function shareSegments(h) {
+  const segs = h.shares.map((s) => ({ key: s.kind, name: kindName(s.kind), share: s.share }));
+  const st = h.measurement_stage;
+  if (st && st.share > 0)
+    segs.push({
+      key: 'measurement_stage',
+      name: `${kindName('ms')} (${st.names.join(', ')})`,
+      share: st.share,
+    });
+  return segs.sort((a, b) => b.share - a.share);
+}
+
+/**
+ * Each type's mean-square share of the combined final error (and the
+ * measurement stage's) as one bar of segments, with a legend; hidden when
+ * there are fewer than two.
+ * @param {HTMLElement} el
+ * @param {import('./core.js').Headline} h
+ */
+export function showShares(el, h) {
+  const segs = shareSegments(h);
+  el.hidden = segs.length < 2;
   if (el.hidden) return el.replaceChildren();
   const bar = document.createElement('div');
   bar.className = 'share-bar';
@@ -70,27 +98,29 @@ export function showShares(el, shares) {
   const legend = document.createElement('ul');
   legend.className = 'share-legend';
   const words = [];
-  for (const s of shares) {
+  for (const s of segs) {
     const pct = 100 * s.share;
     const seg = document.createElement('span');
     seg.style.width = `${pct}%`;
-    seg.style.background = COLOURS[s.kind] ?? '#7f8c8d';
+    seg.style.background = COLOURS[s.key] ?? '#7f8c8d';
     seg.dataset.value = String(s.share);
-    seg.dataset.kind = s.kind;
+    seg.dataset.kind = s.key;
     bar.append(seg);
     const li = document.createElement('li');
     const sw = document.createElement('span');
     sw.className = 'swatch';
     sw.style.background = seg.style.background;
-    li.append(sw, `${kindName(s.kind)} `, numberSpan(pct, '%'));
+    li.append(sw, `${s.name} `, numberSpan(pct, '%'));
     legend.append(li);
-    words.push(`${kindName(s.kind)} ${sig3(pct)} %`);
+    words.push(`${s.name} ${sig3(pct)} %`);
   }
   bar.setAttribute('aria-label', `share of the final error: ${words.join(', ')}`);
   const caption = document.createElement('p');
   caption.className = 'help';
   caption.textContent =
-    'Share of the combined final error: each type alone, its mean square E[θ²] at the end over the sum of the types’ (for independent errors the mean squares add, so the shares sum to 100 %).';
+    'Share of the combined final error: each type alone on an ideal measurement' +
+    (h.measurement_stage ? ' and the measurement stage alone (no error type)' : '') +
+    ', its mean square E[θ²] at the end over the sum of all of them (for independent errors the mean squares add, so the shares sum to 100 %).';
   el.replaceChildren(bar, legend, caption);
 }
 
@@ -120,6 +150,7 @@ const TESTID = {
   sf: 'rms-mean-sf',
   wn: 'rms-mean-wn',
   bi: 'rms-mean-bi',
+  ms: 'rms-mean-ms',
   combined: 'rms-mean-combined',
 };
 

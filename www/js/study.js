@@ -27,7 +27,8 @@ const { $ } = F;
 const facts = await F.loadCore();
 const KINDS = facts.kinds;
 /** @param {string} code */
-const kindName = (code) => (KINDS.find((k) => k.code === code) || { name: code }).name;
+const kindName = (code) =>
+  ([...KINDS, ...facts.parts].find((k) => k.code === code) || { name: code }).name;
 
 /** What the page says about each study it has a form for (the core's one-line `about` goes in the picker). @type {Record<string, string>} */
 const HELP = {

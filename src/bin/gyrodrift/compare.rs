@@ -3,8 +3,9 @@
 //! for the same signal options (the same scenario, so the same bits),
 //! with `device` in front; `ranking` orders the devices by the median and
 //! by the p95 of the final θ and gives each its dominant error type (from
-//! each type simulated alone: [`gyrodrift::answer`]'s mean-square shares)
-//! and its datasheet conversion at the signal's rate.
+//! each type simulated alone: [`gyrodrift::answer`]'s mean-square shares;
+//! `ms`, the measurement stage, when misalignment, full scale and
+//! resolution alone outweigh every type) and its datasheet conversion at the signal's rate.
 //!
 //! ```text
 //! gyrodrift compare --devices mpu-6050,bmi270,adis16470 --signal gait:shank --json
@@ -16,7 +17,7 @@ use crate::simulate::simulate;
 use anyhow::Result;
 use gyrodrift::answer;
 use gyrodrift::noise::presets;
-use gyrodrift::noise::NoiseKind;
+use gyrodrift::scenario::Part;
 use gyrodrift::sim::Summary;
 use gyrodrift::Scenario;
 use serde_json::{json, Value};
@@ -63,7 +64,7 @@ fn scenario(a: &CompareArgs, device: &str) -> Result<Scenario> {
 fn device(a: &CompareArgs, name: &str) -> Result<(Value, Value)> {
     let sc = scenario(a, name)?;
     let s = simulate(&sc, a.run.threads, name)?;
-    let parts = [(None, sc.clone(), s.clone())];
+    let parts = [(Part::Combined, sc.clone(), s.clone())];
     let results = output::Results {
         scenario: &sc,
         parts: &parts,
@@ -74,26 +75,32 @@ fn device(a: &CompareArgs, name: &str) -> Result<(Value, Value)> {
     if let Value::Object(m) = results.summary_doc(!a.no_curve) {
         doc.extend(m);
     }
-    let mut alone: Vec<(Option<NoiseKind>, Summary)> = Vec::new();
-    for (kind, part) in sc.breakdown()? {
-        if let Some(k) = kind {
-            alone.push((Some(k), simulate(&part, a.run.threads, k.code())?));
+    let mut alone: Vec<(Part, Summary)> = Vec::new();
+    for (p, part) in sc.breakdown()? {
+        if p != Part::Combined {
+            alone.push((p, simulate(&part, a.run.threads, p.code())?));
         }
     }
-    let mut refs: Vec<(Option<NoiseKind>, &Summary)> = alone.iter().map(|(k, s)| (*k, s)).collect();
-    refs.push((None, &s));
-    let shares = answer::headline(&refs)
-        .map(|h| h.shares)
-        .unwrap_or_default();
+    let mut refs: Vec<(Part, &Summary)> = alone.iter().map(|(k, s)| (*k, s)).collect();
+    refs.push((Part::Combined, &s));
     let fs = sc.build_signal()?.fs();
+    let stage = sc.noise_model(fs)?.measurement_stage_names();
+    let h = answer::headline(&refs, &stage);
+    let shares = h.as_ref().map(|h| h.shares.clone()).unwrap_or_default();
+    let measurement_stage = h.and_then(|h| h.measurement_stage);
+    let dominant = match (shares.first(), &measurement_stage) {
+        (Some(first), Some(st)) if st.share > first.share => Some(Part::MeasurementStage.code()),
+        (first, _) => first.map(|s| s.kind.code()),
+    };
     let conversion = sc.noise.spec()?.map(|spec| spec.convert(fs)).transpose()?;
     let entry = json!({
         "device": name,
         "name": presets::get(name)?.name,
         "median_deg": s.final_deg.p50,
         "p95_deg": s.final_deg.p95,
-        "dominant": shares.first().map(|s| s.kind.code()),
+        "dominant": dominant,
         "shares": shares,
+        "measurement_stage": measurement_stage,
         "conversion": conversion,
     });
     Ok((Value::Object(doc), entry))
@@ -144,14 +151,15 @@ pub fn main(a: CompareArgs) -> Result<()> {
             .expect("ranked from the entries");
         let dominant = e["dominant"]
             .as_str()
-            .and_then(|c| NoiseKind::ALL.into_iter().find(|k| k.code() == c));
+            .and_then(Part::from_code)
+            .map_or("none", Part::name);
         println!(
             "{:<4} {:<18} {:>12.4} {:>12.4}  {}",
             i + 1,
             d.as_str().unwrap_or_default(),
             e["median_deg"].as_f64().unwrap_or(f64::NAN),
             e["p95_deg"].as_f64().unwrap_or(f64::NAN),
-            dominant.map_or("none", |k| k.name())
+            dominant
         );
     }
     let p95: Vec<&str> = by_p95.iter().filter_map(|d| d.as_str()).collect();

@@ -1,7 +1,8 @@
 //! Human tables and JSON documents for CLI results.
 
 use gyrodrift::answer::{self, Crossings, Headline};
-use gyrodrift::noise::{BiasInstability, NoiseKind, NoiseModel, ResidualBias};
+use gyrodrift::noise::{BiasInstability, NoiseModel, ResidualBias};
+use gyrodrift::scenario::Part;
 use gyrodrift::sim::{Stats, Summary};
 use gyrodrift::Scenario;
 use serde_json::{json, Value};
@@ -131,22 +132,25 @@ pub fn table(s: &Summary) -> String {
 }
 
 /// A run's results, as the CLI prints and writes them: the scenario, its
-/// parts (each type alone and combined with `--breakdown`, else one part
-/// of kind `None`) and the threshold asked for.
+/// parts (with `--breakdown` each type alone, the measurement stage alone
+/// and combined, else one combined part) and the threshold asked for.
 pub struct Results<'a> {
     /// The scenario as given.
     pub scenario: &'a Scenario,
-    /// (kind, the part's scenario, its summary); kind `None` is the combined part.
-    pub parts: &'a [(Option<NoiseKind>, Scenario, Summary)],
+    /// (part, the part's scenario, its summary).
+    pub parts: &'a [(Part, Scenario, Summary)],
     /// `--threshold-deg`, degrees.
     pub threshold_deg: Option<f64>,
 }
 
 impl Results<'_> {
     fn headline(&self) -> Option<Headline> {
-        let refs: Vec<(Option<NoiseKind>, &Summary)> =
-            self.parts.iter().map(|(k, _, s)| (*k, s)).collect();
-        answer::headline(&refs)
+        let refs: Vec<(Part, &Summary)> = self.parts.iter().map(|(k, _, s)| (*k, s)).collect();
+        let (_, whole, s) = self.parts.last()?;
+        let model = whole
+            .noise_model(s.fs)
+            .expect("the run resolved this noise at this rate");
+        answer::headline(&refs, &model.measurement_stage_names())
     }
 
     fn crossings(&self, s: &Summary) -> Option<Crossings> {
@@ -197,15 +201,12 @@ impl Results<'_> {
         v
     }
 
-    /// `{scenario, headline, parts: {rb: summary, …, combined: summary}}`;
+    /// `{scenario, headline, parts: {rb: summary, …, ms: summary, combined: summary}}`;
     /// each part carries its own noise model.
     pub fn breakdown_json(&self, curve: bool) -> String {
         let mut map = serde_json::Map::new();
         for (k, part, s) in self.parts {
-            map.insert(
-                k.map_or("combined", |k| k.code()).into(),
-                self.summary_value(part, s, curve),
-            );
+            map.insert(k.code().into(), self.summary_value(part, s, curve));
         }
         let v = json!({ "scenario": self.scenario, "headline": self.headline(), "parts": map });
         serde_json::to_string_pretty(&v).expect("json")
@@ -220,7 +221,7 @@ impl Results<'_> {
         }
         for (kind, _, s) in self.parts {
             if self.parts.len() > 1 {
-                out += &format!("\n{}\n", kind.map_or("all combined", |k| k.name()));
+                out += &format!("\n{}\n", kind.name());
             } else {
                 out += "\n";
             }

@@ -7,6 +7,7 @@ use crate::signal_flags::SignalFlags;
 use anyhow::{Context, Result};
 
 use gyrodrift::noise::{BiasInstability, NoiseModel, ResidualBias};
+use gyrodrift::scenario::Part;
 use gyrodrift::signal::import::import_file;
 use gyrodrift::signal::SignalSource;
 use gyrodrift::sim::{parallel, Summary};
@@ -217,14 +218,13 @@ pub fn main(a: SimulateArgs) -> Result<()> {
     let parts = if a.breakdown {
         let mut parts = Vec::new();
         for (kind, part) in sc.breakdown()? {
-            let label = kind.map_or("combined", |k| k.code());
-            let summary = simulate(&part, a.run.threads, label)?;
+            let summary = simulate(&part, a.run.threads, kind.code())?;
             parts.push((kind, part, summary));
         }
         parts
     } else {
         let s = simulate(&sc, a.run.threads, "simulating")?;
-        vec![(None, sc.clone(), s)]
+        vec![(Part::Combined, sc.clone(), s)]
     };
     let out = output::Results {
         scenario: &sc,
