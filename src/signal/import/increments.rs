@@ -31,6 +31,7 @@
 //! ```
 
 use super::{accel, rows, AccUnit, Dialect};
+use crate::noise::units::round_significant;
 use crate::stats::percentile_sorted;
 
 /// The least |Acc| of a row whose ratio is used, m/s²: at rest gravity
@@ -58,9 +59,10 @@ impl IncrementRate {
     pub fn warning(&self) -> String {
         format!(
             "sampling rate {} Hz read off VelInc / Acc (the velocity increment of one sample over \
-             the acceleration: median {:.7} s over {} rows{}); give fs if the export's rate was another",
+             the acceleration: median {} s over {} rows{}); give fs if the export's rate was another",
             self.fs,
-            self.median_dt,
+            // 7 significant digits: what was rounded to the whole Hz shows (0.009999948, not 0.0100000)
+            round_significant(self.median_dt, 7),
             self.rows,
             if self.fs == 1.0 / self.median_dt {
                 ""
@@ -190,6 +192,12 @@ mod tests {
         assert!((r.median_dt - 0.0099999).abs() < 1e-9, "{r:?}");
         assert!(
             r.warning().contains("taken as the whole Hz"),
+            "{}",
+            r.warning()
+        );
+        // the median as read, to 7 significant digits (not rounded to 0.0100000)
+        assert!(
+            r.warning().contains("median 0.0099999 s"),
             "{}",
             r.warning()
         );
