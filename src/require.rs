@@ -708,9 +708,7 @@ pub fn evaluate(
     target.validate()?;
     let p = Prepared::new(signal, model, seed, CURVE_POINTS)?;
     let set = run(&p, p.effective_runs(runs))?;
-    let (value, lo, hi) =
-        quantile_with_interval(metric_values(&set, target.metric), target.quantile);
-    Ok([value, lo, hi])
+    Ok(in_target_terms(&set, target))
 }
 
 /// The movement of `sc` for a target at `at` (s), without noise: its
@@ -754,9 +752,11 @@ pub fn noise_density(model: &NoiseModel, fs: f64) -> Option<f64> {
 }
 
 /// The advice for the device of `sc` (its noise; the movement's scenario
-/// and `signal` from [`movement`]) given the requirements `reqs`: each of
-/// its types alone and combined simulated by `run` for the shares, the
-/// combined error and the measurement stage alone in the target's terms.
+/// and `signal` from [`movement`]) given the requirements `reqs`: each
+/// part of its breakdown simulated once by `run`, the types alone for the
+/// shares, the combined part and the measurement stage alone in the
+/// target's terms (the same runs as [`evaluate`] of the model and of the
+/// stage: same seed, same signal, so the same bits).
 pub fn device_advice(
     sc: &Scenario,
     signal: &Signal,
@@ -764,25 +764,36 @@ pub fn device_advice(
     target: &Target,
     run: &mut Runner<'_>,
 ) -> Result<Advice> {
+    target.validate()?;
     let model = sc.noise_model(signal.fs())?;
     let mut parts: Vec<(Part, Summary)> = Vec::new();
+    let mut at_target: Vec<[f64; 3]> = Vec::new();
     for (kind, part) in sc.breakdown()? {
         let p = part.prepare_with(signal)?;
         let set = run(&p, p.effective_runs(part.runs))?;
+        at_target.push(in_target_terms(&set, target));
         parts.push((kind, p.summarize(&set)));
     }
     let refs: Vec<(Part, &Summary)> = parts.iter().map(|(k, s)| (*k, s)).collect();
     let shares = crate::answer::headline(&refs, &model.measurement_stage_names())
         .map(|h| h.shares)
         .unwrap_or_default();
-    let combined = evaluate(signal, &model, target, sc.runs, sc.seed, run)?;
-    let stage = model.measurement_stage();
-    let measurement = if stage.has_measurement_stage() {
-        Some(evaluate(signal, &stage, target, 1, sc.seed, run)?[0])
-    } else {
-        None
-    };
+    // The combined part is the last (a lone type is its own combined); a
+    // model with only a stage has no `ms` part: its combined is the stage.
+    let combined = *at_target.last().expect("a breakdown has a part");
+    let measurement = model.has_measurement_stage().then(|| {
+        let i = parts.iter().position(|(k, _)| *k == Part::MeasurementStage);
+        i.map_or(combined, |i| at_target[i])[0]
+    });
     Ok(advise(&model, combined, measurement, &shares, reqs, target))
+}
+
+/// The target's quantile of `set`'s runs (final θ or RMS) and its 95 %
+/// order-statistic interval, degrees.
+fn in_target_terms(set: &RunSet, target: &Target) -> [f64; 3] {
+    let (value, lo, hi) =
+        quantile_with_interval(metric_values(set, target.metric), target.quantile);
+    [value, lo, hi]
 }
 
 fn metric_values(set: &RunSet, metric: Metric) -> Vec<f64> {

@@ -519,4 +519,30 @@ fn serial_and_threaded_requirements_and_advice_are_the_same_bits() {
         "{a:?}"
     );
     assert!(total <= 1.0 + 1e-12, "{total}");
+    // The advice reads the breakdown's combined and `ms` parts in the
+    // target's terms: the same runs as evaluating the device's model and
+    // its stage alone, so the same bits (the MPU-6050 has a cross-axis
+    // figure, so both paths are compared).
+    let model = device.noise_model(signal.fs()).unwrap();
+    let stage = model.measurement_stage();
+    assert!(stage.has_measurement_stage());
+    let e = require::evaluate(
+        &signal,
+        &model,
+        &target,
+        plain.runs,
+        plain.seed,
+        &mut serial,
+    );
+    let e = e.unwrap();
+    assert_eq!(
+        [
+            a.value_deg,
+            a.value_interval_deg[0],
+            a.value_interval_deg[1]
+        ],
+        e
+    );
+    let m = require::evaluate(&signal, &stage, &target, 1, plain.seed, &mut serial).unwrap();
+    assert_eq!(a.measurement_deg, Some(m[0]));
 }
