@@ -6,7 +6,7 @@
 //! both say the same.
 //!
 //! ```text
-//! [(Part, Summary)] ─ headline ─► Headline {median, p95 of the final θ, shares, sentence}
+//! [(Part, Summary)] ─ headline ─► Headline {median, p95 of the final θ, shares, segments, sentence}
 //! Curve + threshold ─ crossings ─► Crossings {mean, median, p95: first time θ ≥ threshold}
 //! ```
 //!
@@ -38,7 +38,7 @@
 
 use crate::error::{Error, Result};
 use crate::noise::units::round_significant;
-use crate::noise::NoiseKind;
+use crate::noise::{NoiseKind, FULL_SCALE};
 use crate::scenario::Part;
 use crate::sim::{Curve, Summary};
 use serde::{Deserialize, Serialize};
@@ -61,6 +61,26 @@ pub struct StageShare {
     pub names: Vec<String>,
     /// Mean square of the final θ with the stage alone, degrees².
     pub mean_square_deg2: f64,
+    /// Its share of the sum of the parts' mean squares, fraction (0–1).
+    pub share: f64,
+}
+
+/// One segment of the shares, in the order a reader meets them (largest
+/// first): an error type alone or the measurement stage alone. The one
+/// place that orders the types' shares and the stage's, so the sentence,
+/// the page's bar, the device comparison's dominant part and the CLI's
+/// `compare` say the same.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Segment {
+    /// The part's code ([`Part::code`]: `rb`, `sf`, `wn`, `bi` or `ms`).
+    pub part: String,
+    /// The error type, None for the measurement stage.
+    pub kind: Option<NoiseKind>,
+    /// The part's name ([`Part::name`]).
+    pub name: String,
+    /// What the measurement stage has (`misalignment`, `full scale`,
+    /// `resolution`); empty for a type.
+    pub stage: Vec<String>,
     /// Its share of the sum of the parts' mean squares, fraction (0–1).
     pub share: f64,
 }
@@ -104,6 +124,9 @@ pub struct Headline {
     /// The measurement stage's share, when the parts have the stage alone
     /// ([`Part::MeasurementStage`]; with `shares`, the shares sum to 1).
     pub measurement_stage: Option<StageShare>,
+    /// The types' shares and the stage's (when it adds anything), largest
+    /// first: what the sentence names first, what a share bar shows.
+    pub segments: Vec<Segment>,
     /// The sentence, in pieces.
     pub sentence: Vec<Piece>,
     /// The sentence with its numbers rounded to 3 significant digits.
@@ -121,7 +144,8 @@ pub fn headline(parts: &[(Part, &Summary)], stage: &[&str]) -> Option<Headline> 
         .or_else(|| parts.last())?
         .1;
     let (shares, measurement_stage) = shares(parts, stage);
-    let sentence = sentence(main, &shares, measurement_stage.as_ref());
+    let segments = segments(&shares, measurement_stage.as_ref());
+    let sentence = sentence(main, &segments);
     Some(Headline {
         duration: main.duration,
         runs: main.runs,
@@ -130,6 +154,7 @@ pub fn headline(parts: &[(Part, &Summary)], stage: &[&str]) -> Option<Headline> 
         text: text(&sentence),
         shares,
         measurement_stage,
+        segments,
         sentence,
     })
 }
@@ -141,10 +166,11 @@ fn shares(parts: &[(Part, &Summary)], stage: &[&str]) -> (Vec<Share>, Option<Sta
         .iter()
         .filter_map(|(p, s)| p.kind().map(|k| (k, mean_square(s))))
         .collect();
-    let stage_ms = parts
+    let stage_part = parts
         .iter()
         .find(|(p, _)| *p == Part::MeasurementStage)
-        .map(|(_, s)| mean_square(s));
+        .map(|(_, s)| *s);
+    let stage_ms = stage_part.map(mean_square);
     let total = alone.iter().map(|(_, m)| m).sum::<f64>() + stage_ms.unwrap_or(0.0);
     if total.is_nan() || total <= 0.0 {
         return (Vec::new(), None);
@@ -158,12 +184,24 @@ fn shares(parts: &[(Part, &Summary)], stage: &[&str]) -> (Vec<Share>, Option<Sta
         })
         .collect();
     out.sort_by(|a, b| b.share.total_cmp(&a.share));
-    let stage_share = stage_ms.map(|m| StageShare {
-        names: stage.iter().map(|n| n.to_string()).collect(),
+    let stage_share = stage_part.zip(stage_ms).map(|(s, m)| StageShare {
+        names: acting(stage, s),
         mean_square_deg2: m,
         share: m / total,
     });
     (out, stage_share)
+}
+
+/// The names of what in the stage acts on the stage part `s`: all of
+/// `stage` but a full scale the movement never passes (nothing clipped,
+/// so it adds nothing and naming it would send a reader after a larger
+/// range for no gain).
+fn acting(stage: &[&str], s: &Summary) -> Vec<String> {
+    stage
+        .iter()
+        .filter(|n| !(**n == FULL_SCALE && s.clipped_samples == Some(0)))
+        .map(|n| n.to_string())
+        .collect()
 }
 
 /// E[θ_N²] over the runs of `s`, degrees²: mean² + the population variance.
@@ -173,7 +211,7 @@ fn mean_square(s: &Summary) -> f64 {
     f.mean * f.mean + f.sd * f.sd * (n - 1.0) / n
 }
 
-fn sentence(main: &Summary, shares: &[Share], stage: Option<&StageShare>) -> Vec<Piece> {
+fn sentence(main: &Summary, segments: &[Segment]) -> Vec<Piece> {
     let words = |t: &str| Piece::Text { text: t.into() };
     let number = |value: f64, unit: &str, what: &str| Piece::Number {
         value,
@@ -198,18 +236,18 @@ fn sentence(main: &Summary, shares: &[Share], stage: Option<&StageShare>) -> Vec
             number(main.final_deg.p95, "°", "p95"),
         ]);
     }
-    match segments(shares, stage).as_slice() {
+    match segments {
         [] => {}
-        [(name, _)] => p.push(words(&format!("; {name} alone"))),
-        [(name, share), ..] => {
-            let lead = if *share >= 0.5 {
+        [only] => p.push(words(&format!("; {} alone", in_words(only)))),
+        [first, ..] => {
+            let lead = if first.share >= 0.5 {
                 "; mostly "
             } else {
                 "; largest share: "
             };
             p.extend([
-                words(&format!("{lead}{name} (")),
-                number(100.0 * share, "%", "share"),
+                words(&format!("{lead}{} (", in_words(first))),
+                number(100.0 * first.share, "%", "share"),
                 words(")"),
             ]);
         }
@@ -217,19 +255,38 @@ fn sentence(main: &Summary, shares: &[Share], stage: Option<&StageShare>) -> Vec
     p
 }
 
-/// The shares' names and fractions, largest first: each type's, and the
-/// measurement stage's when it adds anything ("the measurement stage:
-/// misalignment, resolution").
-fn segments(shares: &[Share], stage: Option<&StageShare>) -> Vec<(String, f64)> {
-    let mut out: Vec<(String, f64)> = shares
+/// A segment in the sentence: the type's name, or "the measurement stage:
+/// misalignment, resolution".
+fn in_words(s: &Segment) -> String {
+    match s.kind {
+        Some(_) => s.name.clone(),
+        None => format!("the {}: {}", s.name, s.stage.join(", ")),
+    }
+}
+
+/// The types' shares and the measurement stage's when it adds anything,
+/// largest first (a type before the stage on a tie).
+fn segments(shares: &[Share], stage: Option<&StageShare>) -> Vec<Segment> {
+    let mut out: Vec<Segment> = shares
         .iter()
-        .map(|s| (s.kind.name().to_string(), s.share))
+        .map(|s| Segment {
+            part: Part::Alone(s.kind).code().into(),
+            kind: Some(s.kind),
+            name: s.kind.name().into(),
+            stage: Vec::new(),
+            share: s.share,
+        })
         .collect();
     if let Some(st) = stage.filter(|st| st.share > 0.0) {
-        let name = format!("the measurement stage: {}", st.names.join(", "));
-        out.push((name, st.share));
+        out.push(Segment {
+            part: Part::MeasurementStage.code().into(),
+            kind: None,
+            name: Part::MeasurementStage.name().into(),
+            stage: st.names.clone(),
+            share: st.share,
+        });
     }
-    out.sort_by(|a, b| b.1.total_cmp(&a.1));
+    out.sort_by(|a, b| b.share.total_cmp(&a.share));
     out
 }
 

@@ -4,6 +4,7 @@
 
 use crate::util::{assert_close, gyrodrift};
 use gyrodrift::answer;
+use gyrodrift::noise::NoiseKind;
 use gyrodrift::scenario::Part;
 use gyrodrift::{Scenario, Summary};
 use serde_json::Value;
@@ -296,6 +297,17 @@ fn a_misalignment_that_outweighs_white_noise_is_named_as_the_measurement_stage()
         "{}",
         h.text
     );
+    // The segments are the stage's share and the type's, largest first:
+    // what the sentence names first is what a share bar shows first.
+    let segs: Vec<(&str, f64)> = h
+        .segments
+        .iter()
+        .map(|s| (s.part.as_str(), s.share))
+        .collect();
+    assert_eq!(segs, [("ms", st.share), ("wn", wn.share)]);
+    assert_eq!(h.segments[0].kind, None);
+    assert_eq!(h.segments[0].stage, ["misalignment"]);
+    assert_eq!(h.segments[1].kind, Some(wn.kind));
 }
 
 /// Without a measurement stage nothing is added: the headline is the
@@ -314,4 +326,70 @@ fn without_a_measurement_stage_the_shares_are_the_types_alone() {
         1.0,
         rel = 1e-12
     );
+    let segs: Vec<(Option<NoiseKind>, f64)> =
+        h.segments.iter().map(|s| (s.kind, s.share)).collect();
+    let shares: Vec<(Option<NoiseKind>, f64)> =
+        h.shares.iter().map(|s| (Some(s.kind), s.share)).collect();
+    assert_eq!(
+        segs, shares,
+        "without a stage the segments are the types' shares"
+    );
+    assert!(h.segments.iter().all(|s| s.stage.is_empty()));
+}
+
+/// A ramp ω_z,k = c·(k+1), k = 0..N−1, through misalignment M = diag(1, 1,
+/// g) passes a full scale FS on the samples with g·c·(k+1) > FS: N −
+/// ⌊FS/(g·c)⌋ of them (closed form). Each part with the full scale counts
+/// them and warns; the headline names the full scale only when the stage
+/// part clips, since a range the movement never reaches adds nothing.
+#[test]
+fn the_full_scale_is_named_only_when_the_movement_passes_it() {
+    use gyrodrift::noise::{NoiseModel, FULL_SCALE};
+    use gyrodrift::signal::SignalSource;
+    use nalgebra::Vector3;
+    let (n, c, g) = (200usize, 0.01, 1.1);
+    let omega: Vec<Vector3<f64>> = (0..n)
+        .map(|k| Vector3::new(0.0, 0.0, c * (k + 1) as f64))
+        .collect();
+    let with_full_scale = |fs_rad: f64| Scenario {
+        runs: 40,
+        noise: NoiseModel {
+            white_noise: Some(0.01.into()),
+            misalignment: Some([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, g]]),
+            full_scale: Some(fs_rad.into()),
+            ..Default::default()
+        }
+        .into(),
+        ..Scenario::new(SignalSource::Samples {
+            fs: 100.0,
+            omega: omega.clone(),
+            stride_average: false,
+        })
+    };
+    // Reached: 1.005 / (1.1 · 0.01) = 91.4, so samples k + 1 = 92..200 clip.
+    let (parts, h) = headline_of(&with_full_scale(1.005));
+    let want = (n - (1.005 / (g * c)).floor() as usize) as u64;
+    assert_eq!(want, 109);
+    for (p, s) in &parts {
+        let expected = if p.kind().is_some() { None } else { Some(want) };
+        assert_eq!(s.clipped_samples, expected, "{p:?}");
+    }
+    let ms = &parts[1].1;
+    assert!(
+        ms.warnings
+            .iter()
+            .any(|w| w.contains("beyond the full scale on 54.5 % of samples (109 of 200)")),
+        "{:?}",
+        ms.warnings
+    );
+    let st = h.measurement_stage.expect("a stage");
+    assert_eq!(st.names, ["misalignment", FULL_SCALE]);
+    // Never reached (largest measured rate 1.1 · 2 = 2.2 rad/s): counted as
+    // 0, no warning, and not named.
+    let (parts, h) = headline_of(&with_full_scale(2.25));
+    assert_eq!(parts[1].1.clipped_samples, Some(0));
+    assert!(parts.iter().all(|(_, s)| s.warnings.is_empty()));
+    let st = h.measurement_stage.expect("a stage");
+    assert_eq!(st.names, ["misalignment"]);
+    assert!(!h.text.contains(FULL_SCALE), "{}", h.text);
 }

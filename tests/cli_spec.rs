@@ -137,3 +137,42 @@ fn scenario_with_a_device_preset_simulates() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// What a preset's conversion leaves out is what its datasheet has no
+/// figure for, field by field (the devices comparison marks those rows:
+/// their θ is a lower bound).
+#[test]
+fn every_preset_lists_the_errors_its_datasheet_gives_no_figure_for() {
+    use gyrodrift::noise::presets;
+    for p in presets::all() {
+        let s = &p.spec;
+        let absent = [
+            (
+                s.zero_rate_offset.is_none()
+                    && s.residual_bias.is_none()
+                    && s.bias_capture.is_none(),
+                "residual bias",
+            ),
+            (s.sensitivity_tolerance.is_none(), "scale factor"),
+            (
+                s.noise_density.is_none() && s.angle_random_walk.is_none(),
+                "white noise",
+            ),
+            (
+                s.bias_instability.is_none() && s.rate_random_walk.is_none(),
+                "bias instability",
+            ),
+            (s.cross_axis.is_none(), "misalignment"),
+            (s.full_scale.is_none(), "full scale"),
+            (s.resolution.is_none(), "resolution"),
+        ];
+        let want: Vec<&str> = absent.iter().filter(|(a, _)| *a).map(|(_, n)| *n).collect();
+        let c = s.convert(100.0).unwrap();
+        assert_eq!(c.not_simulated, want, "{}", p.id);
+    }
+    let bmi = presets::get("bmi270").unwrap().spec.convert(100.0).unwrap();
+    assert_eq!(
+        bmi.not_simulated,
+        ["scale factor", "bias instability", "misalignment"]
+    );
+}

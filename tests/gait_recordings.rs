@@ -283,8 +283,9 @@ fn shank_and_lumbar_signals_keep_the_recordings_mean_rate() {
 /// E[θ_N²] ≈ Σ_i σ_i²·Δt²·N (independent of ω; 200 runs: the mean square of 600
 /// squared normal components has a relative SD of √(2/600) ≈ 6 %, so 20 %
 /// is > 3 SD), two orders below the combined error, and the headline names
-/// the measurement stage (alone: misalignment, full scale, resolution),
-/// which has most of the parts' mean square.
+/// the measurement stage (alone: misalignment and resolution; the walk
+/// never reaches ±2000 °/s, so its full scale clips nothing and is not
+/// named), which has most of the parts' mean square.
 #[test]
 #[ignore = "needs ../shared/data"]
 fn on_the_shank_walk_the_mpu_9250s_cross_axis_sensitivity_is_named_not_its_white_noise() {
@@ -328,9 +329,10 @@ fn on_the_shank_walk_the_mpu_9250s_cross_axis_sensitivity_is_named_not_its_white
         v["parts"]["ms"]["runs"], 1,
         "the stage alone is deterministic"
     );
+    assert_eq!(v["parts"]["ms"]["clipped_samples"], 0);
     let text = h["text"].as_str().unwrap();
     assert!(
-        text.contains("; mostly the measurement stage: misalignment, full scale, resolution ("),
+        text.contains("; mostly the measurement stage: misalignment, resolution ("),
         "{text}"
     );
 }

@@ -62,13 +62,8 @@ impl MeasurementStage {
     /// additive errors `additive` (residual bias + bias instability + white noise, rad/s).
     #[inline]
     pub fn measure(&self, omega: [f64; 3], additive: [f64; 3]) -> [f64; 3] {
-        let w = match &self.misalignment {
-            Some(m) => {
-                [0, 1, 2].map(|i| m[i][0] * omega[0] + m[i][1] * omega[1] + m[i][2] * omega[2])
-            }
-            None => omega,
-        };
-        let mut out = [0, 1, 2].map(|i| self.gain[i] * w[i] + additive[i]);
+        let w = self.measure_unclipped(omega);
+        let mut out = [0, 1, 2].map(|i| w[i] + additive[i]);
         if let Some(fs) = &self.full_scale {
             for i in 0..3 {
                 out[i] = out[i].clamp(-fs[i], fs[i]);
@@ -80,6 +75,41 @@ impl MeasurementStage {
             }
         }
         out
+    }
+
+    /// True when the true rate `omega` (rad/s), through misalignment and
+    /// scale factor, lies beyond the full scale on some axis: with no
+    /// additive error the measurement clips there. False without a full
+    /// scale.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use gyrodrift::noise::{MeasurementStage, NoiseModel};
+    /// let model = NoiseModel { full_scale: Some(1.0.into()), scale_factor: Some(0.1.into()), ..Default::default() };
+    /// let stage = MeasurementStage::of(&model).unwrap();
+    /// assert!(!stage.clips([0.9, 0.0, -0.9])); // 0.99 rad/s measured
+    /// assert!(stage.clips([0.0, 0.95, 0.0])); // 1.045 rad/s measured
+    /// ```
+    pub fn clips(&self, omega: [f64; 3]) -> bool {
+        let Some(fs) = &self.full_scale else {
+            return false;
+        };
+        let w = self.measure_unclipped(omega);
+        (0..3).any(|i| w[i].abs() > fs[i])
+    }
+
+    /// (1+s) ⊙ (M·ω): the measured rate before any additive error,
+    /// saturation or quantisation.
+    #[inline]
+    fn measure_unclipped(&self, omega: [f64; 3]) -> [f64; 3] {
+        let w = match &self.misalignment {
+            Some(m) => {
+                [0, 1, 2].map(|i| m[i][0] * omega[0] + m[i][1] * omega[1] + m[i][2] * omega[2])
+            }
+            None => omega,
+        };
+        [0, 1, 2].map(|i| self.gain[i] * w[i])
     }
 
     /// The same stage acting on rates multiplied by `k` > 0 (e.g. Δt/2, so

@@ -209,6 +209,10 @@ pub struct NoiseModel {
     pub resolution: Option<PerAxis>,
 }
 
+/// The measurement stage's saturation in words
+/// ([`NoiseModel::measurement_stage_names`]).
+pub const FULL_SCALE: &str = "full scale";
+
 impl NoiseModel {
     /// Checks every parameter; the error names the first bad one.
     pub fn validate(&self) -> Result<()> {
@@ -368,8 +372,10 @@ impl NoiseModel {
 
     /// What the measurement stage has, in the datasheet's words and in the
     /// stage's order (empty without one): `misalignment`, `full scale`
-    /// (saturation), `resolution` (quantisation). Properties, not claims:
-    /// a full scale the movement never reaches is listed too.
+    /// ([`FULL_SCALE`]: saturation), `resolution` (quantisation).
+    /// Properties, not claims: a full scale the movement never reaches is
+    /// listed too (the headline leaves it out, from the stage part's
+    /// [`crate::sim::Summary::clipped_samples`]).
     ///
     /// # Example
     ///
@@ -382,12 +388,50 @@ impl NoiseModel {
     pub fn measurement_stage_names(&self) -> Vec<&'static str> {
         [
             (self.misalignment.is_some(), "misalignment"),
-            (self.full_scale.is_some(), "full scale"),
+            (self.full_scale.is_some(), FULL_SCALE),
             (self.resolution.is_some(), "resolution"),
         ]
         .into_iter()
         .filter_map(|(has, name)| has.then_some(name))
         .collect()
+    }
+
+    /// What the model leaves out, in the paper's and the datasheet's words:
+    /// each of the four types it lacks ([`NoiseKind::name`]), then
+    /// `misalignment`, `full scale`, `resolution` when absent. For a
+    /// device, the figures its datasheet does not give: its θ holds none of
+    /// these errors, so it is a lower bound beside a device that has them.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use gyrodrift::noise::NoiseModel;
+    /// let m = NoiseModel { white_noise: Some(1e-3.into()), full_scale: Some(34.9.into()), ..Default::default() };
+    /// assert_eq!(m.not_simulated(), ["residual bias", "scale factor", "bias instability", "misalignment", "resolution"]);
+    /// ```
+    pub fn not_simulated(&self) -> Vec<&'static str> {
+        let has = |k: NoiseKind| match k {
+            NoiseKind::ResidualBias => self.residual_bias.is_some(),
+            NoiseKind::ScaleFactor => self.scale_factor.is_some(),
+            NoiseKind::WhiteNoise => self.white_noise.is_some(),
+            NoiseKind::BiasInstability => self.bias_instability.is_some(),
+        };
+        let types = NoiseKind::ALL
+            .into_iter()
+            .filter(|k| !has(*k))
+            .map(NoiseKind::name);
+        let stage = [
+            (self.misalignment.is_none(), "misalignment"),
+            (self.full_scale.is_none(), FULL_SCALE),
+            (self.resolution.is_none(), "resolution"),
+        ];
+        types
+            .chain(
+                stage
+                    .into_iter()
+                    .filter_map(|(absent, n)| absent.then_some(n)),
+            )
+            .collect()
     }
 
     /// Each of the paper's error types present in the model, alone, in

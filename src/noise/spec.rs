@@ -330,6 +330,10 @@ pub struct Conversion {
     pub lines: Vec<Line>,
     /// Datasheet figures absent from the spec (left error-free).
     pub missing: Vec<String>,
+    /// The errors the model leaves out for want of a figure
+    /// ([`NoiseModel::not_simulated`]).
+    #[serde(default)]
+    pub not_simulated: Vec<String>,
     /// Assumptions made and figures not used.
     pub notes: Vec<String>,
     /// Figures far outside what datasheets give ([`GyroSpec::warnings`]).
@@ -438,9 +442,15 @@ impl GyroSpec {
         Ok(Conversion {
             fs,
             spec: self.clone(),
-            model: st.model,
+            model: st.model.clone(),
             lines: st.lines,
             missing: self.missing(),
+            not_simulated: st
+                .model
+                .not_simulated()
+                .into_iter()
+                .map(String::from)
+                .collect(),
             notes: st.notes,
             warnings: self.warnings(),
         })

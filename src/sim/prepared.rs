@@ -38,6 +38,9 @@ pub struct Prepared {
     /// increments (scaled by Δt/2); `None` on the fast path.
     measurement: Option<MeasurementStage>,
     isa: Isa, // the kernel's instruction set (the numbers do not depend on it)
+    /// Samples beyond the full scale ([`MeasurementStage::clips`]), None
+    /// without a full scale.
+    clipped_samples: Option<u64>,
     /// The world's vertical (up) in the sensor frame at t = 0, unit: the
     /// runs are also split into tilt and heading.
     vertical: Option<[f64; 3]>,
@@ -75,6 +78,7 @@ impl Prepared {
             seed,
             measurement: MeasurementStage::of(noise).map(|m| m.scaled(0.5 * signal.dt())),
             isa: Isa::detect(),
+            clipped_samples: clipped_samples(signal, noise),
             vertical: None,
         })
     }
@@ -165,6 +169,7 @@ impl Prepared {
     /// The summary (degrees) of a complete set of runs of this scenario.
     pub fn summarize(&self, set: &RunSet) -> Summary {
         Summary::from_runs(set, self.samples(), self.fs, self.curve_times())
+            .with_clipped_samples(self.clipped_samples)
     }
 
     pub(crate) fn group(&self) -> Group<'_> {
@@ -178,6 +183,20 @@ impl Prepared {
             vertical: self.vertical,
         }
     }
+}
+
+/// The samples of `signal` beyond `noise`'s full scale, None without one
+/// (one pass over the signal, block by block for a built-in model).
+fn clipped_samples(signal: &Signal, noise: &NoiseModel) -> Option<u64> {
+    let stage = MeasurementStage::of(noise).filter(|_| noise.full_scale.is_some())?;
+    let mut block = vec![nalgebra::Vector3::zeros(); 4096.min(signal.len())];
+    let mut clipped = 0;
+    for start in (0..signal.len()).step_by(block.len().max(1)) {
+        let b = &mut block[..(signal.len() - start).min(4096)];
+        signal.block(start, b);
+        clipped += b.iter().filter(|w| stage.clips([w.x, w.y, w.z])).count() as u64;
+    }
+    Some(clipped)
 }
 
 /// Sampling rates the simulation takes, Hz: with the rate limits of the

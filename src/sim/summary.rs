@@ -68,8 +68,15 @@ pub struct Summary {
     pub runs_past_90_deg: u64,
     /// Runs whose θ came within 1° of 180°, where θ wraps.
     pub runs_near_180_deg: u64,
-    /// The warnings of those counts, in words (empty when both are 0).
+    /// The warnings of those counts and of `clipped_samples`, in words
+    /// (empty when all are 0).
     pub warnings: Vec<String>,
+    /// Samples whose true rate, through misalignment and scale factor, is
+    /// beyond the full scale ([`crate::noise::MeasurementStage::clips`]);
+    /// None without a full scale. With no additive error these are the
+    /// samples the measurement clips.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub clipped_samples: Option<u64>,
     /// The tilt part of θ (angle between the true and the estimated
     /// vertical), when the scenario gives the world's vertical.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -131,9 +138,26 @@ impl Summary {
             runs_past_90_deg,
             runs_near_180_deg,
             warnings: warnings(runs_past_90_deg, runs_near_180_deg, r as u64),
+            clipped_samples: None,
             tilt,
             heading,
         }
+    }
+
+    /// The same, with `clipped` samples of `self.samples` beyond the full
+    /// scale (None: no full scale), and a warning when there are any.
+    pub fn with_clipped_samples(mut self, clipped: Option<u64>) -> Summary {
+        if let Some(n) = clipped.filter(|n| *n > 0) {
+            let pct =
+                crate::noise::units::round_significant(100.0 * n as f64 / self.samples as f64, 3);
+            self.warnings.push(format!(
+                "the movement is beyond the full scale on {pct} % of samples ({n} of {}): \
+                 the measured rate clips there",
+                self.samples
+            ));
+        }
+        self.clipped_samples = clipped;
+        self
     }
 }
 

@@ -4,7 +4,7 @@
 //! figure's typical-range warning.
 //!
 //! ```text
-//! headline([{kind, summary}, …], scenario)  ─► answer::Headline   (as `simulate --breakdown --json`'s "headline")
+//! headline([{kind, summary}, …], noise)     ─► answer::Headline   (as `simulate --breakdown --json`'s "headline")
 //! crossings(curve, threshold_deg)           ─► answer::Crossings  (as `simulate --threshold-deg`)
 //! cost(scenario)                            ─► cost::Cost + {peak_bytes_per_copy…}
 //! checkTypical(field, si, dimension)        ─► a warning, or undefined (spec::Field::check)
@@ -14,7 +14,7 @@ use super::marshal::{from_js, to_js, usage, OrJs};
 use crate::answer;
 use crate::noise::spec::Field;
 use crate::noise::units::Dimension;
-use crate::scenario::Part;
+use crate::scenario::{NoiseInput, Part};
 use crate::sim::{Curve, Summary};
 use serde::Deserialize;
 use wasm_bindgen::prelude::*;
@@ -26,13 +26,15 @@ struct PartSummary {
 }
 
 /// The headline of a run's parts `[{kind, summary}]` (the plan's kinds and
-/// the summaries `summarize` returned) of `scenario` (whose noise says
-/// whether there is a measurement stage): median and p95 of the final θ,
-/// each type's mean-square share and the stage's, the sentence.
+/// the summaries `summarize` returned) of a scenario whose `noise` (its
+/// `noise` field; undefined: none) says whether there is a measurement
+/// stage: median and p95 of the final θ, each type's mean-square share and
+/// the stage's, their segments, the sentence. Only the noise crosses, not
+/// the scenario: a recording's samples are not copied for a sentence.
 #[wasm_bindgen]
-pub fn headline(parts: JsValue, scenario: JsValue) -> Result<JsValue, JsValue> {
+pub fn headline(parts: JsValue, noise: JsValue) -> Result<JsValue, JsValue> {
     let parts: Vec<PartSummary> = from_js(parts, "headline parts", false)?;
-    let sc = super::simulation::scenario_from(scenario)?;
+    let noise: NoiseInput = from_js(noise, "scenario noise", true)?;
     let fs = parts.first().map_or(0.0, |p| p.summary.fs);
     let mut kinds = Vec::with_capacity(parts.len());
     for p in &parts {
@@ -48,7 +50,7 @@ pub fn headline(parts: JsValue, scenario: JsValue) -> Result<JsValue, JsValue> {
     if refs.is_empty() {
         return Err(usage("headline: no part"));
     }
-    let stage = sc.noise_model(fs).js()?.measurement_stage_names();
+    let stage = noise.resolve(fs).js()?.measurement_stage_names();
     match answer::headline(&refs, &stage) {
         Some(h) => to_js(&h),
         None => Err(usage("headline: no part")),
@@ -125,7 +127,7 @@ mod tests {
         let want = answer::headline(&refs, &stage).unwrap();
         assert!(want.measurement_stage.is_some());
         let got: answer::Headline = serde_json::from_value(json(
-            headline(to_js(&js_parts).unwrap(), to_js(&sc).unwrap()).unwrap(),
+            headline(to_js(&js_parts).unwrap(), to_js(&sc.noise).unwrap()).unwrap(),
         ))
         .unwrap();
         assert_eq!(got, want);

@@ -224,7 +224,9 @@ test('a device with cross-axis sensitivity: the measurement stage is a part of i
     const ref = simulate(sc);
     assert.equal(ref.parts.ms.runs, 1, 'the stage alone runs once');
     assert.equal(await page.getByTestId('headline').textContent(), ref.headline.text);
-    assert.match(ref.headline.text, /the measurement stage: misalignment, full scale, resolution/);
+    // The walk never reaches the MPU-6050's ±2000 °/s, so the full scale is not named.
+    assert.equal(ref.parts.ms.clipped_samples, 0, 'nothing beyond the full scale');
+    assert.match(ref.headline.text, /the measurement stage: misalignment, resolution \(/);
     const rms = await shown(page, 'rms-mean-ms');
     assertClose(rms.value, ref.parts.ms.rms_deg.mean, 'the stage alone: RMS mean');
     const seg = page.locator('[data-testid=shares] .share-bar span[data-kind=measurement_stage]');
@@ -234,7 +236,7 @@ test('a device with cross-axis sensitivity: the measurement stage is a part of i
       'the stage share',
     );
     const legend = await page.getByTestId('shares').textContent();
-    assert.match(legend, /measurement stage \(misalignment, full scale, resolution\)/);
+    assert.match(legend, /measurement stage \(misalignment, resolution\)/);
   });
 });
 

@@ -75,6 +75,14 @@ export async function assertRanking(page, ref) {
     const bi = e.conversion.lines.find((l) => l.name === 'bias instability B');
     if (bi) assertClose(await value(page, `dv-bi-${e.device}`), bi.value, `${e.device} B`);
     else assert.equal(await page.getByTestId(`dv-bi-${e.device}`).count(), 0, 'not on the sheet');
+    // The errors left out for want of a figure, as the CLI's conversion lists them.
+    const missing = e.conversion.not_simulated;
+    assert.ok(Array.isArray(missing), `${e.device}: the CLI lists what is not simulated`);
+    assert.equal(
+      await page.getByTestId(`dv-not-simulated-${e.device}`).textContent(),
+      missing.length ? missing.join(', ') : '—',
+      `${e.device} not simulated`,
+    );
   }
 }
 

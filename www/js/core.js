@@ -36,8 +36,9 @@ import { wasmModule } from './pool.js';
  * @typedef {{value: number, unit: string, what: string} | {text: string}} Piece a piece of the headline: a number with its unit, or words
  * @typedef {{kind: string, mean_square_deg2: number, share: number}} Share a type's mean-square share of the final error
  * @typedef {{names: string[], mean_square_deg2: number, share: number}} StageShare the measurement stage's share
+ * @typedef {{part: string, kind: string | null, name: string, stage: string[], share: number}} Segment a share, as the core orders them
  * @typedef {{duration: number, runs: number, median_deg: number, p95_deg: number, shares: Share[],
- *   measurement_stage: StageShare | null, sentence: Piece[], text: string}} Headline src/answer.rs
+ *   measurement_stage: StageShare | null, segments: Segment[], sentence: Piece[], text: string}} Headline src/answer.rs
  * @typedef {{threshold_deg: number, mean_s: number | null, median_s: number | null, p95_s: number | null}} Crossings
  * @typedef {{kind: string, runs: number, run_steps: number, ns_per_run_step: number}} PartCost
  * @typedef {{samples: number, fs: number, parts: PartCost[], run_steps: number, prepared_bytes: number,
@@ -102,10 +103,11 @@ export function read(text, unit, dimensions, field) {
 export const typical = (field, si, dimension) => gd.checkTypical(field, si, dimension);
 
 /**
- * The headline of a run's parts (the plan's kinds, their summaries) of `scenario`.
+ * The headline of a run's parts (the plan's kinds, their summaries) of `scenario`
+ * (only its noise crosses to the core: a recording's samples stay here).
  * @param {{kind: string, summary: any}[]} parts @param {any} scenario @returns {Headline}
  */
-export const headline = (parts, scenario) => gd.headline(parts, scenario);
+export const headline = (parts, scenario) => gd.headline(parts, scenario.noise);
 
 /** First crossings of `deg` by a summary's curve. @param {any} curve @param {number} deg @returns {Crossings} */
 export const crossings = (curve, deg) => gd.crossings(curve, deg);

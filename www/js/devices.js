@@ -14,7 +14,6 @@
 import * as core from './core.js';
 import * as F from './form.js';
 import { barChart } from './charts.js';
-import { shareSegments } from './results.js';
 
 /**
  * One device's entry, as the CLI's `ranking.devices[]`.
@@ -46,6 +45,9 @@ function line(conversion, name, testid) {
   return l ? F.numberSpan(l.value, l.unit, testid) : '—';
 }
 
+/** The errors a conversion leaves out for want of a figure (the core's list), or '—'. @param {any} conversion */
+const notSimulated = (conversion) => conversion?.not_simulated?.join(', ') || '—';
+
 /** How the devices were calibrated, in words (the core's default capture). @param {boolean} uncalibrated */
 function calibrationWords(uncalibrated) {
   if (uncalibrated) return "uncalibrated: the datasheets' zero-rate offsets as they are";
@@ -72,6 +74,7 @@ function show(out, r, useDevice) {
         el('td', [dominant ? dominant.name : 'none'], { 'data-kind': e.dominant ?? '' }),
         el('td', [line(e.conversion, /^noise density ND$/, `dv-nd-${id}`)]),
         el('td', [line(e.conversion, /^bias instability B$/, `dv-bi-${id}`)]),
+        el('td', [notSimulated(e.conversion)], { 'data-testid': `dv-not-simulated-${id}` }),
         el('td', [use]),
       ],
       { 'data-device': id },
@@ -86,6 +89,7 @@ function show(out, r, useDevice) {
     'dominant error type',
     'noise density',
     'bias instability',
+    'not simulated (no datasheet figure)',
     '',
   ];
   const chart = el('div', [], { class: 'chart', 'data-testid': 'dv-chart' });
@@ -93,7 +97,7 @@ function show(out, r, useDevice) {
     el(
       'p',
       [
-        `final θ at t = ${F.fmt(r.at)} s${r.recording ? `, the recording's first ${F.fmt(r.at)} s` : ''}, ranked by the median over runs (p95 beside it); ${calibrationWords(r.uncalibrated)}.`,
+        `final θ at t = ${F.fmt(r.at)} s${r.recording ? `, the recording's first ${F.fmt(r.at)} s` : ''}, ranked by the median over runs (p95 beside it); ${calibrationWords(r.uncalibrated)}. A device is simulated without the errors its datasheet gives no figure for: its θ is then a lower bound beside a device that has them.`,
       ],
       {
         class: 'help',
@@ -228,17 +232,13 @@ export function wire({ pool, movement, useDevice }) {
           },
           { signal },
         );
-        const top = shareSegments(h)[0];
-        const dominant =
-          top?.key === 'measurement_stage'
-            ? { code: 'ms' }
-            : top && core.meta().kinds.find((k) => k.field === top.key);
+        const dominant = h.segments[0]?.part ?? null;
         entries.push({
           device: id,
           name,
           median_deg: combined.final_deg.p50,
           p95_deg: combined.final_deg.p95,
-          dominant: dominant ? dominant.code : null,
+          dominant,
           shares: h.shares,
           conversion: conv.conversion,
         });

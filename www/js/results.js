@@ -28,12 +28,6 @@ const COLOURS = {
   measurement_stage: '#7f8c8d',
 };
 
-/** A kind's name as the core gives it (meta().kinds, or a part's: meta().parts). @param {string} key a kind's field or a part's code */
-const kindName = (key) =>
-  core.meta().kinds.find((k) => k.field === key)?.name ??
-  core.meta().parts.find((p) => p.code === key)?.name ??
-  key;
-
 /**
  * The headline of a run: its parts (plan order) and their summaries.
  * @param {Plan} plan
@@ -63,22 +57,20 @@ export function showHeadline(el, h) {
 }
 
 /**
- * The segments of headline `h`'s shares bar, largest first: each type's
- * share and the measurement stage's (misalignment, full scale, resolution
- * alone), when it has any.
+ * The segments of headline `h`'s shares bar as the core orders them
+ * (largest first; the measurement stage only when it adds anything), each
+ * with its colour key (a kind's field, or `measurement_stage`) and its
+ * name for a legend.
  * @param {import('./core.js').Headline} h
- * @returns {{key: string, name: string, share: number}[]}
+ * @returns {{key: string, part: string, name: string, share: number}[]}
  */
 export function shareSegments(h) {
-  const segs = h.shares.map((s) => ({ key: s.kind, name: kindName(s.kind), share: s.share }));
-  const st = h.measurement_stage;
-  if (st && st.share > 0)
-    segs.push({
-      key: 'measurement_stage',
-      name: `${kindName('ms')} (${st.names.join(', ')})`,
-      share: st.share,
-    });
-  return segs.sort((a, b) => b.share - a.share);
+  return h.segments.map((s) => ({
+    key: s.kind ?? 'measurement_stage',
+    part: s.part,
+    name: s.stage.length ? `${s.name} (${s.stage.join(', ')})` : s.name,
+    share: s.share,
+  }));
 }
 
 /**

@@ -2,10 +2,11 @@
 //! device's entry is exactly what `simulate --device NAME --json` prints
 //! for the same signal options (the same scenario, so the same bits),
 //! with `device` in front; `ranking` orders the devices by the median and
-//! by the p95 of the final θ and gives each its dominant error type (from
-//! each type simulated alone: [`gyrodrift::answer`]'s mean-square shares;
-//! `ms`, the measurement stage, when misalignment, full scale and
-//! resolution alone outweigh every type) and its datasheet conversion at the signal's rate.
+//! by the p95 of the final θ and gives each its dominant error type (the
+//! first of the headline's segments, [`gyrodrift::answer::Headline`]: each
+//! type simulated alone, by mean-square share; `ms`, the measurement
+//! stage, when misalignment, full scale and resolution alone outweigh
+//! every type) and its datasheet conversion at the signal's rate.
 //!
 //! ```text
 //! gyrodrift compare --devices mpu-6050,bmi270,adis16470 --signal gait:shank --json
@@ -86,12 +87,12 @@ fn device(a: &CompareArgs, name: &str) -> Result<(Value, Value)> {
     let fs = sc.build_signal()?.fs();
     let stage = sc.noise_model(fs)?.measurement_stage_names();
     let h = answer::headline(&refs, &stage);
+    let dominant = h
+        .as_ref()
+        .and_then(|h| h.segments.first())
+        .map(|s| s.part.clone());
     let shares = h.as_ref().map(|h| h.shares.clone()).unwrap_or_default();
     let measurement_stage = h.and_then(|h| h.measurement_stage);
-    let dominant = match (shares.first(), &measurement_stage) {
-        (Some(first), Some(st)) if st.share > first.share => Some(Part::MeasurementStage.code()),
-        (first, _) => first.map(|s| s.kind.code()),
-    };
     let conversion = sc.noise.spec()?.map(|spec| spec.convert(fs)).transpose()?;
     let entry = json!({
         "device": name,
@@ -141,8 +142,8 @@ pub fn main(a: CompareArgs) -> Result<()> {
     let duration = docs[0]["duration"].as_f64().unwrap_or_default();
     println!("final θ after {duration} s, ranked by median (p95 beside it)");
     println!(
-        "{:<4} {:<18} {:>12} {:>12}  dominant error type",
-        "rank", "device", "median (°)", "p95 (°)"
+        "{:<4} {:<18} {:>12} {:>12}  {:<20}  not simulated (no datasheet figure)",
+        "rank", "device", "median (°)", "p95 (°)", "dominant error type"
     );
     for (i, d) in by_median.iter().enumerate() {
         let e = entries
@@ -154,15 +155,33 @@ pub fn main(a: CompareArgs) -> Result<()> {
             .and_then(Part::from_code)
             .map_or("none", Part::name);
         println!(
-            "{:<4} {:<18} {:>12.4} {:>12.4}  {}",
+            "{:<4} {:<18} {:>12.4} {:>12.4}  {:<20}  {}",
             i + 1,
             d.as_str().unwrap_or_default(),
             e["median_deg"].as_f64().unwrap_or(f64::NAN),
             e["p95_deg"].as_f64().unwrap_or(f64::NAN),
-            dominant
+            dominant,
+            not_simulated(e)
         );
     }
     let p95: Vec<&str> = by_p95.iter().filter_map(|d| d.as_str()).collect();
     println!("by p95: {}", p95.join(" < "));
+    println!(
+        "a device is simulated without the errors its datasheet gives no figure for: \
+         its θ is a lower bound beside a device that has them"
+    );
     Ok(())
+}
+
+/// An entry's errors not simulated for want of a datasheet figure, in words.
+fn not_simulated(entry: &Value) -> String {
+    let names: Vec<&str> = entry["conversion"]["not_simulated"]
+        .as_array()
+        .map(|a| a.iter().filter_map(Value::as_str).collect())
+        .unwrap_or_default();
+    if names.is_empty() {
+        "—".into()
+    } else {
+        names.join(", ")
+    }
 }
