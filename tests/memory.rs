@@ -89,8 +89,13 @@ fn run_memory_is_independent_of_signal_length() {
         short, long,
         "(bytes, allocations) of simulate() for 10 s vs 1000 s"
     );
-    // What is allocated is the results: 8 runs × (3 metrics + 1000 curve points) f64 and the run list.
-    assert!(short.0 < 8 * (3 + 1000) * 8 + 4096, "{short:?}");
+    // What is allocated is per run, not per sample: each run's results
+    // (3 metrics + 1000 curve points, f64), its id, and its lane's share of
+    // the group state the wave keeps on the heap (512 B a lane with 4
+    // lanes: the 8 runs are two groups with AVX2 or portable code, one with
+    // AVX-512, so the bound is per run, with room for the state to grow).
+    let per_run = (3 + 1000) * 8 + 8 + 1024;
+    assert!(short.0 <= 8 * per_run, "{short:?}");
 }
 
 /// Bytes allocated (and not counting frees) by `f`.
