@@ -256,11 +256,13 @@ fn sentence(main: &Summary, segments: &[Segment]) -> Vec<Piece> {
 }
 
 /// A segment in the sentence: the type's name, or "the measurement stage:
-/// misalignment, resolution".
+/// misalignment, resolution" ("the measurement stage" when nothing in it
+/// is named).
 fn in_words(s: &Segment) -> String {
-    match s.kind {
-        Some(_) => s.name.clone(),
-        None => format!("the {}: {}", s.name, s.stage.join(", ")),
+    match (s.kind, s.stage.is_empty()) {
+        (Some(_), _) => s.name.clone(),
+        (None, true) => format!("the {}", s.name),
+        (None, false) => format!("the {}: {}", s.name, s.stage.join(", ")),
     }
 }
 

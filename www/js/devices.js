@@ -45,6 +45,9 @@ function line(conversion, name, testid) {
   return l ? F.numberSpan(l.value, l.unit, testid) : '—';
 }
 
+/** The columns that hold words, set flush left (numbers are flush right). */
+const WORDS = new Set(['dominant error type', 'not simulated (no datasheet figure)']);
+
 /** The errors a conversion leaves out for want of a figure (the core's list), or '—'. @param {any} conversion */
 const notSimulated = (conversion) => conversion?.not_simulated?.join(', ') || '—';
 
@@ -71,10 +74,16 @@ function show(out, r, useDevice) {
         el('td', [F.numberSpan(e.median_deg, '°', `dv-median-${id}`)]),
         el('td', [F.numberSpan(e.p95_deg, '°', `dv-p95-${id}`)]),
         el('td', [String(r.by_p95.indexOf(id) + 1)]),
-        el('td', [dominant ? dominant.name : 'none'], { 'data-kind': e.dominant ?? '' }),
+        el('td', [dominant ? dominant.name : 'none'], {
+          'data-kind': e.dominant ?? '',
+          class: 'words',
+        }),
         el('td', [line(e.conversion, /^noise density ND$/, `dv-nd-${id}`)]),
         el('td', [line(e.conversion, /^bias instability B$/, `dv-bi-${id}`)]),
-        el('td', [notSimulated(e.conversion)], { 'data-testid': `dv-not-simulated-${id}` }),
+        el('td', [notSimulated(e.conversion)], {
+          'data-testid': `dv-not-simulated-${id}`,
+          class: 'words',
+        }),
         el('td', [use]),
       ],
       { 'data-device': id },
@@ -112,7 +121,9 @@ function show(out, r, useDevice) {
             el('thead', [
               el(
                 'tr',
-                head.map((h) => el('th', [h], { scope: 'col' })),
+                head.map((h) =>
+                  el('th', [h], WORDS.has(h) ? { scope: 'col', class: 'words' } : { scope: 'col' }),
+                ),
               ),
             ]),
             el('tbody', rows),
