@@ -79,6 +79,11 @@ impl IdealBlock {
 }
 
 impl IdealIncrements {
+    /// The signal whose increments these are.
+    pub(crate) fn signal(&self) -> &Signal {
+        &self.signal
+    }
+
     /// The increments of `signal` with the scale factor's gain 1 + s per axis.
     pub fn new(signal: &Signal, gain: [f64; 3]) -> Self {
         IdealIncrements {

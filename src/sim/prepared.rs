@@ -15,13 +15,14 @@
 //! ```
 
 use super::ideal::IdealIncrements;
-use super::kernel::{Group, Isa, Out};
+use super::kernel::{Group, Isa, Out, BLOCK};
 use super::runs::RunSet;
 use super::summary::Summary;
 use crate::error::{Error, Result};
 use crate::noise::{MeasurementStage, NoiseModel};
 use crate::signal::Signal;
 use std::ops::Range;
+use std::sync::OnceLock;
 
 /// Largest number of θ(t) points kept per run.
 pub const MAX_CURVE_POINTS: usize = 1000;
@@ -39,8 +40,9 @@ pub struct Prepared {
     measurement: Option<MeasurementStage>,
     isa: Isa, // the kernel's instruction set (the numbers do not depend on it)
     /// Samples beyond the full scale ([`MeasurementStage::clips`]), None
-    /// without a full scale.
-    clipped_samples: Option<u64>,
+    /// without a full scale: counted by the first summary, since a pass
+    /// over a long built-in model costs more than a short simulation.
+    clipped_samples: OnceLock<Option<u64>>,
     /// The world's vertical (up) in the sensor frame at t = 0, unit: the
     /// runs are also split into tilt and heading.
     vertical: Option<[f64; 3]>,
@@ -78,7 +80,7 @@ impl Prepared {
             seed,
             measurement: MeasurementStage::of(noise).map(|m| m.scaled(0.5 * signal.dt())),
             isa: Isa::detect(),
-            clipped_samples: clipped_samples(signal, noise),
+            clipped_samples: OnceLock::new(),
             vertical: None,
         })
     }
@@ -169,7 +171,18 @@ impl Prepared {
     /// The summary (degrees) of a complete set of runs of this scenario.
     pub fn summarize(&self, set: &RunSet) -> Summary {
         Summary::from_runs(set, self.samples(), self.fs, self.curve_times())
-            .with_clipped_samples(self.clipped_samples)
+            .with_clipped_samples(self.clipped_samples())
+    }
+
+    /// The samples whose true rate lies beyond the noise model's full
+    /// scale ([`MeasurementStage::clips`]); None without a full scale.
+    /// Counted once, on the first call.
+    pub fn clipped_samples(&self) -> Option<u64> {
+        *self.clipped_samples.get_or_init(|| {
+            let stage =
+                MeasurementStage::of(&self.noise).filter(|_| self.noise.full_scale.is_some())?;
+            Some(count_clipped(self.ideal.signal(), &stage))
+        })
     }
 
     pub(crate) fn group(&self) -> Group<'_> {
@@ -185,18 +198,17 @@ impl Prepared {
     }
 }
 
-/// The samples of `signal` beyond `noise`'s full scale, None without one
-/// (one pass over the signal, block by block for a built-in model).
-fn clipped_samples(signal: &Signal, noise: &NoiseModel) -> Option<u64> {
-    let stage = MeasurementStage::of(noise).filter(|_| noise.full_scale.is_some())?;
-    let mut block = vec![nalgebra::Vector3::zeros(); 4096.min(signal.len())];
+/// The samples of `signal` that `stage` clips, in one pass block by block
+/// (a built-in model is synthesised as it goes).
+fn count_clipped(signal: &Signal, stage: &MeasurementStage) -> u64 {
+    let mut block = [nalgebra::Vector3::zeros(); BLOCK];
     let mut clipped = 0;
-    for start in (0..signal.len()).step_by(block.len().max(1)) {
-        let b = &mut block[..(signal.len() - start).min(4096)];
+    for start in (0..signal.len()).step_by(BLOCK) {
+        let b = &mut block[..(signal.len() - start).min(BLOCK)];
         signal.block(start, b);
         clipped += b.iter().filter(|w| stage.clips([w.x, w.y, w.z])).count() as u64;
     }
-    Some(clipped)
+    clipped
 }
 
 /// Sampling rates the simulation takes, Hz: with the rate limits of the

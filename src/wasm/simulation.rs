@@ -179,6 +179,71 @@ impl Simulation {
     }
 }
 
+/// Merges the partial results of part `index` (any order; they must tile
+/// the part's runs 0..runs) and summarises them in degrees, exactly as the
+/// CLI does.
+#[wasm_bindgen]
+pub fn summarize(scenario: JsValue, index: usize, partials: Array) -> Result<JsValue, JsValue> {
+    summarize_prefix(scenario, index, partials, true)
+}
+
+/// As [`summarize`] for the first runs 0..r (r ≤ the part's runs): a
+/// progressive estimate, whose `runs` is r (standard error of a mean:
+/// sd/√r).
+#[wasm_bindgen]
+pub fn estimate(scenario: JsValue, index: usize, partials: Array) -> Result<JsValue, JsValue> {
+    summarize_prefix(scenario, index, partials, false)
+}
+
+fn summarize_prefix(
+    scenario: JsValue,
+    index: usize,
+    partials: Array,
+    all: bool,
+) -> Result<JsValue, JsValue> {
+    let s = part(&scenario_from(scenario)?, index)?;
+    let p = s.prepare().js()?;
+    let parts = partials
+        .iter()
+        .map(|v| partial_from_js(&v))
+        .collect::<Result<Vec<_>, _>>()?;
+    let set = RunSet::merge(parts).js()?;
+    check_prefix(&set, p.effective_runs(s.runs), all)?;
+    check_split(&set, p.vertical().is_some())?;
+    to_js(&p.summarize(&set))
+}
+
+/// An error unless `set` covers the runs 0..r, r ≤ `runs` (= `runs` when `all`).
+fn check_prefix(set: &RunSet, runs: u64, all: bool) -> Result<(), JsValue> {
+    let n = set.len() as u64;
+    if set.first_run == 0 && n <= runs && (n == runs || !all) {
+        return Ok(());
+    }
+    let expected = if all {
+        runs.to_string()
+    } else {
+        format!("r with r ≤ {runs}")
+    };
+    Err(usage(format!(
+        "partial results cover runs {}..{}, expected 0..{expected}",
+        set.first_run,
+        set.first_run + n,
+    )))
+}
+
+/// An error unless `set` carries tilt and heading exactly when the
+/// scenario gives a vertical.
+fn check_split(set: &RunSet, vertical: bool) -> Result<(), JsValue> {
+    if set.split.is_some() == vertical {
+        return Ok(());
+    }
+    Err(usage(format!(
+        "partial results {} tilt and heading but the scenario {} a vertical",
+        if set.split.is_some() { "carry" } else { "lack" },
+        if vertical { "gives" } else { "gives no" }
+    )))
+}
+
 /// For benchmarks only: simulates runs `0..runs` of the whole noise model
 /// of `scenario` on the calling thread, even when the model is
 /// deterministic (as `gyrodrift bench` does), and returns the run-steps
@@ -279,63 +344,6 @@ fn partial_from_js(v: &JsValue) -> Result<RunSet, JsValue> {
         curves,
         split,
     })
-}
-
-/// Merges the partial results of part `index` (any order; they must tile
-/// the part's runs 0..runs) and summarises them in degrees, exactly as the
-/// CLI does.
-#[wasm_bindgen]
-pub fn summarize(scenario: JsValue, index: usize, partials: Array) -> Result<JsValue, JsValue> {
-    summarize_prefix(scenario, index, partials, true)
-}
-
-/// As [`summarize`] for the first runs 0..r (r ≤ the part's runs): a
-/// progressive estimate, whose `runs` is r (standard error of a mean:
-/// sd/√r).
-#[wasm_bindgen]
-pub fn estimate(scenario: JsValue, index: usize, partials: Array) -> Result<JsValue, JsValue> {
-    summarize_prefix(scenario, index, partials, false)
-}
-
-fn summarize_prefix(
-    scenario: JsValue,
-    index: usize,
-    partials: Array,
-    all: bool,
-) -> Result<JsValue, JsValue> {
-    let s = part(&scenario_from(scenario)?, index)?;
-    let p = s.prepare().js()?;
-    let runs = p.effective_runs(s.runs);
-    let parts = partials
-        .iter()
-        .map(|v| partial_from_js(&v))
-        .collect::<Result<Vec<_>, _>>()?;
-    let set = RunSet::merge(parts).js()?;
-    let n = set.len() as u64;
-    if set.first_run != 0 || n > runs || (all && n != runs) {
-        return Err(usage(format!(
-            "partial results cover runs {}..{}, expected 0..{}",
-            set.first_run,
-            set.first_run + n,
-            if all {
-                runs.to_string()
-            } else {
-                format!("r with r ≤ {runs}")
-            }
-        )));
-    }
-    if set.split.is_some() != p.vertical().is_some() {
-        return Err(usage(format!(
-            "partial results {} tilt and heading but the scenario {} a vertical",
-            if set.split.is_some() { "carry" } else { "lack" },
-            if p.vertical().is_some() {
-                "gives"
-            } else {
-                "gives no"
-            }
-        )));
-    }
-    to_js(&p.summarize(&set))
 }
 
 #[cfg(test)]
