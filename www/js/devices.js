@@ -45,9 +45,6 @@ function line(conversion, name, testid) {
   return l ? F.numberSpan(l.value, l.unit, testid) : '—';
 }
 
-/** The columns that hold words, set flush left (numbers are flush right). */
-const WORDS = new Set(['dominant error type', 'not simulated (no datasheet figure)']);
-
 /** The errors a conversion leaves out for want of a figure (the core's list), or '—'. @param {any} conversion */
 const notSimulated = (conversion) => conversion?.not_simulated?.join(', ') || '—';
 
@@ -58,49 +55,77 @@ function calibrationWords(uncalibrated) {
   return `each after ${c.duration ? `a ${c.duration}` : `a ${c.samples}-sample`} bias capture at rest`;
 }
 
+/**
+ * The ranking table's columns: the header, whether the column holds words
+ * (set flush left; numbers are flush right) and the cell of the device
+ * ranked `i` (0-based) by median.
+ * @typedef {{head: string, words?: boolean, cell: (e: Entry, i: number) => HTMLElement}} Column
+ * @param {Ranking} r @param {(id: string, uncalibrated: boolean) => void} useDevice
+ * @returns {Column[]}
+ */
+function columns(r, useDevice) {
+  const parts = [...core.meta().kinds, ...core.meta().parts];
+  /** @param {Entry} e */
+  const use = (e) => {
+    const b = el('button', ['use this'], { type: 'button', 'data-testid': `dv-use-${e.device}` });
+    b.addEventListener('click', () => useDevice(e.device, r.uncalibrated));
+    return b;
+  };
+  return [
+    { head: 'rank (median)', cell: (_, i) => el('td', [String(i + 1)]) },
+    { head: 'device', words: true, cell: (e) => el('th', [e.name], { scope: 'row' }) },
+    {
+      head: 'median final θ, °',
+      cell: (e) => el('td', [F.numberSpan(e.median_deg, '°', `dv-median-${e.device}`)]),
+    },
+    {
+      head: 'p95 final θ, °',
+      cell: (e) => el('td', [F.numberSpan(e.p95_deg, '°', `dv-p95-${e.device}`)]),
+    },
+    { head: 'rank (p95)', cell: (e) => el('td', [String(r.by_p95.indexOf(e.device) + 1)]) },
+    {
+      head: 'dominant error type',
+      words: true,
+      cell: (e) =>
+        el('td', [parts.find((k) => k.code === e.dominant)?.name ?? 'none'], {
+          'data-kind': e.dominant ?? '',
+        }),
+    },
+    {
+      head: 'noise density',
+      cell: (e) => el('td', [line(e.conversion, /^noise density ND$/, `dv-nd-${e.device}`)]),
+    },
+    {
+      head: 'bias instability',
+      cell: (e) => el('td', [line(e.conversion, /^bias instability B$/, `dv-bi-${e.device}`)]),
+    },
+    {
+      head: 'not simulated (no datasheet figure)',
+      words: true,
+      cell: (e) =>
+        el('td', [notSimulated(e.conversion)], { 'data-testid': `dv-not-simulated-${e.device}` }),
+    },
+    { head: '', cell: (e) => el('td', [use(e)]) },
+  ];
+}
+
 /** Shows ranking `r` in `out`. @param {HTMLElement} out @param {Ranking} r @param {(id: string, uncalibrated: boolean) => void} useDevice */
 function show(out, r, useDevice) {
-  const kinds = core.meta().kinds;
+  const cols = columns(r, useDevice);
+  /** @param {HTMLElement} cell @param {Column} c */
+  const aligned = (cell, c) => {
+    if (c.words) cell.classList.add('words');
+    return cell;
+  };
   const rows = r.by_median.map((id, i) => {
     const e = /** @type {Entry} */ (r.entries.find((x) => x.device === id));
-    const use = el('button', ['use this'], { type: 'button', 'data-testid': `dv-use-${id}` });
-    use.addEventListener('click', () => useDevice(id, r.uncalibrated));
-    const dominant = [...kinds, ...core.meta().parts].find((k) => k.code === e.dominant);
     return el(
       'tr',
-      [
-        el('td', [String(i + 1)]),
-        el('th', [e.name], { scope: 'row' }),
-        el('td', [F.numberSpan(e.median_deg, '°', `dv-median-${id}`)]),
-        el('td', [F.numberSpan(e.p95_deg, '°', `dv-p95-${id}`)]),
-        el('td', [String(r.by_p95.indexOf(id) + 1)]),
-        el('td', [dominant ? dominant.name : 'none'], {
-          'data-kind': e.dominant ?? '',
-          class: 'words',
-        }),
-        el('td', [line(e.conversion, /^noise density ND$/, `dv-nd-${id}`)]),
-        el('td', [line(e.conversion, /^bias instability B$/, `dv-bi-${id}`)]),
-        el('td', [notSimulated(e.conversion)], {
-          'data-testid': `dv-not-simulated-${id}`,
-          class: 'words',
-        }),
-        el('td', [use]),
-      ],
+      cols.map((c) => aligned(c.cell(e, i), c)),
       { 'data-device': id },
     );
   });
-  const head = [
-    'rank (median)',
-    'device',
-    'median final θ, °',
-    'p95 final θ, °',
-    'rank (p95)',
-    'dominant error type',
-    'noise density',
-    'bias instability',
-    'not simulated (no datasheet figure)',
-    '',
-  ];
+  const head = cols.map((c) => aligned(el('th', [c.head], { scope: 'col' }), c));
   const chart = el('div', [], { class: 'chart', 'data-testid': 'dv-chart' });
   out.replaceChildren(
     el(
@@ -115,21 +140,9 @@ function show(out, r, useDevice) {
     el(
       'div',
       [
-        el(
-          'table',
-          [
-            el('thead', [
-              el(
-                'tr',
-                head.map((h) =>
-                  el('th', [h], WORDS.has(h) ? { scope: 'col', class: 'words' } : { scope: 'col' }),
-                ),
-              ),
-            ]),
-            el('tbody', rows),
-          ],
-          { 'data-testid': 'dv-table' },
-        ),
+        el('table', [el('thead', [el('tr', head)]), el('tbody', rows)], {
+          'data-testid': 'dv-table',
+        }),
       ],
       { class: 'table-wrap' },
     ),
