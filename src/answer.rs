@@ -72,9 +72,11 @@ pub struct StageShare {
 /// `compare` say the same.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Segment {
-    /// The part's code ([`Part::code`]: `rb`, `sf`, `wn`, `bi` or `ms`).
-    pub part: String,
-    /// The error type, None for the measurement stage.
+    /// The part: an error type alone or the measurement stage (in JSON
+    /// its code: `rb`, `sf`, `wn`, `bi` or `ms`).
+    pub part: Part,
+    /// The error type (`part.kind()`, for JSON readers), None for the
+    /// measurement stage.
     pub kind: Option<NoiseKind>,
     /// The part's name ([`Part::name`]).
     pub name: String,
@@ -272,7 +274,7 @@ fn segments(shares: &[Share], stage: Option<&StageShare>) -> Vec<Segment> {
     let mut out: Vec<Segment> = shares
         .iter()
         .map(|s| Segment {
-            part: Part::Alone(s.kind).code().into(),
+            part: Part::Alone(s.kind),
             kind: Some(s.kind),
             name: s.kind.name().into(),
             stage: Vec::new(),
@@ -281,7 +283,7 @@ fn segments(shares: &[Share], stage: Option<&StageShare>) -> Vec<Segment> {
         .collect();
     if let Some(st) = stage.filter(|st| st.share > 0.0) {
         out.push(Segment {
-            part: Part::MeasurementStage.code().into(),
+            part: Part::MeasurementStage,
             kind: None,
             name: Part::MeasurementStage.name().into(),
             stage: st.names.clone(),

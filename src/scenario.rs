@@ -209,8 +209,20 @@ impl Scenario {
     }
 }
 
-/// A part of a scenario's [`Scenario::breakdown`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+/// A part of a scenario's [`Scenario::breakdown`]; in JSON its
+/// [`code`](Part::code).
+///
+/// # Example
+///
+/// ```
+/// use gyrodrift::{noise::NoiseKind, scenario::Part};
+/// let p = Part::Alone(NoiseKind::WhiteNoise);
+/// assert_eq!(serde_json::to_string(&p).unwrap(), r#""wn""#);
+/// assert_eq!(serde_json::from_str::<Part>(r#""ms""#).unwrap(), Part::MeasurementStage);
+/// assert!(serde_json::from_str::<Part>(r#""xx""#).is_err());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(into = "String", try_from = "String")]
 pub enum Part {
     /// One error type alone, on an ideal measurement.
     Alone(NoiseKind),
@@ -277,6 +289,22 @@ impl Part {
             Part::Alone(k) => Some(k),
             _ => None,
         }
+    }
+}
+
+impl From<Part> for String {
+    fn from(p: Part) -> String {
+        p.code().into()
+    }
+}
+
+impl TryFrom<String> for Part {
+    type Error = String;
+
+    fn try_from(code: String) -> std::result::Result<Part, String> {
+        Part::from_code(&code).ok_or_else(|| {
+            format!("unknown part `{code}`: expected rb, sf, wn, bi, ms or combined")
+        })
     }
 }
 

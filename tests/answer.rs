@@ -302,7 +302,7 @@ fn a_misalignment_that_outweighs_white_noise_is_named_as_the_measurement_stage()
     let segs: Vec<(&str, f64)> = h
         .segments
         .iter()
-        .map(|s| (s.part.as_str(), s.share))
+        .map(|s| (s.part.code(), s.share))
         .collect();
     assert_eq!(segs, [("ms", st.share), ("wn", wn.share)]);
     assert_eq!(h.segments[0].kind, None);

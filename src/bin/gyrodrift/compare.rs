@@ -90,7 +90,7 @@ fn device(a: &CompareArgs, name: &str) -> Result<(Value, Value)> {
     let dominant = h
         .as_ref()
         .and_then(|h| h.segments.first())
-        .map(|s| s.part.clone());
+        .map(|s| s.part.code());
     let shares = h.as_ref().map(|h| h.shares.clone()).unwrap_or_default();
     let measurement_stage = h.and_then(|h| h.measurement_stage);
     let conversion = sc.noise.spec()?.map(|spec| spec.convert(fs)).transpose()?;
