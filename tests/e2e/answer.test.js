@@ -314,7 +314,9 @@ test('cost: the estimate counts the plan’s run-steps; above the limits the pag
     assert.match(await dialog.textContent(), /run-steps.*\d s .*[kMG]B/s);
     await page.getByTestId('confirm-cancel').click();
     await page.waitForFunction(() => !document.querySelector('[data-testid=confirm]').open);
-    assert.match(await page.locator('#status').textContent(), /not run/);
+    // The dialog's `close` event, which the page answers, is queued after
+    // `open` turns false: wait for the status it sets rather than race it.
+    await page.waitForFunction(() => /not run/.test(document.getElementById('status').textContent));
     assert.equal(await page.getByTestId('run').isDisabled(), false);
     assert.equal(await page.evaluate(() => window.gyrodrift.runs().length), 1, 'nothing ran');
     assert.equal(await progress(), progressBefore, 'no progress: no work started');
