@@ -19,11 +19,13 @@
 //! its summaries gain `tilt` and `heading`, as the CLI's JSON.
 
 use super::marshal::{from_js, get_f64s, get_num, to_js, usage, Obj, OrJs};
-use crate::scenario::Scenario;
+use crate::scenario::{NoiseInput, Scenario};
+use crate::signal::SignalSource;
 use crate::sim::split::SplitRuns;
 use crate::sim::{Prepared, RunMetrics, RunSet};
 use js_sys::{Array, Function};
 use serde::Serialize;
+use std::hash::{DefaultHasher, Hasher};
 use wasm_bindgen::prelude::*;
 
 pub(crate) fn scenario_from(value: JsValue) -> Result<Scenario, JsValue> {
@@ -37,7 +39,8 @@ struct PartPlan {
     kind: &'static str, // rb | sf | wn | bi | ms | combined (Part::code)
     name: &'static str, // the paper's name
     runs: u64,          // effective Monte Carlo runs (1 when deterministic)
-    scenario: Scenario, // this part alone (as the CLI's breakdown)
+    noise: NoiseInput,  // this part's noise (as the CLI's breakdown)
+    key: String,        // this part's scenario, for the page's cache (part_key)
 }
 
 #[derive(Serialize)]
@@ -68,6 +71,7 @@ pub fn plan(scenario: JsValue) -> Result<JsValue, JsValue> {
     let sc = scenario_from(scenario)?;
     let signal = sc.build_signal().js()?;
     sc.check_work(&signal).js()?;
+    let samples = samples_fingerprint(&sc.signal);
     let mut parts = Vec::new();
     for (kind, s) in sc.breakdown().js()? {
         let model = s.noise_model(signal.fs()).js()?;
@@ -75,7 +79,8 @@ pub fn plan(scenario: JsValue) -> Result<JsValue, JsValue> {
             kind: kind.code(),
             name: kind.name(),
             runs: model.effective_runs(s.runs),
-            scenario: s,
+            noise: s.noise.clone(),
+            key: part_key(s, samples.as_deref())?,
         });
     }
     to_js(&Plan {
@@ -85,6 +90,29 @@ pub fn plan(scenario: JsValue) -> Result<JsValue, JsValue> {
         duration: signal.duration(),
         parts,
     })
+}
+
+/// A recording's samples in a few bytes: their count and a 64-bit hash of
+/// their bits; None for a synthetic signal.
+fn samples_fingerprint(signal: &SignalSource) -> Option<String> {
+    let SignalSource::Samples { omega, .. } = signal else {
+        return None;
+    };
+    let mut h = DefaultHasher::new();
+    for w in omega {
+        w.iter().for_each(|c| h.write_u64(c.to_bits()));
+    }
+    Some(format!("{} samples, hash {:016x}", omega.len(), h.finish()))
+}
+
+/// The key the page caches a part's summary under: the part's scenario as
+/// JSON, a recording's samples replaced by their `fingerprint` (as JSON
+/// they are megabytes per part, which the page would copy and compare).
+fn part_key(mut sc: Scenario, fingerprint: Option<&str>) -> Result<String, JsValue> {
+    if let SignalSource::Samples { omega, .. } = &mut sc.signal {
+        *omega = Vec::new();
+    }
+    serde_json::to_string(&(fingerprint, &sc)).map_err(|e| usage(e.to_string()))
 }
 
 /// The world's vertical read from the page's text, `X,Y,Z` (any length) or
@@ -426,6 +454,48 @@ mod tests {
             ("combined", 37),
         ];
         assert_eq!(got, want.map(|(k, r)| (k.to_string(), r)));
+    }
+
+    /// A part's cache key is its scenario: the same for the same recording,
+    /// another when one sample moves by one ulp or the seed changes, and a
+    /// few hundred bytes however long the recording is.
+    #[wasm_bindgen_test]
+    fn part_keys_follow_the_samples_without_holding_them() {
+        let keys = |omega: &[[f64; 3]], seed: u64| -> Vec<String> {
+            let sc = Scenario::from_json(&format!(
+                r#"{{"signal": {{"samples": {{"fs": 100, "omega": {}}}}},
+                    "noise": {{"white_noise": 0.01, "scale_factor": 0.01}}, "runs": 4, "seed": {seed}}}"#,
+                serde_json::to_string(omega).unwrap()
+            ))
+            .unwrap();
+            let plan = plan(js(&sc)).unwrap();
+            let parts = js_sys::Reflect::get(&plan, &"parts".into()).unwrap();
+            Array::from(&parts)
+                .iter()
+                .map(|p| {
+                    js_sys::Reflect::get(&p, &"key".into())
+                        .unwrap()
+                        .as_string()
+                        .unwrap()
+                })
+                .collect()
+        };
+        let omega: Vec<[f64; 3]> = (0..5000)
+            .map(|k| [0.3, (k as f64 * 0.01).sin(), 0.1])
+            .collect();
+        let base = keys(&omega, 1);
+        assert_eq!(base.len(), 3, "sf, wn, combined");
+        assert_eq!(base, keys(&omega, 1));
+        let mut moved = omega.clone();
+        moved[4321][1] = f64::from_bits(moved[4321][1].to_bits() + 1);
+        let other = keys(&moved, 1);
+        let reseeded = keys(&omega, 2);
+        for i in 0..base.len() {
+            assert_ne!(base[i], other[i], "part {i}: one sample moved");
+            assert_ne!(base[i], reseeded[i], "part {i}: another seed");
+            assert!(base[i].len() < 1000, "part {i}: {} bytes", base[i].len());
+        }
+        assert!(base.iter().all(|k| k.contains("5000 samples")), "{base:?}");
     }
 
     /// Bad input is an error naming the parameter (as a message and as the

@@ -702,7 +702,7 @@ function breakdownJson(r) {
   const t = threshold();
   r.plan.parts.forEach((p, i) => {
     const c = results.crossingsOf(r.summaries[i].curve, t);
-    parts[p.kind] = { ...r.summaries[i], noise: p.scenario.noise, ...(c ? { threshold: c } : {}) };
+    parts[p.kind] = { ...r.summaries[i], noise: p.noise, ...(c ? { threshold: c } : {}) };
   });
   return { scenario: r.plan.scenario, headline: r.headline, parts };
 }

@@ -16,8 +16,9 @@
 // of a part are a Monte Carlo estimate of it (standard error sd/√r); the
 // pool reports one as soon as a part's first runs are in, and again as the
 // done prefix doubles, and the final summary is the same bits as a one-shot
-// run. A part's final summary is kept under its scenario's JSON (runs and
-// seed included), so a change of inputs recomputes only the parts it changed.
+// run. A part's final summary is kept under its scenario (the plan's `key`:
+// its JSON, runs and seed included, a recording's samples as their count and
+// hash), so a change of inputs recomputes only the parts it changed.
 //
 // Cancel: callers pass {signal} (an AbortSignal); aborting terminates every
 // worker at once (requests in flight reject with the signal's reason, an
@@ -29,7 +30,8 @@
  * @typedef {{job: number, start: number, end: number, steps: number}} Task runs start..end of job `job` (`steps` run-steps)
  * @typedef {(done: number, total: number) => void} Progress run-steps done of the total
  * @typedef {{signal?: AbortSignal, onProgress?: Progress}} RunOptions
- * @typedef {{kind: string, name: string, runs: number, scenario: any}} PlanPart
+ * @typedef {{kind: string, name: string, runs: number, noise: any, key: string}} PlanPart `key`: the part's
+ *   scenario for the cache (a recording's samples as their count and hash: src/wasm/simulation.rs part_key)
  * @typedef {{scenario: any, samples: number, fs: number, duration: number, parts: PlanPart[]}} Plan the 'plan' answer
  * @typedef {{first_run: number, count: number, curve_len: number, metrics: Float64Array, curves: Float64Array,
  *   tilt_metrics?: Float64Array, heading_metrics?: Float64Array, tilt_curves?: Float64Array,
@@ -362,7 +364,7 @@ export class Pool {
    */
   simulate(scenario, plan, { signal, onProgress, onEstimate } = {}) {
     return this.#abortable(signal, async () => {
-      const keys = plan.parts.map((p) => JSON.stringify(p.scenario));
+      const keys = plan.parts.map((p) => p.key);
       /** @type {any[]} */
       const out = keys.map((k) => this.cache.get(k));
       out.forEach((s, i) => s && onEstimate?.(i, s, true));
