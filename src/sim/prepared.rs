@@ -40,8 +40,9 @@ pub struct Prepared {
     measurement: Option<MeasurementStage>,
     isa: Isa, // the kernel's instruction set (the numbers do not depend on it)
     /// Samples beyond the full scale ([`MeasurementStage::clips`]), None
-    /// without a full scale: counted by the first summary, since a pass
-    /// over a long built-in model costs more than a short simulation.
+    /// without a full scale: counted by the first summary, the only reader,
+    /// so preparing a part (in each worker, at each search step) does not
+    /// pass over the signal for it.
     clipped_samples: OnceLock<Option<u64>>,
     /// The world's vertical (up) in the sensor frame at t = 0, unit: the
     /// runs are also split into tilt and heading.
