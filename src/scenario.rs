@@ -138,6 +138,13 @@ impl Scenario {
         self.signal.build(self.duration, self.fs)
     }
 
+    /// As [`Scenario::build_signal`], moving a recording's samples into the
+    /// signal ([`SignalSource::take_signal`]): the scenario keeps none.
+    pub fn take_signal(&mut self) -> Result<Signal> {
+        self.validate()?;
+        self.signal.take_signal(self.duration, self.fs)
+    }
+
     /// Builds the signal and prepares the simulation.
     pub fn prepare(&self) -> Result<Prepared> {
         let signal = self.build_signal()?;
@@ -198,14 +205,17 @@ impl Scenario {
         let model = self.noise_model(fs)?;
         Ok(Part::split(model)
             .into_iter()
-            .map(|(part, noise)| {
-                let sc = Scenario {
-                    noise: noise.into(),
-                    ..self.clone()
-                };
-                (part, sc)
-            })
+            .map(|(part, noise)| (part, self.with_noise(noise)))
             .collect())
+    }
+
+    /// This scenario with `noise` in place of its own (a part of its
+    /// [`Scenario::breakdown`]).
+    pub fn with_noise(&self, noise: NoiseModel) -> Scenario {
+        Scenario {
+            noise: noise.into(),
+            ..self.clone()
+        }
     }
 }
 

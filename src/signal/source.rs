@@ -107,13 +107,34 @@ impl SignalSource {
                 fs: rate,
                 omega,
                 stride_average,
-            } => {
-                if omega.is_empty() {
-                    return Err(Error::signal("`samples.omega` is empty"));
-                }
-                let rec = Signal::from_samples(*rate, omega.clone())?;
-                stride_averaged(rec, *stride_average, duration, fs)
-            }
+            } => samples_signal(*rate, omega.clone(), *stride_average, duration, fs),
+        }
+    }
+
+    /// As [`SignalSource::build`], moving explicit samples into the signal
+    /// instead of copying them (`self` keeps an empty `omega`): a recording
+    /// held once.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use gyrodrift::signal::SignalSource;
+    /// use nalgebra::Vector3;
+    /// let omega = (0..5).map(|k| Vector3::new(0.0, 0.1 * k as f64, 1.0)).collect();
+    /// let mut src = SignalSource::Samples { fs: 100.0, omega, stride_average: false };
+    /// let built = src.build(None, None).unwrap();
+    /// let taken = src.take_signal(None, None).unwrap();
+    /// assert_eq!((taken.len(), taken.sample(3)), (built.len(), built.sample(3)));
+    /// assert!(matches!(src, SignalSource::Samples { omega, .. } if omega.is_empty()));
+    /// ```
+    pub fn take_signal(&mut self, duration: Option<f64>, fs: Option<f64>) -> Result<Signal> {
+        match self {
+            SignalSource::Samples {
+                fs: rate,
+                omega,
+                stride_average,
+            } => samples_signal(*rate, std::mem::take(omega), *stride_average, duration, fs),
+            _ => self.build(duration, fs),
         }
     }
 
@@ -153,6 +174,26 @@ impl SignalSource {
             } => format!("typical stride of recording {path}"),
         }
     }
+}
+
+/// Explicit samples `omega` (rad/s) at `rate` (Hz) as a signal, through
+/// [`stride_averaged`].
+fn samples_signal(
+    rate: f64,
+    omega: Vec<Vector3<f64>>,
+    stride_average: bool,
+    duration: Option<f64>,
+    fs: Option<f64>,
+) -> Result<Signal> {
+    if omega.is_empty() {
+        return Err(Error::signal("`samples.omega` is empty"));
+    }
+    stride_averaged(
+        Signal::from_samples(rate, omega)?,
+        stride_average,
+        duration,
+        fs,
+    )
 }
 
 /// A recording as it is, or (`average`) its typical stride resynthesised
