@@ -18,20 +18,87 @@
 //! its partials carry the split's per-run metrics and curves beside θ's, and
 //! its summaries gain `tilt` and `heading`, as the CLI's JSON.
 
-use super::marshal::{from_js, get_f64s, get_num, to_js, usage, Obj, OrJs};
-use crate::scenario::{NoiseInput, Scenario};
-use crate::signal::SignalSource;
+use super::marshal::{from_js, get_f64s, get_num, js_error, to_js, usage, Obj, OrJs};
+use crate::noise::NoiseModel;
+use crate::scenario::{NoiseInput, Part, Scenario};
+use crate::signal::{Signal, SignalSource};
 use crate::sim::split::SplitRuns;
 use crate::sim::{Prepared, RunMetrics, RunSet};
-use js_sys::{Array, Function};
+use js_sys::{Array, Float64Array, Function, Object, Reflect};
+use nalgebra::Vector3;
 use serde::Serialize;
 use std::hash::{DefaultHasher, Hasher};
 use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
 
+/// A scenario as the CLI reads it, validated. A recording's
+/// `signal.samples.omega` may also be one Float64Array (x, y, z per
+/// sample, rad/s): the page sends its workers a recording so, as a
+/// structured clone of one buffer costs a copy, of a million small arrays
+/// a second (and serde a fifth of one to read them back).
 pub(crate) fn scenario_from(value: JsValue) -> Result<Scenario, JsValue> {
-    let sc: Scenario = from_js(value, "scenario", false)?;
+    let (value, flat) = take_flat_samples(value)?;
+    let mut sc: Scenario = from_js(value, "scenario", false)?;
+    if let (Some(flat), SignalSource::Samples { omega, .. }) = (flat, &mut sc.signal) {
+        *omega = flat;
+    }
     sc.validate().js()?;
     Ok(sc)
+}
+
+/// ω_k, rad/s.
+type Samples = Vec<Vector3<f64>>;
+
+/// `value` with a Float64Array at `signal.samples.omega` replaced by `[]`
+/// (in a shallow copy: the caller's object is left as it was), and those
+/// samples; `value` itself and None when it holds no such array.
+fn take_flat_samples(value: JsValue) -> Result<(JsValue, Option<Samples>), JsValue> {
+    let field = |obj: &JsValue, key: &str| -> Result<JsValue, JsValue> {
+        if obj.is_object() {
+            Reflect::get(obj, &key.into())
+        } else {
+            Ok(JsValue::UNDEFINED)
+        }
+    };
+    let signal = field(&value, "signal")?;
+    let samples = field(&signal, "samples")?;
+    let omega = field(&samples, "omega")?;
+    if !omega.is_instance_of::<Float64Array>() {
+        return Ok((value, None));
+    }
+    let omega = samples_from_flat(&Float64Array::from(omega))?;
+    let with = |obj: &JsValue, key: &str, v: &JsValue| -> Result<JsValue, JsValue> {
+        let copy = Object::assign(&Object::new(), obj.unchecked_ref());
+        Reflect::set(&copy, &key.into(), v)?;
+        Ok(copy.into())
+    };
+    let samples = with(&samples, "omega", &Array::new())?;
+    let signal = with(&signal, "samples", &samples)?;
+    let value = with(&value, "signal", &signal)?;
+    Ok((value, Some(omega)))
+}
+
+/// Samples from x, y, z per sample, copied a few thousand at a time (not
+/// the whole array at once and then again as vectors).
+fn samples_from_flat(flat: &Float64Array) -> Result<Samples, JsValue> {
+    let len = flat.length() as usize;
+    if !len.is_multiple_of(3) {
+        let mut e = crate::Error::signal(format!(
+            "`samples.omega` as a Float64Array holds x, y, z per sample: {len} values are not a \
+             whole number of samples"
+        ));
+        e.field = Some("signal.samples.omega".into());
+        return Err(js_error(&e));
+    }
+    let mut out = Vec::with_capacity(len / 3);
+    let mut buf = [0.0; 3 * 1024];
+    for a in (0..len).step_by(buf.len()) {
+        let b = (a + buf.len()).min(len);
+        let chunk = &mut buf[..b - a];
+        flat.subarray(a as u32, b as u32).copy_to(chunk);
+        out.extend(chunk.chunks_exact(3).map(Vector3::from_column_slice));
+    }
+    Ok(out)
 }
 
 #[derive(Serialize)]
@@ -52,42 +119,31 @@ struct Plan {
     parts: Vec<PartPlan>,
 }
 
-fn part(sc: &Scenario, index: usize) -> Result<Scenario, JsValue> {
-    let mut parts = sc.breakdown().js()?;
-    if index >= parts.len() {
-        return Err(usage(format!(
-            "part {index} does not exist: the scenario has {} parts",
-            parts.len()
-        )));
-    }
-    Ok(parts.swap_remove(index).1)
-}
-
 /// Validates `scenario` and lists its parts in the order of
 /// `Scenario::breakdown` (each error type alone, then combined), each with
-/// its effective number of runs.
+/// its effective number of runs. The echoed scenario leaves a recording's
+/// samples out (`omega: []`): the caller sent them, and they would cost
+/// more to send back than the plan itself.
 #[wasm_bindgen]
 pub fn plan(scenario: JsValue) -> Result<JsValue, JsValue> {
-    let sc = scenario_from(scenario)?;
-    let signal = sc.build_signal().js()?;
-    sc.check_work(&signal).js()?;
-    let samples = samples_fingerprint(&sc.signal);
+    let b = Breakdown::new(scenario)?;
+    b.scenario.check_work(&b.signal).js()?;
     let mut parts = Vec::new();
-    for (kind, s) in sc.breakdown().js()? {
-        let model = s.noise_model(signal.fs()).js()?;
+    for (i, (kind, noise)) in b.parts.iter().enumerate() {
+        let s = b.part(i)?;
         parts.push(PartPlan {
             kind: kind.code(),
             name: kind.name(),
-            runs: model.effective_runs(s.runs),
-            noise: s.noise.clone(),
-            key: part_key(s, samples.as_deref())?,
+            runs: noise.effective_runs(s.runs),
+            key: part_key(&s, b.samples.as_deref())?,
+            noise: s.noise,
         });
     }
     to_js(&Plan {
-        scenario: sc.clone(),
-        samples: signal.len(),
-        fs: signal.fs(),
-        duration: signal.duration(),
+        scenario: b.scenario.clone(),
+        samples: b.signal.len(),
+        fs: b.signal.fs(),
+        duration: b.signal.duration(),
         parts,
     })
 }
@@ -106,13 +162,10 @@ fn samples_fingerprint(signal: &SignalSource) -> Option<String> {
 }
 
 /// The key the page caches a part's summary under: the part's scenario as
-/// JSON, a recording's samples replaced by their `fingerprint` (as JSON
-/// they are megabytes per part, which the page would copy and compare).
-fn part_key(mut sc: Scenario, fingerprint: Option<&str>) -> Result<String, JsValue> {
-    if let SignalSource::Samples { omega, .. } = &mut sc.signal {
-        *omega = Vec::new();
-    }
-    serde_json::to_string(&(fingerprint, &sc)).map_err(|e| usage(e.to_string()))
+/// JSON (a recording's samples left out) and the samples' `fingerprint` (as
+/// JSON they are megabytes per part, which the page would copy and compare).
+fn part_key(sc: &Scenario, fingerprint: Option<&str>) -> Result<String, JsValue> {
+    serde_json::to_string(&(fingerprint, sc)).map_err(|e| usage(e.to_string()))
 }
 
 /// The world's vertical read from the page's text, `X,Y,Z` (any length) or
@@ -148,9 +201,102 @@ pub fn signal_preview(scenario: JsValue, max_points: usize) -> Result<JsValue, J
         .done())
 }
 
-/// One part of a scenario made ready in a worker: the signal and the
-/// ideal increments are computed once, then any range of runs can be
-/// simulated.
+/// A scenario read and its signal built once, in a worker, for the
+/// simulations and summaries of its parts (`Scenario::breakdown`'s, in its
+/// order). The parts share the signal: a recording's samples are held once.
+///
+/// ```text
+/// new Breakdown(scenario) ─► simulation(part) ─► Simulation ─► simulate(a, b, progress)
+///                         ─► summarize(part, partials) / estimate(part, partials)
+/// ```
+#[wasm_bindgen]
+pub struct Breakdown {
+    scenario: Scenario, // as read, a recording's samples moved into `signal`
+    signal: Signal,
+    samples: Option<String>, // a recording's samples_fingerprint
+    parts: Vec<(Part, NoiseModel)>,
+}
+
+#[wasm_bindgen]
+impl Breakdown {
+    /// Reads and validates `scenario` (see `scenario_from`), builds its
+    /// signal and resolves its parts' noise at the signal's rate.
+    #[wasm_bindgen(constructor)]
+    pub fn new(scenario: JsValue) -> Result<Breakdown, JsValue> {
+        let mut scenario = scenario_from(scenario)?;
+        let samples = samples_fingerprint(&scenario.signal);
+        let signal = scenario.take_signal().js()?;
+        let parts = Part::split(scenario.noise_model(signal.fs()).js()?);
+        Ok(Breakdown {
+            scenario,
+            signal,
+            samples,
+            parts,
+        })
+    }
+
+    /// Number of parts.
+    #[wasm_bindgen(getter)]
+    pub fn parts(&self) -> usize {
+        self.parts.len()
+    }
+
+    /// Part `index` made ready to simulate.
+    pub fn simulation(&self, index: usize) -> Result<Simulation, JsValue> {
+        let s = self.part(index)?;
+        let prepared = s.prepare_with(&self.signal).js()?;
+        let runs = prepared.effective_runs(s.runs);
+        Ok(Simulation { prepared, runs })
+    }
+
+    /// Merges the partial results of part `index` (any order; they must
+    /// tile the part's runs 0..runs) and summarises them in degrees,
+    /// exactly as the CLI does.
+    pub fn summarize(&self, index: usize, partials: Array) -> Result<JsValue, JsValue> {
+        self.summarize_prefix(index, partials, true)
+    }
+
+    /// As [`Breakdown::summarize`] for the first runs 0..r (r ≤ the part's
+    /// runs): a progressive estimate, whose `runs` is r (standard error of
+    /// a mean: sd/√r).
+    pub fn estimate(&self, index: usize, partials: Array) -> Result<JsValue, JsValue> {
+        self.summarize_prefix(index, partials, false)
+    }
+}
+
+impl Breakdown {
+    /// Part `index`'s scenario (without a recording's samples).
+    fn part(&self, index: usize) -> Result<Scenario, JsValue> {
+        let Some((_, noise)) = self.parts.get(index) else {
+            return Err(usage(format!(
+                "part {index} does not exist: the scenario has {} parts",
+                self.parts.len()
+            )));
+        };
+        Ok(self.scenario.with_noise(noise.clone()))
+    }
+
+    fn summarize_prefix(
+        &self,
+        index: usize,
+        partials: Array,
+        all: bool,
+    ) -> Result<JsValue, JsValue> {
+        let s = self.part(index)?;
+        let p = s.prepare_with(&self.signal).js()?;
+        let parts = partials
+            .iter()
+            .map(|v| partial_from_js(&v))
+            .collect::<Result<Vec<_>, _>>()?;
+        let set = RunSet::merge(parts).js()?;
+        check_prefix(&set, p.effective_runs(s.runs), all)?;
+        check_split(&set, p.vertical().is_some())?;
+        to_js(&p.summarize(&set))
+    }
+}
+
+/// One part of a scenario made ready in a worker ([`Breakdown::simulation`]):
+/// any range of its runs can be simulated.
 #[wasm_bindgen]
 pub struct Simulation {
     prepared: Prepared,
@@ -159,15 +305,6 @@ pub struct Simulation {
 
 #[wasm_bindgen]
 impl Simulation {
-    /// Prepares part `index` of `scenario`'s breakdown.
-    #[wasm_bindgen(constructor)]
-    pub fn new(scenario: JsValue, index: usize) -> Result<Simulation, JsValue> {
-        let s = part(&scenario_from(scenario)?, index)?;
-        let prepared = s.prepare().js()?;
-        let runs = prepared.effective_runs(s.runs);
-        Ok(Simulation { prepared, runs })
-    }
-
     /// Effective number of runs of this part.
     #[wasm_bindgen(getter)]
     pub fn runs(&self) -> f64 {
@@ -205,40 +342,6 @@ impl Simulation {
             .simulate(start as u64..end as u64, &mut report);
         partial_to_js(&set)
     }
-}
-
-/// Merges the partial results of part `index` (any order; they must tile
-/// the part's runs 0..runs) and summarises them in degrees, exactly as the
-/// CLI does.
-#[wasm_bindgen]
-pub fn summarize(scenario: JsValue, index: usize, partials: Array) -> Result<JsValue, JsValue> {
-    summarize_prefix(scenario, index, partials, true)
-}
-
-/// As [`summarize`] for the first runs 0..r (r ≤ the part's runs): a
-/// progressive estimate, whose `runs` is r (standard error of a mean:
-/// sd/√r).
-#[wasm_bindgen]
-pub fn estimate(scenario: JsValue, index: usize, partials: Array) -> Result<JsValue, JsValue> {
-    summarize_prefix(scenario, index, partials, false)
-}
-
-fn summarize_prefix(
-    scenario: JsValue,
-    index: usize,
-    partials: Array,
-    all: bool,
-) -> Result<JsValue, JsValue> {
-    let s = part(&scenario_from(scenario)?, index)?;
-    let p = s.prepare().js()?;
-    let parts = partials
-        .iter()
-        .map(|v| partial_from_js(&v))
-        .collect::<Result<Vec<_>, _>>()?;
-    let set = RunSet::merge(parts).js()?;
-    check_prefix(&set, p.effective_runs(s.runs), all)?;
-    check_split(&set, p.vertical().is_some())?;
-    to_js(&p.summarize(&set))
 }
 
 /// An error unless `set` covers the runs 0..r, r ≤ `runs` (= `runs` when `all`).
@@ -416,15 +519,20 @@ mod tests {
             .collect();
         assert_eq!(expected.len(), 5);
         for (i, want) in expected.iter().enumerate() {
-            let a = Simulation::new(js(&sc), i).unwrap();
-            let b = Simulation::new(js(&sc), i).unwrap();
+            let a = Breakdown::new(js(&sc)).unwrap().simulation(i).unwrap();
+            let b = Breakdown::new(js(&sc)).unwrap().simulation(i).unwrap();
             let n = a.runs();
             let cut = (n / 3.0).floor();
             let parts = Array::new();
             parts.push(&b.simulate(cut, n, None).unwrap());
             parts.push(&a.simulate(0.0, cut, None).unwrap());
-            let got: Summary =
-                serde_wasm_bindgen::from_value(summarize(js(&sc), i, parts).unwrap()).unwrap();
+            let got: Summary = serde_wasm_bindgen::from_value(
+                Breakdown::new(js(&sc))
+                    .unwrap()
+                    .summarize(i, parts)
+                    .unwrap(),
+            )
+            .unwrap();
             assert_eq!(&got, want, "part {i}");
         }
     }
@@ -498,6 +606,66 @@ mod tests {
         assert!(base.iter().all(|k| k.contains("5000 samples")), "{base:?}");
     }
 
+    /// A recording's samples read as one Float64Array (x, y, z per sample,
+    /// as the page sends them) give the scenario read from rows: the same
+    /// summaries, bit for bit; the caller's object keeps its array; a
+    /// length that is no whole number of samples is an error at the field.
+    #[wasm_bindgen_test]
+    fn flat_samples_read_as_rows() {
+        let omega: Vec<[f64; 3]> = (0..700)
+            .map(|k| [0.3, (k as f64 * 0.01).sin(), -0.1])
+            .collect();
+        let rows = Scenario::from_json(&format!(
+            r#"{{"signal": {{"samples": {{"fs": 100, "omega": {}}}}},
+                "noise": {{"white_noise": 0.01, "scale_factor": 0.01}}, "runs": 9, "seed": 3}}"#,
+            serde_json::to_string(&omega).unwrap()
+        ))
+        .unwrap();
+        let flat_js = || {
+            let v = js(&rows);
+            let samples = js_sys::Reflect::get(
+                &js_sys::Reflect::get(&v, &"signal".into()).unwrap(),
+                &"samples".into(),
+            )
+            .unwrap();
+            let flat: Vec<f64> = omega.iter().flatten().copied().collect();
+            js_sys::Reflect::set(&samples, &"omega".into(), &Float64Array::from(&flat[..]))
+                .unwrap();
+            (v, samples)
+        };
+        let summaries = |b: Breakdown| -> Vec<Summary> {
+            (0..b.parts())
+                .map(|i| {
+                    let sim = b.simulation(i).unwrap();
+                    let parts = Array::new();
+                    parts.push(&sim.simulate(0.0, sim.runs(), None).unwrap());
+                    serde_wasm_bindgen::from_value(b.summarize(i, parts).unwrap()).unwrap()
+                })
+                .collect()
+        };
+        let (v, samples) = flat_js();
+        let want = summaries(Breakdown::new(js(&rows)).unwrap());
+        assert_eq!(want.len(), 3);
+        assert_eq!(summaries(Breakdown::new(v.clone()).unwrap()), want);
+        let kept = js_sys::Reflect::get(&samples, &"omega".into()).unwrap();
+        assert_eq!(
+            Float64Array::from(kept).length(),
+            2100,
+            "the caller's array"
+        );
+        let (bad, samples) = flat_js();
+        js_sys::Reflect::set(
+            &samples,
+            &"omega".into(),
+            &Float64Array::new_with_length(2101),
+        )
+        .unwrap();
+        let e = plan(bad).err().unwrap();
+        let field = js_sys::Reflect::get(&e, &"field".into()).unwrap();
+        assert_eq!(field.as_string().as_deref(), Some("signal.samples.omega"));
+        assert!(message(e).contains("2101 values"));
+    }
+
     /// Bad input is an error naming the parameter (as a message and as the
     /// error's `field`), not a panic.
     #[wasm_bindgen_test]
@@ -511,10 +679,16 @@ mod tests {
         assert!(msg.contains("runs"), "{msg}");
         let e = plan(JsValue::from_str("not a scenario")).err().unwrap();
         assert!(message(e).contains("invalid scenario"));
-        let sim = Simulation::new(js(&scenario()), 4).unwrap();
+        let sim = Breakdown::new(js(&scenario()))
+            .unwrap()
+            .simulation(4)
+            .unwrap();
         let e = sim.simulate(0.0, 38.0, None).err().unwrap();
         assert!(message(e).contains("0..37"));
-        assert!(Simulation::new(js(&scenario()), 5).is_err());
+        assert!(Breakdown::new(js(&scenario()))
+            .unwrap()
+            .simulation(5)
+            .is_err());
     }
 
     /// With a vertical, every part's partials carry the split: ranges cut
@@ -535,7 +709,7 @@ mod tests {
                 "part {i}"
             );
             let sims: Vec<Simulation> = (0..3)
-                .map(|_| Simulation::new(js(&sc), i).unwrap())
+                .map(|_| Breakdown::new(js(&sc)).unwrap().simulation(i).unwrap())
                 .collect();
             let n = sims[0].runs();
             let (a, b) = ((n / 3.0).floor(), (2.0 * n / 3.0).floor());
@@ -543,15 +717,22 @@ mod tests {
             parts.push(&sims[2].simulate(b, n, None).unwrap());
             parts.push(&sims[0].simulate(0.0, a, None).unwrap());
             parts.push(&sims[1].simulate(a, b, None).unwrap());
-            let got: Summary =
-                serde_wasm_bindgen::from_value(summarize(js(&sc), i, parts).unwrap()).unwrap();
+            let got: Summary = serde_wasm_bindgen::from_value(
+                Breakdown::new(js(&sc))
+                    .unwrap()
+                    .summarize(i, parts)
+                    .unwrap(),
+            )
+            .unwrap();
             assert_eq!(got, want, "part {i}");
         }
-        let sim = Simulation::new(js(&sc), 4).unwrap();
+        let sim = Breakdown::new(js(&sc)).unwrap().simulation(4).unwrap();
         let parts = Array::new();
         parts.push(&sim.simulate(0.0, 13.0, None).unwrap());
-        let got: Summary =
-            serde_wasm_bindgen::from_value(estimate(js(&sc), 4, parts).unwrap()).unwrap();
+        let got: Summary = serde_wasm_bindgen::from_value(
+            Breakdown::new(js(&sc)).unwrap().estimate(4, parts).unwrap(),
+        )
+        .unwrap();
         let mut first = sc.breakdown().unwrap().swap_remove(4).1;
         first.runs = 13;
         assert_eq!(got, first.run().unwrap());
@@ -566,22 +747,34 @@ mod tests {
         let plain = scenario();
         let mut split = scenario();
         split.vertical = Some([0.0, 0.0, 1.0]);
-        let p = Simulation::new(js(&plain), 2)
+        let p = Breakdown::new(js(&plain))
+            .unwrap()
+            .simulation(2)
             .unwrap()
             .simulate(0.0, 37.0, None)
             .unwrap();
         assert!(!js_sys::Reflect::has(&p, &"tilt_metrics".into()).unwrap());
         let parts = Array::new();
         parts.push(&p);
-        let e = summarize(js(&split), 2, parts).err().unwrap();
+        let e = Breakdown::new(js(&split))
+            .unwrap()
+            .summarize(2, parts)
+            .err()
+            .unwrap();
         assert!(message(e).contains("lack tilt and heading"));
-        let q = Simulation::new(js(&split), 2)
+        let q = Breakdown::new(js(&split))
+            .unwrap()
+            .simulation(2)
             .unwrap()
             .simulate(0.0, 37.0, None)
             .unwrap();
         let parts = Array::new();
         parts.push(&q);
-        let e = summarize(js(&plain), 2, parts).err().unwrap();
+        let e = Breakdown::new(js(&plain))
+            .unwrap()
+            .summarize(2, parts)
+            .err()
+            .unwrap();
         assert!(message(e).contains("carry tilt and heading"));
     }
 
@@ -647,11 +840,13 @@ mod tests {
     #[wasm_bindgen_test]
     fn an_estimate_is_the_summary_of_its_first_runs() {
         let sc = scenario();
-        let sim = Simulation::new(js(&sc), 2).unwrap();
+        let sim = Breakdown::new(js(&sc)).unwrap().simulation(2).unwrap();
         let parts = Array::new();
         parts.push(&sim.simulate(0.0, 12.0, None).unwrap());
-        let got: Summary =
-            serde_wasm_bindgen::from_value(estimate(js(&sc), 2, parts).unwrap()).unwrap();
+        let got: Summary = serde_wasm_bindgen::from_value(
+            Breakdown::new(js(&sc)).unwrap().estimate(2, parts).unwrap(),
+        )
+        .unwrap();
         let mut first = sc.breakdown().unwrap().swap_remove(2).1;
         first.runs = 12;
         assert_eq!(got, first.run().unwrap());
@@ -659,18 +854,25 @@ mod tests {
         let parts = Array::new();
         parts.push(&sim.simulate(0.0, 38.0 - 1.0, None).unwrap());
         parts.push(&sim.simulate(0.0, 1.0, None).unwrap());
-        assert!(estimate(js(&sc), 2, parts).is_err(), "overlapping runs");
+        assert!(
+            Breakdown::new(js(&sc)).unwrap().estimate(2, parts).is_err(),
+            "overlapping runs"
+        );
     }
 
     /// Partial results that do not tile the runs are refused.
     #[wasm_bindgen_test]
     fn gaps_are_refused() {
         let sc = scenario();
-        let sim = Simulation::new(js(&sc), 2).unwrap();
+        let sim = Breakdown::new(js(&sc)).unwrap().simulation(2).unwrap();
         let parts = Array::new();
         parts.push(&sim.simulate(0.0, 10.0, None).unwrap());
         parts.push(&sim.simulate(11.0, 37.0, None).unwrap());
-        let e = summarize(js(&sc), 2, parts).err().unwrap();
+        let e = Breakdown::new(js(&sc))
+            .unwrap()
+            .summarize(2, parts)
+            .err()
+            .unwrap();
         assert!(message(e).contains("do not tile"));
     }
 }

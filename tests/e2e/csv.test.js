@@ -40,6 +40,11 @@ test('a CSV recording: detected columns, units and rate; the run equals the CLI 
       );
     }
   }
+  // The JSON download holds the samples (the core's plan leaves them out of
+  // its answer; the pool puts the page's back).
+  const [d] = await Promise.all([page.waitForEvent('download'), page.locator('#dl-json').click()]);
+  const saved = JSON.parse(readFileSync(await d.path(), 'utf8'));
+  assert.deepEqual(saved.scenario.signal.samples, JSON.parse(JSON.stringify(sc.signal.samples)));
   const ref = cli(sc);
   const shown = await rmsMeans(page);
   assert.deepEqual(Object.keys(shown).sort(), ['combined', 'rb', 'sf', 'wn']);

@@ -547,7 +547,7 @@ async function run() {
   const done = await controls.run(async (progress, signal) => {
     controls.phase('planning: the signal and the parts');
     /** @type {import('./pool.js').Plan} */
-    const plan = await p.one({ op: 'plan', scenario: sc }, { signal });
+    const plan = await p.plan(sc, { signal });
     const previewP = p.one({ op: 'preview', scenario: sc, points: 2000 }, { signal });
     controls.phase(
       `preparing ${plan.parts.length} part${plan.parts.length > 1 ? 's' : ''} of ${plan.samples} samples in ${p.size} worker${p.size > 1 ? 's' : ''}`,

@@ -81,11 +81,18 @@ export function pending() {
     : '';
 }
 
+/** Each recording's samples as rows, made once (the scenario is built on every input). @type {WeakMap<Float64Array, number[][]>} */
+const rowsOf = new WeakMap();
+
 /** The scenario's signal source for the imported recording. @param {Recording} c */
 export function source(c) {
-  const omega = new Array(c.omega.length / 3);
-  for (let k = 0; k < omega.length; k++)
-    omega[k] = [c.omega[3 * k], c.omega[3 * k + 1], c.omega[3 * k + 2]];
+  let omega = rowsOf.get(c.omega);
+  if (!omega) {
+    omega = new Array(c.omega.length / 3);
+    for (let k = 0; k < omega.length; k++)
+      omega[k] = [c.omega[3 * k], c.omega[3 * k + 1], c.omega[3 * k + 2]];
+    rowsOf.set(c.omega, omega);
+  }
   /** @type {{fs: number, omega: number[][], stride_average?: boolean}} */
   const samples = { fs: c.fs, omega };
   if (strideAverage()) samples.stride_average = true;

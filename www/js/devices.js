@@ -230,7 +230,7 @@ export function wire({ pool, movement, useDevice }) {
       /** @type {import('./pool.js').Plan[]} */
       const plans = [];
       for (const sc of input.scenarios)
-        plans.push(await p.one({ op: 'plan', scenario: sc }, { signal }));
+        plans.push(await p.plan(sc, { signal }));
       const steps = plans.map((pl) => pl.parts.reduce((a, part) => a + part.runs * pl.samples, 0));
       const total = steps.reduce((a, b) => a + b, 0);
       let before = 0;

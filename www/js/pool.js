@@ -135,6 +135,28 @@ const flat = (tasks) => new Float64Array(tasks.flatMap((t) => [t.job, t.start, t
 /** @param {Task[]} tasks */
 const steps = (tasks) => tasks.reduce((s, t) => s + t.steps, 0);
 
+/** Each recording's samples as one Float64Array, by the rows they were made from. @type {WeakMap<number[][], Float64Array>} */
+const flatSamples = new WeakMap();
+
+/**
+ * `scenario` as a worker takes it: a recording's samples (rows of x, y, z,
+ * rad/s, as the CLI reads them) as one Float64Array, which the worker
+ * receives as one copied buffer instead of a million small arrays
+ * (src/wasm/simulation.rs, scenario_from). Made once per recording.
+ * @param {any} scenario
+ */
+export function wire(scenario) {
+  const s = scenario?.signal?.samples;
+  if (!s || !Array.isArray(s.omega)) return scenario;
+  let flat = flatSamples.get(s.omega);
+  if (!flat) {
+    flat = new Float64Array(3 * s.omega.length);
+    s.omega.forEach((/** @type {number[]} */ w, /** @type {number} */ k) => flat?.set(w, 3 * k));
+    flatSamples.set(s.omega, flat);
+  }
+  return { ...scenario, signal: { ...scenario.signal, samples: { ...s, omega: flat } } };
+}
+
 /** One worker and its requests in flight. */
 class Member {
   /** @param {WebAssembly.Module} module */
@@ -188,7 +210,8 @@ class Member {
     const id = this.next++;
     return new Promise((resolve, reject) => {
       this.pending.set(id, { resolve, reject, onProgress });
-      this.worker.postMessage({ ...msg, id }, transfer);
+      const wired = 'scenario' in msg ? { scenario: wire(msg.scenario) } : {};
+      this.worker.postMessage({ ...msg, ...wired, id }, transfer);
     });
   }
 
@@ -328,6 +351,22 @@ export class Pool {
       const [m] = await this.start(signal);
       return m.request(msg);
     });
+  }
+
+  /**
+   * The plan of `scenario` (src/wasm/simulation.rs, plan): its parts, and
+   * the scenario as read with the defaults filled in, holding the
+   * recording's samples again (the core leaves them out of its answer).
+   * @param {any} scenario
+   * @param {{signal?: AbortSignal}} [options]
+   * @returns {Promise<Plan>}
+   */
+  async plan(scenario, options = {}) {
+    /** @type {Plan} */
+    const plan = await this.one({ op: 'plan', scenario }, options);
+    const samples = plan.scenario.signal.samples;
+    if (samples) samples.omega = scenario.signal.samples.omega;
+    return plan;
   }
 
   /**

@@ -29,8 +29,8 @@ import init, * as gd from '../pkg/gyrodrift.js';
 
 /** @type {Promise<void> | null} */
 let ready = null;
-/** The scenario of the last 'load'. @type {{key: string | null, scenario: any}} */
-let loaded = { key: null, scenario: null };
+/** The scenario of the last 'load', read and its signal built. @type {{key: string | null, breakdown: gd.Breakdown | null}} */
+let loaded = { key: null, breakdown: null };
 /** @type {{key: string | null, part: number, sim: gd.Simulation | null}} */
 let cached = { key: null, part: -1, sim: null };
 /** The study of the last 'studyLoad'. @type {{key: string | null, study: gd.Study | null}} */
@@ -42,17 +42,36 @@ function loadedStudy(key) {
   return study.study;
 }
 
+/** @param {string} key */
+function loadedBreakdown(key) {
+  if (loaded.key !== key || !loaded.breakdown) throw new Error(`scenario ${key} was not loaded`);
+  return loaded.breakdown;
+}
+
 /**
- * One Simulation (prepared signal) per part, kept while the worker runs that part's ranges.
+ * Replaces the loaded scenario (and frees the last one's simulation).
+ * @param {string} key
+ * @param {any} scenario
+ */
+function load(key, scenario) {
+  if (cached.sim) cached.sim.free();
+  cached = { key: null, part: -1, sim: null };
+  if (loaded.breakdown) loaded.breakdown.free();
+  loaded = { key: null, breakdown: null };
+  loaded = { key, breakdown: new gd.Breakdown(scenario) };
+}
+
+/**
+ * One Simulation (prepared part) at a time, kept while the worker runs that part's ranges.
  * @param {string} key
  * @param {number} part
  */
 function simulation(key, part) {
-  if (loaded.key !== key) throw new Error(`scenario ${key} was not loaded`);
+  const breakdown = loadedBreakdown(key);
   if (cached.key !== key || cached.part !== part || !cached.sim) {
     if (cached.sim) cached.sim.free();
     cached = { key, part, sim: null };
-    cached.sim = new gd.Simulation(loaded.scenario, part);
+    cached.sim = breakdown.simulation(part);
   }
   return cached.sim;
 }
@@ -87,7 +106,7 @@ function handle(m) {
       return [p, [p.t.buffer, p.x.buffer, p.y.buffer, p.z.buffer, p.norm.buffer]];
     }
     case 'load':
-      loaded = { key: m.key, scenario: m.scenario };
+      load(m.key, m.scenario);
       return [null, []];
     case 'simulate': {
       const r = simulation(m.key, m.part).simulate(m.start, m.end, throttledProgress(m.id));
@@ -98,11 +117,9 @@ function handle(m) {
       return [r, buffers];
     }
     case 'summarize':
-      if (loaded.key !== m.key) throw new Error(`scenario ${m.key} was not loaded`);
-      return [gd.summarize(loaded.scenario, m.part, m.partials), []];
+      return [loadedBreakdown(m.key).summarize(m.part, m.partials), []];
     case 'estimate':
-      if (loaded.key !== m.key) throw new Error(`scenario ${m.key} was not loaded`);
-      return [gd.estimate(loaded.scenario, m.part, m.partials), []];
+      return [loadedBreakdown(m.key).estimate(m.part, m.partials), []];
     case 'import': {
       const r = gd.importCsv(m.bytes, m.options, m.strides === true);
       return [r, [r.omega.buffer]];
