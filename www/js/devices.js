@@ -73,7 +73,11 @@ function columns(r, useDevice) {
   };
   return [
     { head: 'rank (median)', cell: (_, i) => el('td', [String(i + 1)]) },
-    { head: 'device', words: true, cell: (e) => el('th', [e.name], { scope: 'row' }) },
+    {
+      head: 'device',
+      words: true,
+      cell: (e) => el('th', [e.name], { scope: 'row', class: 'name' }),
+    },
     {
       head: 'median final θ, °',
       cell: (e) => el('td', [F.numberSpan(e.median_deg, '°', `dv-median-${e.device}`)]),
@@ -114,7 +118,7 @@ function show(out, r, useDevice) {
   const cols = columns(r, useDevice);
   /** @param {HTMLElement} cell @param {Column} c */
   const aligned = (cell, c) => {
-    if (c.words) cell.classList.add('words');
+    cell.classList.add(c.words ? 'words' : 'number');
     return cell;
   };
   const rows = r.by_median.map((id, i) => {
@@ -229,8 +233,7 @@ export function wire({ pool, movement, useDevice }) {
       controls.phase('planning');
       /** @type {import('./pool.js').Plan[]} */
       const plans = [];
-      for (const sc of input.scenarios)
-        plans.push(await p.plan(sc, { signal }));
+      for (const sc of input.scenarios) plans.push(await p.plan(sc, { signal }));
       const steps = plans.map((pl) => pl.parts.reduce((a, part) => a + part.runs * pl.samples, 0));
       const total = steps.reduce((a, b) => a + b, 0);
       let before = 0;
