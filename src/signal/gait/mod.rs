@@ -73,6 +73,7 @@ use crate::quat;
 use crate::stats::{percentile_sorted, Stats};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::f64::consts::PI;
 use std::ops::RangeInclusive;
 
@@ -392,39 +393,51 @@ pub fn detect_walking(s: &Signal) -> Vec<[usize; 2]> {
     stretches
 }
 
-/// Autocorrelation (mean-removed, per overlapping pair) of x at `lag`.
-fn autocorr(x: &[f64], lag: usize) -> f64 {
+/// `x` less its mean.
+fn centred(x: &[f64]) -> Vec<f64> {
     let m = x.iter().sum::<f64>() / x.len() as f64;
-    let n = x.len() - lag;
-    (0..n).map(|j| (x[j] - m) * (x[j + lag] - m)).sum::<f64>() / n as f64
+    x.iter().map(|v| v - m).collect()
 }
 
-/// Stride period (samples) of a walking part and each axis's power at it.
-fn period(part: &[Vector3<f64>], fs: f64) -> Option<(usize, [f64; 3])> {
+/// Autocorrelation (per overlapping pair) at `lag` of `d`, a series less
+/// its mean ([`centred`]). Summed in eight interleaved parts: one chain
+/// of additions waits on each one before it, and the stride period tries
+/// a thousand lags of a half-hour recording (only the lag chosen is kept,
+/// so the last bits of the sums do not reach a model).
+fn autocorr(d: &[f64], lag: usize) -> f64 {
+    let n = d.len() - lag;
+    let (a, b) = (d[..n].chunks_exact(8), d[lag..].chunks_exact(8));
+    let tail: f64 = a
+        .remainder()
+        .iter()
+        .zip(b.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    let mut parts = [0.0; 8];
+    for (x, y) in a.zip(b) {
+        for i in 0..8 {
+            parts[i] += x[i] * y[i];
+        }
+    }
+    (parts.iter().sum::<f64>() + tail) / n as f64
+}
+
+/// Stride period (samples) of a walking part.
+fn period(part: &[Vector3<f64>], fs: f64) -> Option<usize> {
     let lo = (STRIDE_RANGE[0] * fs).round().max(2.0) as usize;
     let hi = ((STRIDE_RANGE[1] * fs).round() as usize).min(part.len() / 2);
     if hi <= lo {
         return None;
     }
     let axes: Vec<Vec<f64>> = (0..3)
-        .map(|a| part.iter().map(|w| w[a]).collect())
-        .collect();
-    let ac: Vec<[f64; 3]> = (lo..=hi)
-        .map(|l| {
-            [
-                autocorr(&axes[0], l),
-                autocorr(&axes[1], l),
-                autocorr(&axes[2], l),
-            ]
-        })
+        .map(|a| centred(&part.iter().map(|w| w[a]).collect::<Vec<_>>()))
         .collect();
     // each axis's autocorrelation coefficient, summed: an axis that repeats
     // every step (vertical) and one that repeats every stride (mediolateral)
     // both count, so the stride — where all axes repeat — wins over the step
     let var: Vec<f64> = (0..3).map(|a| autocorr(&axes[a], 0).max(1e-300)).collect();
-    let total: Vec<f64> = ac
-        .iter()
-        .map(|a| (0..3).map(|k| a[k] / var[k]).sum())
+    let total: Vec<f64> = (lo..=hi)
+        .map(|l| (0..3).map(|a| autocorr(&axes[a], l) / var[a]).sum())
         .collect();
     // the shortest lag whose local peak of the summed autocorrelation is
     // within 10 % of the highest (a periodic signal peaks again at 2T, 3T)
@@ -434,7 +447,7 @@ fn period(part: &[Vector3<f64>], fs: f64) -> Option<(usize, [f64; 3])> {
         .collect();
     let best = peaks.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
     let &(i, _) = peaks.iter().find(|p| p.1 >= best - 0.1 * best.abs())?;
-    Some((lo + i, ac[i]))
+    Some(lo + i)
 }
 
 /// Centred moving mean of width w (samples), applied twice (a triangular
@@ -499,20 +512,46 @@ fn stride_bounds(y: &[f64], t: usize) -> Vec<[usize; 2]> {
         .collect()
 }
 
-/// DFT coefficients c_h, h = 0..=H, of one stride of one axis: (re, im).
-fn dft(x: &[f64], h_max: usize) -> Vec<(f64, f64)> {
-    let l = x.len() as f64;
-    (0..=h_max)
-        .map(|h| {
-            let (mut re, mut im) = (0.0, 0.0);
-            for (j, v) in x.iter().enumerate() {
-                let a = -2.0 * PI * (h * j) as f64 / l;
-                re += v * libm::cos(a);
-                im += v * libm::sin(a);
-            }
-            (re / l, im / l)
-        })
-        .collect()
+/// The DFT's e^{−2πi·h·j/L} for one stride length L (samples), h =
+/// 0..=H, j = 0..L, as (cos, sin): strides of a long walk share a few
+/// dozen lengths, so each length's table serves many strides.
+struct DftTable {
+    len: usize,
+    terms: Vec<Vec<(f64, f64)>>, // per h, per j
+}
+
+impl DftTable {
+    fn new(len: usize, h_max: usize) -> Self {
+        let l = len as f64;
+        let terms = (0..=h_max)
+            .map(|h| {
+                (0..len)
+                    .map(|j| {
+                        let a = -2.0 * PI * (h * j) as f64 / l;
+                        (libm::cos(a), libm::sin(a))
+                    })
+                    .collect()
+            })
+            .collect();
+        DftTable { len, terms }
+    }
+
+    /// DFT coefficients c_h, h = 0..=H, of one stride of one axis `x`
+    /// (`len` samples): (re, im).
+    fn dft(&self, x: impl Iterator<Item = f64> + Clone) -> Vec<(f64, f64)> {
+        let l = self.len as f64;
+        self.terms
+            .iter()
+            .map(|row| {
+                let (mut re, mut im) = (0.0, 0.0);
+                for (v, (cs, sn)) in x.clone().zip(row) {
+                    re += v * cs;
+                    im += v * sn;
+                }
+                (re / l, im / l)
+            })
+            .collect()
+    }
 }
 
 /// The DFT coefficients (re, im) of one stride, per axis, h = 0..=H (see [`dft`]).
@@ -528,26 +567,54 @@ fn rotate(c: &mut Harmonics, theta: f64) {
     }
 }
 
-/// The θ (rad, a 1/720-stride grid) that maximises the correlation of a
-/// stride with a reference: Σ_axes Σ_h Re(c_h·e^{i·h·θ}·conj(r_h)).
-fn best_shift(r: &Harmonics, c: &Harmonics) -> f64 {
-    let steps = 720;
-    (0..steps)
-        .map(|k| {
-            let th = 2.0 * PI * k as f64 / steps as f64;
-            let mut sum = 0.0;
-            for a in 0..3 {
-                for h in 1..c[a].len() {
-                    let (sn, cs) = (libm::sin(h as f64 * th), libm::cos(h as f64 * th));
-                    let (re, im) = (
-                        c[a][h].0 * cs - c[a][h].1 * sn,
-                        c[a][h].0 * sn + c[a][h].1 * cs,
-                    );
-                    sum += re * r[a][h].0 + im * r[a][h].1;
-                }
+/// The shifts [`best_shift`] tries, θ_k = 2πk/720 (rad), each with
+/// (sin h·θ_k, cos h·θ_k) for h = 0..=`hmax`: the same for every stride,
+/// so made once for them all.
+struct ShiftGrid {
+    theta: Vec<f64>,                 // rad
+    rotations: Vec<Vec<(f64, f64)>>, // per θ_k, per h: (sin, cos)
+}
+
+impl ShiftGrid {
+    const STEPS: usize = 720;
+
+    fn new(hmax: usize) -> Self {
+        let theta: Vec<f64> = (0..Self::STEPS)
+            .map(|k| 2.0 * PI * k as f64 / Self::STEPS as f64)
+            .collect();
+        let rotations = theta
+            .iter()
+            .map(|&th| {
+                (0..=hmax)
+                    .map(|h| (libm::sin(h as f64 * th), libm::cos(h as f64 * th)))
+                    .collect()
+            })
+            .collect();
+        ShiftGrid { theta, rotations }
+    }
+}
+
+/// The θ (rad, on `grid`) that maximises the correlation of a stride with
+/// a reference: Σ_axes Σ_h Re(c_h·e^{i·h·θ}·conj(r_h)).
+fn best_shift(grid: &ShiftGrid, r: &Harmonics, c: &Harmonics) -> f64 {
+    let correlation = |rot: &[(f64, f64)]| {
+        let mut sum = 0.0;
+        for a in 0..3 {
+            for h in 1..c[a].len() {
+                let (sn, cs) = rot[h];
+                let (re, im) = (
+                    c[a][h].0 * cs - c[a][h].1 * sn,
+                    c[a][h].0 * sn + c[a][h].1 * cs,
+                );
+                sum += re * r[a][h].0 + im * r[a][h].1;
             }
-            (th, sum)
-        })
+        }
+        sum
+    };
+    grid.theta
+        .iter()
+        .zip(&grid.rotations)
+        .map(|(&th, rot)| (th, correlation(rot)))
         .max_by(|x, y| x.1.total_cmp(&y.1))
         .map_or(0.0, |b| b.0)
 }
@@ -597,14 +664,23 @@ fn average_strides(strides: &[&[Vector3<f64>]], stride_time: f64, hmax: usize) -
 
 /// The harmonics of every stride and the sum of their means per axis, rad/s.
 fn stride_harmonics(strides: &[&[Vector3<f64>]], hmax: usize) -> (Vec<Harmonics>, [f64; 3]) {
-    let mut coef: Vec<Harmonics> = Vec::with_capacity(strides.len());
+    let mut by_len: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+    for (i, seg) in strides.iter().enumerate() {
+        by_len.entry(seg.len()).or_default().push(i);
+    }
+    let mut coef: Vec<Option<Harmonics>> = vec![None; strides.len()];
+    for (len, members) in by_len {
+        let table = DftTable::new(len, hmax);
+        for i in members {
+            coef[i] = Some([0, 1, 2].map(|a| table.dft(strides[i].iter().map(move |w| w[a]))));
+        }
+    }
+    let coef: Vec<Harmonics> = coef.into_iter().flatten().collect();
     let mut mean = [0.0; 3];
-    for seg in strides {
-        let c = [0, 1, 2].map(|a| dft(&seg.iter().map(|w| w[a]).collect::<Vec<_>>(), hmax));
+    for c in &coef {
         for a in 0..3 {
             mean[a] += c[a][0].0;
         }
-        coef.push(c);
     }
     (coef, mean)
 }
@@ -615,11 +691,12 @@ fn stride_harmonics(strides: &[&[Vector3<f64>]], hmax: usize) -> (Vec<Harmonics>
 /// then the mean of the aligned strides).
 /// Returns each stride's total shift θ (rad).
 fn align_in_time(coef: &mut [Harmonics], hmax: usize) -> Vec<f64> {
+    let grid = ShiftGrid::new(hmax);
     let mut reference = coef[0].clone();
     let mut shifts = vec![0.0; coef.len()];
     for _ in 0..2 {
         for (c, total) in coef.iter_mut().zip(shifts.iter_mut()) {
-            let th = best_shift(&reference, c);
+            let th = best_shift(&grid, &reference, c);
             rotate(c, th);
             *total += th;
         }
@@ -867,14 +944,14 @@ fn stride_periods(parts: &mut [Part]) -> [f64; 3] {
     for part in parts.iter_mut() {
         let [a, b] = part.range;
         let seg = &part.signal.samples()[a..b];
-        let Some((t, _)) = period(seg, part.signal.fs) else {
+        let Some(t) = period(seg, part.signal.fs) else {
             continue;
         };
         part.period = Some(t);
         for (k, pk) in power.iter_mut().enumerate() {
             let x: Vec<f64> = seg.iter().map(|w| w[k]).collect();
             let f = fundamental(&x, t);
-            let var = autocorr(&x, 0).max(1e-300);
+            let var = autocorr(&centred(&x), 0).max(1e-300);
             *pk += f.iter().map(|v| v * v).sum::<f64>() / f.len() as f64 / var;
         }
     }
@@ -1001,6 +1078,58 @@ fn closest_model(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A stride-like series: a few harmonics and a slow drift, not periodic in its length.
+    fn series(n: usize) -> Vec<f64> {
+        (0..n)
+            .map(|j| {
+                let t = j as f64 / 97.3;
+                0.4 + (2.0 * PI * t).sin() + 0.3 * (6.0 * PI * t + 0.5).cos() + 1e-3 * j as f64
+            })
+            .collect()
+    }
+
+    /// The DFT through a length's table is the direct sum, e^{−2πi·h·j/L}
+    /// evaluated term by term, to the bit; the shift grid's correlation
+    /// picks the shift the direct sines and cosines pick.
+    #[test]
+    fn tables_give_the_direct_sums_bits() {
+        let x = series(113);
+        let direct: Vec<(f64, f64)> = (0..=20)
+            .map(|h| {
+                let (mut re, mut im) = (0.0, 0.0);
+                for (j, v) in x.iter().enumerate() {
+                    let a = -2.0 * PI * (h * j) as f64 / 113.0;
+                    re += v * libm::cos(a);
+                    im += v * libm::sin(a);
+                }
+                (re / 113.0, im / 113.0)
+            })
+            .collect();
+        let table = DftTable::new(113, 20);
+        assert_eq!(table.dft(x.iter().copied()), direct);
+        let c: Harmonics = [direct.clone(), direct.clone(), direct];
+        let mut r = c.clone();
+        rotate(&mut r, 2.0 * PI * 123.0 / 720.0);
+        let got = best_shift(&ShiftGrid::new(20), &r, &c);
+        assert_eq!(got, 2.0 * PI * 123.0 / 720.0);
+    }
+
+    /// The autocorrelation summed in parts is the pairwise sum, to rounding
+    /// (relative 1e-12 over 10⁴ terms), at lags with and without a remainder.
+    #[test]
+    fn autocorrelation_in_parts_is_the_pairwise_sum() {
+        let d = centred(&series(10_003));
+        for lag in [0, 1, 7, 8, 500, 5001] {
+            let n = d.len() - lag;
+            let want = (0..n).map(|j| d[j] * d[j + lag]).sum::<f64>() / n as f64;
+            let got = autocorr(&d, lag);
+            assert!(
+                (got - want).abs() <= 1e-12 * want.abs().max(1e-3),
+                "lag {lag}: {got} vs {want}"
+            );
+        }
+    }
 
     #[test]
     fn resynthesis_reproduces_a_band_limited_stride() {
