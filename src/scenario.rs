@@ -229,7 +229,8 @@ impl Scenario {
 /// let p = Part::Alone(NoiseKind::WhiteNoise);
 /// assert_eq!(serde_json::to_string(&p).unwrap(), r#""wn""#);
 /// assert_eq!(serde_json::from_str::<Part>(r#""ms""#).unwrap(), Part::MeasurementStage);
-/// assert!(serde_json::from_str::<Part>(r#""xx""#).is_err());
+/// let e = serde_json::from_str::<Part>(r#""xx""#).unwrap_err();
+/// assert!(e.to_string().contains("expected rb, sf, wn, bi, ms or combined"), "{e}");
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(into = "String", try_from = "String")]
@@ -313,7 +314,13 @@ impl TryFrom<String> for Part {
 
     fn try_from(code: String) -> std::result::Result<Part, String> {
         Part::from_code(&code).ok_or_else(|| {
-            format!("unknown part `{code}`: expected rb, sf, wn, bi, ms or combined")
+            let codes: Vec<&str> = NoiseKind::ALL.iter().map(|k| k.code()).collect();
+            format!(
+                "unknown part `{code}`: expected {}, {} or {}",
+                codes.join(", "),
+                Part::MeasurementStage.code(),
+                Part::Combined.code()
+            )
         })
     }
 }
