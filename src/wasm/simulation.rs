@@ -498,6 +498,18 @@ mod tests {
         to_js(sc).unwrap()
     }
 
+    /// Part `i`'s summary of `partials`, read back (a fresh Breakdown, as the worker that summarises).
+    fn summarized(sc: &Scenario, i: usize, partials: Array) -> Summary {
+        let b = Breakdown::new(js(sc)).unwrap();
+        serde_wasm_bindgen::from_value(b.summarize(i, partials).unwrap()).unwrap()
+    }
+
+    /// Part `i`'s estimate from `partials`, read back.
+    fn estimated(sc: &Scenario, i: usize, partials: Array) -> Summary {
+        let b = Breakdown::new(js(sc)).unwrap();
+        serde_wasm_bindgen::from_value(b.estimate(i, partials).unwrap()).unwrap()
+    }
+
     fn message(e: JsValue) -> String {
         js_sys::Error::from(e).message().as_string().unwrap()
     }
@@ -526,13 +538,7 @@ mod tests {
             let parts = Array::new();
             parts.push(&b.simulate(cut, n, None).unwrap());
             parts.push(&a.simulate(0.0, cut, None).unwrap());
-            let got: Summary = serde_wasm_bindgen::from_value(
-                Breakdown::new(js(&sc))
-                    .unwrap()
-                    .summarize(i, parts)
-                    .unwrap(),
-            )
-            .unwrap();
+            let got = summarized(&sc, i, parts);
             assert_eq!(&got, want, "part {i}");
         }
     }
@@ -717,22 +723,13 @@ mod tests {
             parts.push(&sims[2].simulate(b, n, None).unwrap());
             parts.push(&sims[0].simulate(0.0, a, None).unwrap());
             parts.push(&sims[1].simulate(a, b, None).unwrap());
-            let got: Summary = serde_wasm_bindgen::from_value(
-                Breakdown::new(js(&sc))
-                    .unwrap()
-                    .summarize(i, parts)
-                    .unwrap(),
-            )
-            .unwrap();
+            let got = summarized(&sc, i, parts);
             assert_eq!(got, want, "part {i}");
         }
         let sim = Breakdown::new(js(&sc)).unwrap().simulation(4).unwrap();
         let parts = Array::new();
         parts.push(&sim.simulate(0.0, 13.0, None).unwrap());
-        let got: Summary = serde_wasm_bindgen::from_value(
-            Breakdown::new(js(&sc)).unwrap().estimate(4, parts).unwrap(),
-        )
-        .unwrap();
+        let got = estimated(&sc, 4, parts);
         let mut first = sc.breakdown().unwrap().swap_remove(4).1;
         first.runs = 13;
         assert_eq!(got, first.run().unwrap());
@@ -843,10 +840,7 @@ mod tests {
         let sim = Breakdown::new(js(&sc)).unwrap().simulation(2).unwrap();
         let parts = Array::new();
         parts.push(&sim.simulate(0.0, 12.0, None).unwrap());
-        let got: Summary = serde_wasm_bindgen::from_value(
-            Breakdown::new(js(&sc)).unwrap().estimate(2, parts).unwrap(),
-        )
-        .unwrap();
+        let got = estimated(&sc, 2, parts);
         let mut first = sc.breakdown().unwrap().swap_remove(2).1;
         first.runs = 12;
         assert_eq!(got, first.run().unwrap());
