@@ -3,7 +3,8 @@
 // samples, and a malformed file whose error names the line and column.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { open, sharedBrowser, runAndWait, rmsMeans, cli, root } from './browser.js';
 
@@ -82,6 +83,42 @@ test('a malformed CSV shows an error naming the line and the column', async () =
   await page.waitForFunction(() =>
     /choose or drop a CSV/.test(document.querySelector('[data-testid=error]').textContent),
   );
+  await page.close();
+  assert.deepEqual(problems, []);
+});
+
+test('a long import shows its size and can be cancelled; the next file then reads and runs', async () => {
+  // 1.2 M rows (≈ 80 MB): a few seconds of reading, time to press Cancel.
+  const big = path.join(mkdtempSync(path.join(tmpdir(), 'gd-')), 'long.csv');
+  const rows = ['t,wx,wy,wz'];
+  for (let k = 0; k < 1_200_000; k++) rows.push(`${k / 500},${Math.sin(k / 300)},0.1,-0.2`);
+  writeFileSync(big, rows.join('\n'));
+  const { page, problems } = await open(
+    env.browser.context,
+    `${env.server.url}#noise_mode=types&runs=40&bi_on=0`,
+  );
+  await page.evaluate(() => document.querySelector('input[name=sig_kind][value=csv]').click());
+  await page.getByTestId('csv-input').setInputFiles(big);
+  const cancel = page.getByTestId('csv-cancel');
+  await cancel.waitFor({ state: 'visible' });
+  assert.match(
+    await page.locator('#csv-status').textContent(),
+    /reading long\.csv \(\d+\.?\d* MB\)…/,
+  );
+  await cancel.click();
+  await page.locator('#csv-status').getByText('Reading long.csv was cancelled').waitFor();
+  assert.equal(await cancel.isHidden(), true);
+  assert.equal(await page.getByTestId('csv-error').isHidden(), true);
+  // Nothing was loaded: Run says the file did not import.
+  await page.getByTestId('run').click();
+  await page.waitForFunction(() =>
+    /long\.csv did not import yet/.test(document.querySelector('[data-testid=error]').textContent),
+  );
+  // The next file reads and runs (the pool's workers were not stopped with the import's).
+  await page.getByTestId('csv-input').setInputFiles(fixture('walk_dps.csv'));
+  await page.locator('#csv-preview').getByText('1000 samples').waitFor();
+  await runAndWait(page);
+  assert.match(await page.getByTestId('headline').textContent(), /After 10 s/);
   await page.close();
   assert.deepEqual(problems, []);
 });

@@ -16,7 +16,7 @@
 // `field` (an import option) marks the control that answers it; errors stay
 // in the panel, and are focused only when they follow the choice of a file.
 
-import { $, byId, fields, errorField, errorMessage } from './form.js';
+import { $, byId, fields, errorField, errorMessage, fmt } from './form.js';
 import { importChart } from './charts.js';
 
 /**
@@ -45,6 +45,8 @@ let answers = {};
 let failure = null;
 /** Imports started: an answer that arrives after a newer request is dropped. */
 let requests = 0;
+/** The import in flight (a newer one or Cancel aborts it). @type {AbortController | null} */
+let importing = null;
 /** The gyro-column selects were asked for. */
 let choosingGyro = false;
 
@@ -136,6 +138,20 @@ function build(panel) {
   const gyro = ['x', 'y', 'z'].map((a) =>
     field(`gyro ${a} column`, sel(`csv-gyro-${a}`, 'gyro_cols'), `The file's column of ω${a}.`),
   );
+  // Beside the panel, not in it: the panel shows once a file has imported,
+  // and the first reading of a large one takes seconds.
+  panel.before(
+    h(
+      'div',
+      { class: 'row' },
+      h('p', { id: 'csv-status', role: 'status', class: 'help' }),
+      h(
+        'button',
+        { type: 'button', id: 'csv-cancel', testid: 'csv-cancel', hidden: true },
+        'Cancel reading',
+      ),
+    ),
+  );
   panel.replaceChildren(
     h('div', {
       id: 'csv-error',
@@ -145,7 +161,6 @@ function build(panel) {
       tabindex: '-1',
       hidden: true,
     }),
-    h('p', { id: 'csv-status', role: 'status', class: 'help' }),
     h(
       'div',
       { class: 'row' },
@@ -217,12 +232,42 @@ function importOptions() {
 /**
  * Imports with the accelerometer asked for (the vertical from its first
  * still second); a file without accelerometer columns imports all the same,
- * its `vertical_from` saying why there is no vertical.
+ * its `vertical_from` saying why there is no vertical. In a worker of its
+ * own: cancelling stops it alone, and its memory goes with it.
  * @param {Uint8Array} bytes
+ * @param {AbortSignal} signal
  */
-function importRecording(bytes) {
+function importRecording(bytes, signal) {
   const options = { ...importOptions(), accelerometer: true };
-  return hooks.pool().one({ op: 'import', bytes, options, strides: true });
+  return hooks.pool().alone({ op: 'import', bytes, options, strides: true }, { signal });
+}
+
+/**
+ * Says that `name` (`size` bytes) is being read, with the seconds it has
+ * taken after the first, and shows Cancel, which aborts `ctl`; returns
+ * what hides them again.
+ * @param {string} name
+ * @param {number} size
+ * @param {AbortController} ctl
+ */
+function showReading(name, size, ctl) {
+  const status = $('csv-status');
+  const cancel = $('csv-cancel');
+  const what = `reading ${name} (${fmt(size / 1e6)} MB)…`;
+  const t0 = performance.now();
+  status.textContent = what;
+  cancel.hidden = false;
+  cancel.onclick = () => ctl.abort();
+  const tick = setInterval(() => {
+    status.textContent = `${what} ${Math.floor((performance.now() - t0) / 1000)} s`;
+  }, 1000);
+  return () => {
+    clearInterval(tick);
+    if (importing === ctl) {
+      cancel.hidden = true;
+      cancel.onclick = null;
+    }
+  };
 }
 
 /**
@@ -234,10 +279,13 @@ async function load(focus) {
   if (!file) return;
   const { name, bytes } = file;
   const mine = ++requests;
-  const status = $('csv-status');
-  status.textContent = `reading ${name}…`;
+  importing?.abort();
+  const ctl = new AbortController();
+  importing = ctl;
+  const reading = showReading(name, bytes.length, ctl);
+  let stopped = false;
   try {
-    const r = await importRecording(bytes);
+    const r = await importRecording(bytes, ctl.signal);
     if (mine !== requests) return;
     const { report, fs, omega, strides, vertical, vertical_from } = r;
     loaded = { name, bytes, report, fs, omega, strides, vertical, vertical_from };
@@ -246,7 +294,8 @@ async function load(focus) {
   } catch (e) {
     if (mine !== requests) return;
     loaded = null;
-    failure = e;
+    stopped = ctl.signal.aborted;
+    failure = stopped ? null : e;
     if (!layout) {
       try {
         layout = await hooks.pool().one({ op: 'columns', bytes });
@@ -255,8 +304,12 @@ async function load(focus) {
       }
     }
     if (mine !== requests) return;
+  } finally {
+    reading();
   }
-  status.textContent = '';
+  $('csv-status').textContent = stopped
+    ? `Reading ${name} was cancelled: choose the file again, or change an answer below, to read it.`
+    : '';
   render();
   hooks.onLoaded(); // shows the recording's part of the form
   showError(failure, focus);

@@ -354,6 +354,28 @@ export class Pool {
   }
 
   /**
+   * One request in a worker of its own, stopped once it answers: a large
+   * import grows a worker's memory (which never shrinks) to a few times the
+   * file, and aborting `signal` stops that worker alone, not the pool's
+   * runs.
+   * @param {Record<string, any>} msg
+   * @param {{signal?: AbortSignal}} [options]
+   */
+  async alone(msg, { signal } = {}) {
+    signal?.throwIfAborted();
+    const member = new Member(await wasmModule());
+    const onAbort = () => member.terminate(signal?.reason ?? abortError());
+    signal?.addEventListener('abort', onAbort, { once: true });
+    try {
+      await member.ready;
+      return await member.request(msg);
+    } finally {
+      signal?.removeEventListener('abort', onAbort);
+      member.terminate(abortError());
+    }
+  }
+
+  /**
    * The plan of `scenario` (src/wasm/simulation.rs, plan): its parts, and
    * the scenario as read with the defaults filled in, holding the
    * recording's samples again (the core leaves them out of its answer).
