@@ -1,14 +1,15 @@
-//! The calculator's simulation in workers: a scenario's parts planned on
-//! the main thread, ranges of runs simulated in any worker, the parts
-//! merged and summarised exactly as `gyrodrift simulate --breakdown`.
+//! The calculator's simulation in workers: a scenario's parts planned in
+//! one worker, ranges of runs simulated in any worker, the parts merged and
+//! summarised exactly as `gyrodrift simulate --breakdown`.
 //!
 //! ```text
-//! main thread: plan(scenario) ─► parts (each error type alone, the measurement stage, combined: Scenario::breakdown)
-//! worker:      new Simulation(scenario, part) (once per part) ─► simulate(a, b, progress)
-//!              ─► {first_run, count, curve_len, metrics: Float64Array, curves: Float64Array
-//!                  [, tilt_metrics, heading_metrics, tilt_curves, heading_curves]}  (the split: with a vertical only)
-//! one worker:  summarize(scenario, part, [partials…]) ─► RunSet::merge ─► Summary (degrees)
-//! (while the rest run: estimate(scenario, part, [partials of runs 0..r]) ─► Summary of r runs)
+//! plan(scenario) ─► parts (each error type alone, the measurement stage, combined: Scenario::breakdown)
+//! every worker: b = new Breakdown(scenario) (once per scenario: read, signal built)
+//! any worker:   b.simulation(part) (once per part) ─► simulate(a, b, progress)
+//!               ─► {first_run, count, curve_len, metrics: Float64Array, curves: Float64Array
+//!                   [, tilt_metrics, heading_metrics, tilt_curves, heading_curves]}  (the split: with a vertical only)
+//! one worker:   b.summarize(part, [partials…]) ─► RunSet::merge ─► Summary (degrees)
+//! (while the rest run: b.estimate(part, [partials of runs 0..r]) ─► Summary of r runs)
 //! ```
 //!
 //! Runs are summarised in run order, so the runs 0..r are themselves a
@@ -33,9 +34,9 @@ use wasm_bindgen::JsCast;
 
 /// A scenario as the CLI reads it, validated. A recording's
 /// `signal.samples.omega` may also be one Float64Array (x, y, z per
-/// sample, rad/s): the page sends its workers a recording so, as a
-/// structured clone of one buffer costs a copy, of a million small arrays
-/// a second (and serde a fifth of one to read them back).
+/// sample, rad/s), as the page sends a recording to its workers: a
+/// structured clone of one buffer is a copy, of 900,000 small arrays 0.4 s,
+/// and serde takes 0.2 s more to read them back.
 pub(crate) fn scenario_from(value: JsValue) -> Result<Scenario, JsValue> {
     let (value, flat) = take_flat_samples(value)?;
     let mut sc: Scenario = from_js(value, "scenario", false)?;

@@ -4,7 +4,7 @@
 //
 //   {id, op: 'plan',      scenario}                     → plan (parts, runs, samples)
 //   {id, op: 'preview',   scenario, points}             → signal for the chart
-//   {id, op: 'load',      key, scenario}                → keeps the scenario under `key`
+//   {id, op: 'load',      key, scenario}                → reads the scenario once (a Breakdown) under `key`
 //   {id, op: 'simulate',  key, part, start, end}        → partial runs (Float64Arrays, transferred;
 //                                                          with a vertical also tilt's and heading's)
 //   {id, op: 'summarize', key, part, partials}          → summary of one part (degrees)
