@@ -18,6 +18,7 @@
 
 import { $, byId, fields, errorField, errorMessage, fmt } from './form.js';
 import { importChart } from './charts.js';
+import { sameSamples } from './pool.js';
 
 /**
  * An imported recording: the file's name and bytes, the importer's report,
@@ -94,6 +95,7 @@ export function source(c) {
     for (let k = 0; k < omega.length; k++)
       omega[k] = [c.omega[3 * k], c.omega[3 * k + 1], c.omega[3 * k + 2]];
     rowsOf.set(c.omega, omega);
+    sameSamples(omega, c.omega);
   }
   /** @type {{fs: number, omega: number[][], stride_average?: boolean}} */
   const samples = { fs: c.fs, omega };

@@ -139,6 +139,16 @@ const steps = (tasks) => tasks.reduce((s, t) => s + t.steps, 0);
 const flatSamples = new WeakMap();
 
 /**
+ * Says that `flat` (x, y, z per sample) holds the samples `rows`, so that
+ * `wire` sends it instead of making another (the import's own array).
+ * @param {number[][]} rows
+ * @param {Float64Array} flat
+ */
+export function sameSamples(rows, flat) {
+  if (flat.length === 3 * rows.length) flatSamples.set(rows, flat);
+}
+
+/**
  * `scenario` as a worker takes it: a recording's samples (rows of x, y, z,
  * rad/s, as the CLI reads them) as one Float64Array, which the worker
  * receives as one copied buffer instead of a million small arrays
