@@ -23,10 +23,11 @@
 //!
 //! ```ignore
 //! // JavaScript (in a worker), after `await init()`:
-//! const plan = gd.plan(scenario);                     // {parts: [{kind, runs, samples, fs}], …}
-//! const sim = new gd.Simulation(scenario, 0);
+//! const plan = gd.plan(scenario);                     // {parts: [{kind, name, runs, noise, key}], samples, fs, …}
+//! const breakdown = new gd.Breakdown(scenario);      // once per scenario (a recording read once)
+//! const sim = breakdown.simulation(0);
 //! const part = sim.simulate(0, 100, done => postMessage({done}));
-//! const summary = gd.summarize(scenario, 0, [part]);  // degrees, as the CLI's JSON
+//! const summary = breakdown.summarize(0, [part]);    // degrees, as the CLI's JSON
 //! ```
 
 mod answer;

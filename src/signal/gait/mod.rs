@@ -554,7 +554,7 @@ impl DftTable {
     }
 }
 
-/// The DFT coefficients (re, im) of one stride, per axis, h = 0..=H (see [`dft`]).
+/// The DFT coefficients (re, im) of one stride, per axis, h = 0..=H (see [`DftTable::dft`]).
 type Harmonics = [Vec<(f64, f64)>; 3];
 
 /// Coefficients of a stride whose time origin moves by θ/(2π) of a stride: c_h·e^{i·h·θ}.
