@@ -28,6 +28,7 @@ use crate::sim::{Prepared, RunMetrics, RunSet};
 use js_sys::{Array, Float64Array, Function, Object, Reflect};
 use nalgebra::Vector3;
 use serde::Serialize;
+use std::cell::OnceCell;
 use std::hash::{DefaultHasher, Hasher};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
@@ -216,6 +217,7 @@ pub struct Breakdown {
     signal: Signal,
     samples: Option<String>, // a recording's samples_fingerprint
     parts: Vec<(Part, NoiseModel)>,
+    prepared: Vec<OnceCell<Prepared>>, // per part, made when first asked for
 }
 
 #[wasm_bindgen]
@@ -228,11 +230,13 @@ impl Breakdown {
         let samples = samples_fingerprint(&scenario.signal);
         let signal = scenario.take_signal().js()?;
         let parts = Part::split(scenario.noise_model(signal.fs()).js()?);
+        let prepared = parts.iter().map(|_| OnceCell::new()).collect();
         Ok(Breakdown {
             scenario,
             signal,
             samples,
             parts,
+            prepared,
         })
     }
 
@@ -244,9 +248,8 @@ impl Breakdown {
 
     /// Part `index` made ready to simulate.
     pub fn simulation(&self, index: usize) -> Result<Simulation, JsValue> {
-        let s = self.part(index)?;
-        let prepared = s.prepare_with(&self.signal).js()?;
-        let runs = prepared.effective_runs(s.runs);
+        let prepared = self.prepared(index)?.clone();
+        let runs = prepared.effective_runs(self.scenario.runs);
         Ok(Simulation { prepared, runs })
     }
 
@@ -277,20 +280,29 @@ impl Breakdown {
         Ok(self.scenario.with_noise(noise.clone()))
     }
 
+    /// Part `index` prepared on the signal, once: its simulations, estimates
+    /// and summary share it (and its count of samples beyond the full scale).
+    fn prepared(&self, index: usize) -> Result<&Prepared, JsValue> {
+        if let Some(p) = self.prepared.get(index).and_then(OnceCell::get) {
+            return Ok(p);
+        }
+        let p = self.part(index)?.prepare_with(&self.signal).js()?;
+        Ok(self.prepared[index].get_or_init(|| p))
+    }
+
     fn summarize_prefix(
         &self,
         index: usize,
         partials: Array,
         all: bool,
     ) -> Result<JsValue, JsValue> {
-        let s = self.part(index)?;
-        let p = s.prepare_with(&self.signal).js()?;
+        let p = self.prepared(index)?;
         let parts = partials
             .iter()
             .map(|v| partial_from_js(&v))
             .collect::<Result<Vec<_>, _>>()?;
         let set = RunSet::merge(parts).js()?;
-        check_prefix(&set, p.effective_runs(s.runs), all)?;
+        check_prefix(&set, p.effective_runs(self.scenario.runs), all)?;
         check_split(&set, p.vertical().is_some())?;
         to_js(&p.summarize(&set))
     }
