@@ -8,7 +8,8 @@
 //! `field` instead of reading the message.
 
 use crate::error::{Error, ErrorKind};
-use js_sys::{Float64Array, Object, Reflect};
+use js_sys::{Array, Float64Array, Object, Reflect};
+use nalgebra::Vector3;
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 use wasm_bindgen::{JsCast, JsValue};
@@ -147,4 +148,82 @@ pub(crate) fn get_f64s(obj: &JsValue, key: &str, what: &str) -> Result<Vec<f64>,
         return Err(usage(format!("{what}: `{key}` must be a Float64Array")));
     }
     Ok(Float64Array::from(a).to_vec())
+}
+
+/// ω_k, rad/s.
+pub(crate) type Samples = Vec<Vector3<f64>>;
+
+/// `value` with a Float64Array at `path` (a recording's samples: x, y, z
+/// per sample, rad/s) replaced by `[]`, and those samples; `value` itself
+/// and None when `path` leads to no Float64Array. The objects along the
+/// path are copied (shallow), so the caller's value keeps its array.
+///
+/// The page holds a recording this way: a structured clone of one buffer
+/// is a copy, of 900,000 small arrays 0.4 s, and serde takes 0.2 s more to
+/// read those back.
+pub(crate) fn take_samples(
+    value: JsValue,
+    path: &[&str],
+) -> Result<(JsValue, Option<Samples>), JsValue> {
+    let mut chain = vec![value];
+    for key in path {
+        let obj = chain.last().expect("the chain starts with the value");
+        let next = if obj.is_object() {
+            Reflect::get(obj, &(*key).into())?
+        } else {
+            JsValue::UNDEFINED
+        };
+        chain.push(next);
+    }
+    let flat = chain.pop().expect("the chain holds the value");
+    if !flat.is_instance_of::<Float64Array>() {
+        return Ok((chain.swap_remove(0), None));
+    }
+    let samples = samples_from_flat(&Float64Array::from(flat), &path.join("."))?;
+    let mut v: JsValue = Array::new().into();
+    for (obj, key) in chain.iter().zip(path).rev() {
+        let copy: JsValue = if Array::is_array(obj) {
+            Array::from(obj).into()
+        } else {
+            Object::assign(&Object::new(), obj.unchecked_ref()).into()
+        };
+        Reflect::set(&copy, &(*key).into(), &v)?;
+        v = copy;
+    }
+    Ok((v, Some(samples)))
+}
+
+/// The samples of `flat` (x, y, z per sample); an error at `field` when its
+/// length is no whole number of samples.
+fn samples_from_flat(flat: &Float64Array, field: &str) -> Result<Samples, JsValue> {
+    let len = flat.length() as usize;
+    if !len.is_multiple_of(3) {
+        let mut e = Error::signal(format!(
+            "`{field}` as a Float64Array holds x, y, z per sample: {len} values are not a \
+             whole number of samples"
+        ));
+        e.field = Some(field.into());
+        return Err(js_error(&e));
+    }
+    let mut out = Vec::with_capacity(len / 3);
+    let mut buf = [0.0; 3 * 1024];
+    for a in (0..len).step_by(buf.len()) {
+        let b = (a + buf.len()).min(len);
+        let chunk = &mut buf[..b - a];
+        flat.subarray(a as u32, b as u32).copy_to(chunk);
+        out.extend(chunk.chunks_exact(3).map(Vector3::from_column_slice));
+    }
+    Ok(out)
+}
+
+/// `samples` as one Float64Array (x, y, z per sample).
+pub(crate) fn flat_samples(samples: &[Vector3<f64>]) -> Float64Array {
+    let out = Float64Array::new_with_length(3 * samples.len() as u32);
+    let mut buf = Vec::with_capacity(3 * 1024);
+    for (i, chunk) in samples.chunks(1024).enumerate() {
+        buf.clear();
+        buf.extend(chunk.iter().flat_map(|w| w.iter().copied()));
+        out.set(&Float64Array::from(&buf[..]), (3 * 1024 * i) as u32);
+    }
+    out
 }

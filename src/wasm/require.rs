@@ -20,7 +20,7 @@
 //! `at` seconds ([`require::lasting`]; beyond it, an error with field `at`).
 
 use super::marshal::{from_js, js_error, to_js, OrJs};
-use super::simulation::scenario_from;
+use super::simulation::{scenario_from, scenario_to_js};
 use crate::error::Error;
 use crate::noise::presets::{self, Calibration};
 use crate::noise::NoiseKind;
@@ -168,13 +168,14 @@ pub fn require_levels(
 /// recording (samples) longer than `at` is cut to its first `at` seconds
 /// and one shorter is an error naming `at` and the recording's length
 /// ([`require::lasting`], as the requirements' movement). Its noise,
-/// runs, seed and vertical are kept.
+/// runs, seed and vertical are kept; a recording's samples come back as
+/// one Float64Array (x, y, z per sample), as the page holds them.
 #[wasm_bindgen(js_name = movementAt)]
 pub fn movement_at(scenario: JsValue, at: f64) -> Result<JsValue, JsValue> {
     let sc = scenario_from(scenario)?;
     crate::error::positive("at", at).js()?;
     let (sc, _) = require::lasting(sc, at).js()?;
-    to_js(&sc)
+    scenario_to_js(sc)
 }
 
 #[cfg(test)]
@@ -199,17 +200,28 @@ mod tests {
     }
 
     /// A recording at t = 2.04 s keeps its first round(2.04·10) = 20 samples
-    /// unchanged, its runs and seed; at its own 5 s it is whole; beyond it
+    /// unchanged (one Float64Array, x, y, z per sample), its runs and seed;
+    /// at its own 5 s it is whole; beyond it
     /// the error names `at` and the recording's 5 s; a constant signal is
     /// made for t.
     #[wasm_bindgen_test]
     fn a_recording_is_cut_to_its_first_t_seconds() {
-        let sc: Scenario = from_js(
-            movement_at(to_js(&recording()).unwrap(), 2.04).unwrap(),
-            "sc",
-            false,
+        let cut = movement_at(to_js(&recording()).unwrap(), 2.04).unwrap();
+        let omega = js_sys::Reflect::get(
+            &js_sys::Reflect::get(
+                &js_sys::Reflect::get(&cut, &"signal".into()).unwrap(),
+                &"samples".into(),
+            )
+            .unwrap(),
+            &"omega".into(),
         )
         .unwrap();
+        assert_eq!(
+            js_sys::Float64Array::from(omega).length(),
+            60,
+            "x, y, z of 20 samples"
+        );
+        let sc = scenario_from(cut).unwrap();
         let SignalSource::Samples { fs, omega, .. } = &sc.signal else {
             panic!("samples expected, got {:?}", sc.signal)
         };
@@ -220,12 +232,7 @@ mod tests {
             .enumerate()
             .all(|(k, w)| *w == Vector3::new(k as f64, 0.0, 0.0)));
         assert_eq!((sc.runs, sc.seed, sc.duration), (9, 4, Some(2.04)));
-        let whole: Scenario = from_js(
-            movement_at(to_js(&recording()).unwrap(), 5.0).unwrap(),
-            "sc",
-            false,
-        )
-        .unwrap();
+        let whole = scenario_from(movement_at(to_js(&recording()).unwrap(), 5.0).unwrap()).unwrap();
         assert_eq!(whole.signal, recording().signal);
         let e = movement_at(to_js(&recording()).unwrap(), 6.0)
             .err()

@@ -19,27 +19,28 @@
 //! its partials carry the split's per-run metrics and curves beside θ's, and
 //! its summaries gain `tilt` and `heading`, as the CLI's JSON.
 
-use super::marshal::{from_js, get_f64s, get_num, js_error, to_js, usage, Obj, OrJs};
+use super::marshal::{
+    flat_samples, from_js, get_f64s, get_num, take_samples, to_js, usage, Obj, OrJs,
+};
 use crate::noise::NoiseModel;
 use crate::scenario::{NoiseInput, Part, Scenario};
 use crate::signal::{Signal, SignalSource};
 use crate::sim::split::SplitRuns;
 use crate::sim::{Prepared, RunMetrics, RunSet};
-use js_sys::{Array, Float64Array, Function, Object, Reflect};
-use nalgebra::Vector3;
+use js_sys::{Array, Function, Reflect};
 use serde::Serialize;
 use std::cell::OnceCell;
 use std::hash::{DefaultHasher, Hasher};
 use wasm_bindgen::prelude::*;
-use wasm_bindgen::JsCast;
+
+/// Where a scenario holds a recording's samples.
+const SAMPLES: [&str; 3] = ["signal", "samples", "omega"];
 
 /// A scenario as the CLI reads it, validated. A recording's
 /// `signal.samples.omega` may also be one Float64Array (x, y, z per
-/// sample, rad/s), as the page sends a recording to its workers: a
-/// structured clone of one buffer is a copy, of 900,000 small arrays 0.4 s,
-/// and serde takes 0.2 s more to read them back.
+/// sample, rad/s), as the page holds a recording (`take_samples`).
 pub(crate) fn scenario_from(value: JsValue) -> Result<Scenario, JsValue> {
-    let (value, flat) = take_flat_samples(value)?;
+    let (value, flat) = take_samples(value, &SAMPLES)?;
     let mut sc: Scenario = from_js(value, "scenario", false)?;
     if let (Some(flat), SignalSource::Samples { omega, .. }) = (flat, &mut sc.signal) {
         *omega = flat;
@@ -48,59 +49,19 @@ pub(crate) fn scenario_from(value: JsValue) -> Result<Scenario, JsValue> {
     Ok(sc)
 }
 
-/// ω_k, rad/s.
-type Samples = Vec<Vector3<f64>>;
-
-/// `value` with a Float64Array at `signal.samples.omega` replaced by `[]`
-/// (in a shallow copy: the caller's object is left as it was), and those
-/// samples; `value` itself and None when it holds no such array.
-fn take_flat_samples(value: JsValue) -> Result<(JsValue, Option<Samples>), JsValue> {
-    let field = |obj: &JsValue, key: &str| -> Result<JsValue, JsValue> {
-        if obj.is_object() {
-            Reflect::get(obj, &key.into())
-        } else {
-            Ok(JsValue::UNDEFINED)
-        }
+/// `sc` as a JS value, a recording's samples as one Float64Array (as
+/// [`scenario_from`] reads them, and the page holds them).
+pub(crate) fn scenario_to_js(mut sc: Scenario) -> Result<JsValue, JsValue> {
+    let samples = match &mut sc.signal {
+        SignalSource::Samples { omega, .. } => Some(std::mem::take(omega)),
+        _ => None,
     };
-    let signal = field(&value, "signal")?;
-    let samples = field(&signal, "samples")?;
-    let omega = field(&samples, "omega")?;
-    if !omega.is_instance_of::<Float64Array>() {
-        return Ok((value, None));
+    let v = to_js(&sc)?;
+    if let Some(samples) = samples {
+        let holder = Reflect::get(&Reflect::get(&v, &SAMPLES[0].into())?, &SAMPLES[1].into())?;
+        Reflect::set(&holder, &SAMPLES[2].into(), &flat_samples(&samples))?;
     }
-    let omega = samples_from_flat(&Float64Array::from(omega))?;
-    let with = |obj: &JsValue, key: &str, v: &JsValue| -> Result<JsValue, JsValue> {
-        let copy = Object::assign(&Object::new(), obj.unchecked_ref());
-        Reflect::set(&copy, &key.into(), v)?;
-        Ok(copy.into())
-    };
-    let samples = with(&samples, "omega", &Array::new())?;
-    let signal = with(&signal, "samples", &samples)?;
-    let value = with(&value, "signal", &signal)?;
-    Ok((value, Some(omega)))
-}
-
-/// Samples from x, y, z per sample, copied a few thousand at a time (not
-/// the whole array at once and then again as vectors).
-fn samples_from_flat(flat: &Float64Array) -> Result<Samples, JsValue> {
-    let len = flat.length() as usize;
-    if !len.is_multiple_of(3) {
-        let mut e = crate::Error::signal(format!(
-            "`samples.omega` as a Float64Array holds x, y, z per sample: {len} values are not a \
-             whole number of samples"
-        ));
-        e.field = Some("signal.samples.omega".into());
-        return Err(js_error(&e));
-    }
-    let mut out = Vec::with_capacity(len / 3);
-    let mut buf = [0.0; 3 * 1024];
-    for a in (0..len).step_by(buf.len()) {
-        let b = (a + buf.len()).min(len);
-        let chunk = &mut buf[..b - a];
-        flat.subarray(a as u32, b as u32).copy_to(chunk);
-        out.extend(chunk.chunks_exact(3).map(Vector3::from_column_slice));
-    }
-    Ok(out)
+    Ok(v)
 }
 
 #[derive(Serialize)]
@@ -495,6 +456,7 @@ mod tests {
     //! Run with `cargo test --target wasm32-unknown-unknown --lib` (scripts/test.d/50-browser-wasm.sh).
     use super::*;
     use crate::sim::Summary;
+    use js_sys::Float64Array;
     use wasm_bindgen_test::*;
 
     fn scenario() -> Scenario {

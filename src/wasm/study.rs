@@ -15,12 +15,13 @@
 //! columnLabel("rms_mean_deg")                    ─► "RMS mean, °"   (a header in words, main thread)
 //! ```
 
-use super::marshal::{from_js, get_f64s, to_js, usage, Obj, OrJs};
+use super::marshal::{from_js, get_f64s, take_samples, to_js, usage, Obj, OrJs, Samples};
 use super::simulation::{flat_metrics, metrics_from_flat};
-use crate::signal::Signal;
+use crate::error::{json_error, ErrorKind};
+use crate::signal::{Signal, SignalSource};
 use crate::sim::{Prepared, RunSet};
-use crate::study::{configure, Configured, JobOutput, Overrides, Plan};
-use js_sys::{Array, Function};
+use crate::study::{configure, Configured, JobOutput, Overrides, Plan, SignalSpec};
+use js_sys::{Array, Function, Reflect};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
@@ -52,15 +53,78 @@ pub struct Study {
 /// A job's runs start..end.
 type Task = (usize, u64, u64);
 
+/// Where a study's parameters may hold a signal whose recording's samples
+/// are a Float64Array: its one signal, or a `levels` study's one signal.
+const SIGNAL_AT: [&[&str]; 2] = [&["signal"], &["signals", "0"]];
+
+/// A recording's samples taken out of a study's parameters.
+struct Recording {
+    at: &'static [&'static str], // the signal's path in the parameters (SIGNAL_AT)
+    samples: Samples,
+}
+
+/// `params` with a recording's Float64Array replaced by `[]`, and the
+/// recording; `params` itself and None when its signal holds none.
+fn take_recording(params: JsValue) -> Result<(JsValue, Option<Recording>), JsValue> {
+    let signals = Reflect::get(&params, &"signals".into()).unwrap_or(JsValue::UNDEFINED);
+    let one_signal = !Array::is_array(&signals) || Array::from(&signals).length() == 1;
+    let mut params = params;
+    for at in SIGNAL_AT
+        .into_iter()
+        .filter(|at| at.len() == 1 || one_signal)
+    {
+        let path = [at, &["source", "samples", "omega"][..]].concat();
+        let (rest, samples) = take_samples(params, &path)?;
+        params = rest;
+        if let Some(samples) = samples {
+            return Ok((params, Some(Recording { at, samples })));
+        }
+    }
+    Ok((params, None))
+}
+
+impl Recording {
+    /// The signal at `self.at` in the parameters `json` (read with its
+    /// samples left out), with its samples.
+    fn spec(self, json: &serde_json::Value) -> Result<SignalSpec, JsValue> {
+        let field = self.at.join(".");
+        let value = json.pointer(&format!("/{}", self.at.join("/"))).cloned();
+        let mut spec: SignalSpec = serde_path_to_error::deserialize(value.unwrap_or_default())
+            .map_err(|e| {
+                let mut e = json_error(e, ErrorKind::InvalidScenario);
+                e.field = Some(
+                    e.field
+                        .take()
+                        .map_or(field.clone(), |f| format!("{field}.{f}")),
+                );
+                e
+            })
+            .js()?;
+        if let SignalSource::Samples { omega, .. } = &mut spec.source {
+            *omega = self.samples;
+        }
+        Ok(spec)
+    }
+}
+
 #[wasm_bindgen]
 impl Study {
     /// Builds the plan of study `name` (see `crate::study::names`) from
     /// `params` (the fields of the library's `study::NAME::Params`; missing
-    /// fields take their defaults).
+    /// fields take their defaults). A recording's samples in its signal
+    /// (`signal`, or a `levels` study's one signal `signals[0]`, at
+    /// `source.samples.omega`) may be one Float64Array, x, y, z per sample
+    /// in rad/s, as the page holds a recording.
     #[wasm_bindgen(constructor)]
     pub fn new(name: &str, params: JsValue) -> Result<Study, JsValue> {
+        let (params, recording) = take_recording(params)?;
         let json: serde_json::Value = from_js(params, "study parameters", true)?;
-        let study = configure(name, Some(json), &Overrides::default()).js()?;
+        // The recording is the study's signal as the CLI's `--signal` gives it.
+        let overrides = Overrides {
+            signal: recording.map(|r| r.spec(&json)).transpose()?,
+            ..Overrides::default()
+        };
+        let study = configure(name, Some(json), &overrides).js()?;
         let plan = study.plan().js()?;
         let lens = plan
             .signals
@@ -333,6 +397,86 @@ mod tests {
             .unwrap();
         assert_eq!(csv, rows_csv(&want.rows).unwrap());
         assert_eq!(csv.lines().count(), 1 + want.rows.len());
+    }
+
+    /// The CSV of study `name` run in one piece from `params`.
+    fn csv_of(name: &str, params: JsValue) -> String {
+        let mut st = Study::new(name, params).unwrap();
+        let tasks: Vec<(usize, u64, u64)> = st
+            .jobs
+            .iter()
+            .enumerate()
+            .map(|(j, job)| (j, 0, job.runs))
+            .collect();
+        let flat: Vec<f64> = tasks
+            .iter()
+            .flat_map(|t| [t.0 as f64, t.1 as f64, t.2 as f64])
+            .collect();
+        let part = st.run(&flat, None).unwrap();
+        js_sys::Reflect::set(
+            &part,
+            &"tasks".into(),
+            &js_sys::Float64Array::from(&flat[..]),
+        )
+        .unwrap();
+        let got = st.reduce(Array::of1(&part)).unwrap();
+        js_sys::Reflect::get(&got, &"csv".into())
+            .unwrap()
+            .as_string()
+            .unwrap()
+    }
+
+    /// A recording's samples as one Float64Array (x, y, z per sample, as
+    /// the page holds them) give the study the rows give, the same CSV to
+    /// the bit, for a study's `signal` and for `levels`' one `signals[0]`;
+    /// the caller's array is kept; a length that is no whole number of
+    /// samples is an error at its field.
+    #[wasm_bindgen_test]
+    fn a_recording_as_one_array_gives_the_rows_study() {
+        let omega: Vec<[f64; 3]> = (0..400)
+            .map(|k| [0.2, (k as f64 * 0.03).sin(), -0.05])
+            .collect();
+        let flat: Vec<f64> = omega.iter().flatten().copied().collect();
+        let spec =
+            serde_json::json!({"name": "rec", "source": {"samples": {"fs": 50, "omega": omega}}});
+        let cases = [
+            (
+                "budget",
+                serde_json::json!({"signal": spec, "runs": 5, "seed": 2}),
+                "signal",
+            ),
+            (
+                "levels",
+                serde_json::json!({"signals": [spec], "runs": 3}),
+                "signals.0",
+            ),
+        ];
+        for (name, params, at) in cases {
+            let with_flat = |values: &js_sys::Float64Array| {
+                let v = to_js(&params).unwrap();
+                let mut holder = v.clone();
+                for key in at.split('.').chain(["source", "samples"]) {
+                    holder = Reflect::get(&holder, &key.into()).unwrap();
+                }
+                Reflect::set(&holder, &"omega".into(), values).unwrap();
+                (v, holder)
+            };
+            let (v, holder) = with_flat(&js_sys::Float64Array::from(&flat[..]));
+            let want = csv_of(name, to_js(&params).unwrap());
+            assert!(want.lines().count() > 1, "{name}: {want}");
+            assert_eq!(csv_of(name, v), want, "{name}");
+            let kept = Reflect::get(&holder, &"omega".into()).unwrap();
+            assert_eq!(
+                js_sys::Float64Array::from(kept).length(),
+                1200,
+                "{name}: the caller's array"
+            );
+            let (bad, _) = with_flat(&js_sys::Float64Array::new_with_length(1201));
+            let e = Study::new(name, bad).err().unwrap();
+            let field = Reflect::get(&e, &"field".into()).unwrap().as_string();
+            assert_eq!(field, Some(format!("{at}.source.samples.omega")), "{name}");
+            assert!(msg(e).contains("1201 values"), "{name}");
+        }
     }
 
     /// Every study name builds from empty parameters (the library's
