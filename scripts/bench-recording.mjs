@@ -3,8 +3,9 @@
 // 500 Hz (3 axes of a few stride harmonics, stride 1.1 s), best of
 // --repeat, ms per step of the page's path:
 //
-//   wire        its rows (as the scenario holds them) to one Float64Array (pool.js wire)
-//   clone       structuredClone of the wired scenario (what each postMessage costs)
+//   clone       structuredClone of the scenario, its samples one Float64Array as the
+//               page holds them (what each postMessage costs)
+//   cost        cost (the page's main thread, on every input)
 //   plan        plan (in a worker)
 //   breakdown   new Breakdown (each worker, once per load)
 //   simulation  breakdown.simulation(part): a part made ready
@@ -22,7 +23,6 @@
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import path from 'node:path';
-import { wire } from '../www/js/pool.js';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const args = process.argv.slice(2);
@@ -49,7 +49,7 @@ const csv = new TextEncoder().encode(
   ['t,wx,wy,wz', ...rows.map((w, k) => `${k / fs},${w.join(',')}`)].join('\n'),
 );
 const scenario = {
-  signal: { samples: { fs, omega: rows } },
+  signal: { samples: { fs, omega: new Float64Array(rows.flat()) } },
   noise: { device: 'mpu-6050' },
   runs,
   seed: 1,
@@ -69,18 +69,16 @@ function time(label, f) {
 const memory = { runs: 0, import: 0 };
 const mb = () => wasm.memory.buffer.byteLength / 1e6;
 for (let i = 0; i < repeat; i++) {
-  // a new rows array each time: the pool makes the Float64Array once per recording
-  const sc = { ...scenario, signal: { samples: { fs, omega: rows.slice() } } };
-  const wired = time('wire', () => wire(sc));
-  time('clone', () => structuredClone(wired));
-  const plan = time('plan', () => gd.plan(wired));
-  const b = time('breakdown', () => new gd.Breakdown(wired));
+  const sc = time('clone', () => structuredClone(scenario));
+  time('cost', () => gd.cost(sc, 2));
+  const plan = time('plan', () => gd.plan(sc));
+  const b = time('breakdown', () => new gd.Breakdown(sc));
   const last = plan.parts.length - 1;
   const sim = time('simulation', () => b.simulation(last));
   const partial = time('simulate', () => sim.simulate(0, plan.parts[last].runs));
   time('estimate', () => b.estimate(last, [partial]));
   time('summarize', () => b.summarize(last, [partial]));
-  time('preview', () => gd.signalPreview(wired, 2000));
+  time('preview', () => gd.signalPreview(sc, 2000));
   sim.free();
   b.free();
   if (i === 0) memory.runs = mb();

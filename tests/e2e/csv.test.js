@@ -46,6 +46,10 @@ test('a CSV recording: detected columns, units and rate; the run equals the CLI 
   const [d] = await Promise.all([page.waitForEvent('download'), page.locator('#dl-json').click()]);
   const saved = JSON.parse(readFileSync(await d.path(), 'utf8'));
   assert.deepEqual(saved.scenario.signal.samples, JSON.parse(JSON.stringify(sc.signal.samples)));
+  // The scenario shown on the page gives the samples' count, not their rows.
+  const onPage = JSON.parse(await page.getByTestId('scenario-json').textContent());
+  assert.match(onPage.signal.samples.omega, /^1000 samples \[x, y, z\] in rad\/s/);
+  assert.equal(onPage.signal.samples.fs, 100);
   const ref = cli(sc);
   const shown = await rmsMeans(page);
   assert.deepEqual(Object.keys(shown).sort(), ['combined', 'rb', 'sf', 'wn']);

@@ -40,7 +40,7 @@ async function withPage(hash, fn) {
   assert.deepEqual(problems, [], 'console errors or requests outside the origin');
 }
 
-/** Clicks Run and waits for the results (or an error); returns {name, params, table, csv}. */
+/** Clicks Run and waits for the results (or an error); returns {name, params (as downloaded), table, csv}. */
 async function runStudy(page, timeout = 60000) {
   await page.getByTestId('run').click();
   await page.waitForFunction(
@@ -58,7 +58,7 @@ async function runStudy(page, timeout = 60000) {
     const r = window.gyrodriftStudy.result();
     return {
       name: r.name,
-      params: r.params,
+      params: JSON.parse(window.gyrodriftStudy.paramsJson()),
       table: JSON.parse(JSON.stringify(r.table)),
       csv: r.csv,
     };

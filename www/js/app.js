@@ -614,14 +614,14 @@ function render(r) {
     ? `constant ω = (${r.scenario.signal.constant.omega.map((/** @type {number} */ w) => fmt(w)).join(', ')}) rad/s`
     : r.scenario.signal.samples
       ? r.scenario.signal.samples.stride_average
-        ? `typical stride of a recording of ${r.scenario.signal.samples.omega.length} samples`
+        ? `typical stride of a recording of ${F.sampleCount(r.scenario.signal.samples.omega)} samples`
         : `recording, ${r.preview.samples} samples`
       : r.scenario.signal.gait
         ? `built-in typical stride gait:${r.scenario.signal.gait.model}`
         : 'signal';
   $('results-caption').textContent =
     `${sig}; ${fmt(r.plan.duration)} s at ${fmt(r.plan.fs)} Hz (${r.plan.samples} samples); seed ${r.scenario.seed}; ${r.seconds.toFixed(2)} s on ${r.workers} worker(s). The headline is the final θ over the runs of ${r.plan.parts.length > 1 ? 'all errors combined' : 'the one part'}. Table: RMS, final and max of θ, mean ± SD over the runs; p5–p95 of the RMS over the runs; degrees, 3 significant digits (the downloads hold every digit).`;
-  $('scenario-json').textContent = JSON.stringify(r.scenario, null, 2);
+  $('scenario-json').textContent = F.shownJson(r.scenario);
   const sel = F.byId('curve-part', HTMLSelectElement);
   const keep = sel.value;
   sel.replaceChildren(...r.plan.parts.map((p, i) => new Option(p.name, String(i))));
@@ -823,21 +823,13 @@ function init() {
     'click',
     () =>
       lastResult &&
-      download(
-        'gyrodrift-results.json',
-        'application/json',
-        JSON.stringify(breakdownJson(lastResult), null, 2),
-      ),
+      download('gyrodrift-results.json', 'application/json', F.jsonText(breakdownJson(lastResult))),
   );
   $('dl-scenario').addEventListener(
     'click',
     () =>
       lastResult &&
-      download(
-        'gyrodrift-scenario.json',
-        'application/json',
-        JSON.stringify(lastResult.scenario, null, 2),
-      ),
+      download('gyrodrift-scenario.json', 'application/json', F.jsonText(lastResult.scenario)),
   );
   $('dl-csv').addEventListener(
     'click',
@@ -864,7 +856,7 @@ function init() {
     /** @type {any} */ (window).gyrodrift = {
       requirement,
       comparison,
-      scenario,
+      scenario: () => JSON.parse(F.jsonText(scenario())), // as the download holds it
       run,
       cancel: () => controls.cancel(),
       spec: spec.debug,

@@ -10,7 +10,7 @@
 
 import * as core from './core.js';
 import { compareChart, saveButton } from './charts.js';
-import { $, byId, fmt, numberSpan } from './form.js';
+import { $, byId, fmt, numberSpan, sampleCount } from './form.js';
 import { shareSegments } from './results.js';
 
 /**
@@ -37,7 +37,7 @@ export function describe(sc, plan) {
     : s.constant
       ? `constant ω (${s.constant.omega.map((/** @type {number} */ w) => fmt(w)).join(', ')}) rad/s`
       : s.samples
-        ? `recording (${s.samples.omega.length} samples)`
+        ? `recording (${sampleCount(s.samples.omega)} samples)`
         : 'signal';
   const n = sc.noise || {};
   const preset = n.device && core.meta().presets.find((p) => p.id === n.device);

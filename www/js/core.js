@@ -17,7 +17,7 @@
 //   movementAt(scenario, at)         the scenario lasting at s, a recording cut to its first at s
 
 import init, * as gd from '../pkg/gyrodrift.js';
-import { wasmModule, wire } from './pool.js';
+import { wasmModule } from './pool.js';
 
 /**
  * The core's facts (src/wasm/meta.rs).
@@ -112,12 +112,8 @@ export const headline = (parts, scenario) => gd.headline(parts, scenario.noise);
 /** First crossings of `deg` by a summary's curve. @param {any} curve @param {number} deg @returns {Crossings} */
 export const crossings = (curve, deg) => gd.crossings(curve, deg);
 
-// `cost` and `movementAt` hand the core their scenario as the workers take
-// it (`wire`): a recording as one Float64Array, read in milliseconds, not as
-// rows (0.6 s of the main thread for 900,000 samples, on every input).
-
 /** A scenario's cost on `workers` workers. @param {any} scenario @param {number} workers @returns {Cost} */
-export const cost = (scenario, workers) => gd.cost(wire(scenario), workers);
+export const cost = (scenario, workers) => gd.cost(scenario, workers);
 
 /**
  * The world's vertical read from text as the CLI's `--vertical` reads it:
@@ -136,7 +132,7 @@ export const vertical = (text) => Array.from(gd.parseVertical(text));
  * @param {number} at
  * @returns {Record<string, any>}
  */
-export const movementAt = (scenario, at) => gd.movementAt(wire(scenario), at);
+export const movementAt = (scenario, at) => gd.movementAt(scenario, at);
 
 /** A study column's header in words with its unit. @param {string} id */
 export const columnLabel = (id) => gd.columnLabel(id);

@@ -18,7 +18,6 @@
 
 import { $, byId, fields, errorField, errorMessage, fmt } from './form.js';
 import { importChart } from './charts.js';
-import { sameSamples } from './pool.js';
 
 /**
  * An imported recording: the file's name and bytes, the importer's report,
@@ -84,21 +83,17 @@ export function pending() {
     : '';
 }
 
-/** Each recording's samples as rows, made once (the scenario is built on every input). @type {WeakMap<Float64Array, number[][]>} */
-const rowsOf = new WeakMap();
-
-/** The scenario's signal source for the imported recording. @param {Recording} c */
+/**
+ * The scenario's signal source for the imported recording, its samples the
+ * import's own Float64Array (x, y, z per sample, rad/s): the core and the
+ * workers read it so, a structured clone copies one buffer instead of a
+ * million small arrays, and the JSON texts write it as the CLI's rows
+ * (form.js jsonText).
+ * @param {Recording} c
+ */
 export function source(c) {
-  let omega = rowsOf.get(c.omega);
-  if (!omega) {
-    omega = new Array(c.omega.length / 3);
-    for (let k = 0; k < omega.length; k++)
-      omega[k] = [c.omega[3 * k], c.omega[3 * k + 1], c.omega[3 * k + 2]];
-    rowsOf.set(c.omega, omega);
-    sameSamples(omega, c.omega);
-  }
-  /** @type {{fs: number, omega: number[][], stride_average?: boolean}} */
-  const samples = { fs: c.fs, omega };
+  /** @type {{fs: number, omega: Float64Array, stride_average?: boolean}} */
+  const samples = { fs: c.fs, omega: c.omega };
   if (strideAverage()) samples.stride_average = true;
   return { samples };
 }

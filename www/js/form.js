@@ -307,6 +307,55 @@ export function num(form, name, what, { min = -Infinity, positive = false, integ
   return v;
 }
 
+/**
+ * `samples.omega` of a recording as the page holds it (one Float64Array,
+ * x, y, z per sample) or as JSON holds it (rows [x, y, z]): rows.
+ * @param {unknown} omega
+ */
+const isSamples = (omega) =>
+  omega instanceof Float64Array || (Array.isArray(omega) && Array.isArray(omega[0]));
+
+/** The number of samples of a recording's `omega` (see isSamples). @param {Float64Array | number[][]} omega */
+export const sampleCount = (omega) =>
+  omega instanceof Float64Array ? omega.length / 3 : omega.length;
+
+/**
+ * `value` (a scenario, a study's parameters, a result holding one) as the
+ * CLI's JSON: a recording's samples as rows [x, y, z], every digit.
+ * @param {unknown} value
+ */
+export function jsonText(value) {
+  return JSON.stringify(
+    value,
+    (key, v) => (key === 'omega' && v instanceof Float64Array ? rowsOf(v) : v),
+    2,
+  );
+}
+
+/** @param {Float64Array} flat */
+function rowsOf(flat) {
+  const rows = new Array(flat.length / 3);
+  for (let k = 0; k < rows.length; k++) rows[k] = [flat[3 * k], flat[3 * k + 1], flat[3 * k + 2]];
+  return rows;
+}
+
+/**
+ * `value` as jsonText, for reading on the page: a recording's samples as
+ * their count (the text of a long recording's rows would be hundreds of
+ * megabytes; the download holds them).
+ * @param {unknown} value
+ */
+export function shownJson(value) {
+  return JSON.stringify(
+    value,
+    (key, v) =>
+      key === 'omega' && isSamples(v)
+        ? `${sampleCount(v)} samples [x, y, z] in rad/s: in the downloaded file`
+        : v,
+    2,
+  );
+}
+
 /** Offers `text` as a file download named `name`. @param {string} name @param {string} type @param {string} text */
 export function download(name, type, text) {
   downloadBlob(name, new Blob([text], { type }));

@@ -135,38 +135,6 @@ const flat = (tasks) => new Float64Array(tasks.flatMap((t) => [t.job, t.start, t
 /** @param {Task[]} tasks */
 const steps = (tasks) => tasks.reduce((s, t) => s + t.steps, 0);
 
-/** Each recording's samples as one Float64Array, by the rows they were made from. @type {WeakMap<number[][], Float64Array>} */
-const flatSamples = new WeakMap();
-
-/**
- * Says that `flat` (x, y, z per sample) holds the samples `rows`, so that
- * `wire` sends it instead of making another (the import's own array).
- * @param {number[][]} rows
- * @param {Float64Array} flat
- */
-export function sameSamples(rows, flat) {
-  if (flat.length === 3 * rows.length) flatSamples.set(rows, flat);
-}
-
-/**
- * `scenario` as a worker takes it: a recording's samples (rows of x, y, z,
- * rad/s, as the CLI reads them) as one Float64Array, which the worker
- * receives as one copied buffer instead of a million small arrays
- * (src/wasm/simulation.rs, scenario_from). Made once per recording.
- * @param {any} scenario
- */
-export function wire(scenario) {
-  const s = scenario?.signal?.samples;
-  if (!s || !Array.isArray(s.omega)) return scenario;
-  let flat = flatSamples.get(s.omega);
-  if (!flat) {
-    flat = new Float64Array(3 * s.omega.length);
-    s.omega.forEach((/** @type {number[]} */ w, /** @type {number} */ k) => flat?.set(w, 3 * k));
-    flatSamples.set(s.omega, flat);
-  }
-  return { ...scenario, signal: { ...scenario.signal, samples: { ...s, omega: flat } } };
-}
-
 /** One worker and its requests in flight. */
 class Member {
   /** @param {WebAssembly.Module} module */
@@ -220,8 +188,7 @@ class Member {
     const id = this.next++;
     return new Promise((resolve, reject) => {
       this.pending.set(id, { resolve, reject, onProgress });
-      const wired = 'scenario' in msg ? { scenario: wire(msg.scenario) } : {};
-      this.worker.postMessage({ ...msg, ...wired, id }, transfer);
+      this.worker.postMessage({ ...msg, id }, transfer);
     });
   }
 

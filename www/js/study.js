@@ -730,7 +730,7 @@ async function render(r) {
   await new Promise((resolve) => requestAnimationFrame(() => setTimeout(resolve, 0)));
   tablePage = 0;
   rowsTable(r);
-  $('params-json').textContent = JSON.stringify(r.params, null, 2);
+  $('params-json').textContent = F.shownJson(r.params);
 }
 
 const { download } = F;
@@ -787,7 +787,7 @@ function init() {
       download(
         `gyrodrift-study-${last.name}-params.json`,
         'application/json',
-        JSON.stringify(last.params, null, 2),
+        F.jsonText(last.params),
       ),
   );
   showHide();
@@ -797,6 +797,7 @@ function init() {
       run,
       cancel: () => controls.cancel(),
       result: () => last,
+      paramsJson: () => last && F.jsonText(last.params), // what the parameters' download holds
       map: () => map,
       axes: () => charts.map((c) => c.axes.map((a) => a.label)),
     };
