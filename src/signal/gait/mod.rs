@@ -399,27 +399,54 @@ fn centred(x: &[f64]) -> Vec<f64> {
     x.iter().map(|v| v - m).collect()
 }
 
-/// Autocorrelation (per overlapping pair) at `lag` of `d`, a series less
-/// its mean ([`centred`]). Summed in eight interleaved parts: one chain
-/// of additions waits on each one before it, and the stride period tries
-/// a thousand lags of a half-hour recording (only the lag chosen is kept,
-/// so the last bits of the sums do not reach a model).
-fn autocorr(d: &[f64], lag: usize) -> f64 {
-    let n = d.len() - lag;
-    let (a, b) = (d[..n].chunks_exact(8), d[lag..].chunks_exact(8));
-    let tail: f64 = a
-        .remainder()
-        .iter()
-        .zip(b.remainder())
-        .map(|(x, y)| x * y)
-        .sum();
-    let mut parts = [0.0; 8];
-    for (x, y) in a.zip(b) {
-        for i in 0..8 {
-            parts[i] += x[i] * y[i];
-        }
+/// Mean square of `d` (its variance when it is [`centred`]).
+fn mean_square(d: &[f64]) -> f64 {
+    d.iter().map(|v| v * v).sum::<f64>() / d.len() as f64
+}
+
+/// Autocorrelation (per overlapping pair) of `d`, a series less its mean
+/// ([`centred`]), at every lag 0..=max: r[l] = Σ_{j+l<n} d[j]·d[j+l] / (n−l).
+///
+/// The stride period tries a thousand lags of a recording that may last
+/// half an hour: summed lag by lag that is n·max products (2.7·10⁹ for
+/// 900,000 samples at 500 Hz, three axes). Instead each block of `block`
+/// samples is correlated with its next block + max samples through FFTs of
+/// a length ≥ both (no wrap-around reaches lags ≤ max), and the blocks'
+/// correlations are summed: O(n·log) and a buffer of a few blocks. The
+/// FFT's rounding moves the sums' last bits; only the lag chosen is kept.
+fn autocorrs(d: &[f64], max: usize) -> Vec<f64> {
+    // Radix4 alone (a power of two), not the planner: the planner would
+    // link every algorithm of rustfft into the page's module.
+    use rustfft::{algorithm::Radix4, num_complex::Complex, Fft, FftDirection};
+    let n = d.len();
+    let size = (8 * (max + 1)).next_power_of_two();
+    let block = size - max;
+    let forward = Radix4::new(size, FftDirection::Forward);
+    let inverse = Radix4::new(size, FftDirection::Inverse);
+    let (mut a, mut b) = (
+        vec![Complex::default(); size],
+        vec![Complex::default(); size],
+    );
+    let mut sums = vec![0.0; max + 1];
+    for start in (0..n).step_by(block) {
+        let fill = |buf: &mut [Complex<f64>], len: usize| {
+            let part = &d[start..(start + len).min(n)];
+            buf.fill(Complex::default());
+            buf.iter_mut().zip(part).for_each(|(c, &v)| c.re = v);
+        };
+        fill(&mut a, block);
+        fill(&mut b, block + max);
+        forward.process(&mut a);
+        forward.process(&mut b);
+        a.iter_mut().zip(&b).for_each(|(x, y)| *x = x.conj() * y);
+        inverse.process(&mut a);
+        sums.iter_mut().zip(&a).for_each(|(s, c)| *s += c.re);
     }
-    (parts.iter().sum::<f64>() + tail) / n as f64
+    let scale = size as f64; // rustfft's inverse is unnormalised
+    sums.iter()
+        .enumerate()
+        .map(|(l, s)| s / scale / (n - l) as f64)
+        .collect()
 }
 
 /// Stride period (samples) of a walking part.
@@ -435,9 +462,9 @@ fn period(part: &[Vector3<f64>], fs: f64) -> Option<usize> {
     // each axis's autocorrelation coefficient, summed: an axis that repeats
     // every step (vertical) and one that repeats every stride (mediolateral)
     // both count, so the stride — where all axes repeat — wins over the step
-    let var: Vec<f64> = (0..3).map(|a| autocorr(&axes[a], 0).max(1e-300)).collect();
+    let r: Vec<Vec<f64>> = axes.iter().map(|x| autocorrs(x, hi)).collect();
     let total: Vec<f64> = (lo..=hi)
-        .map(|l| (0..3).map(|a| autocorr(&axes[a], l) / var[a]).sum())
+        .map(|l| r.iter().map(|r| r[l] / r[0].max(1e-300)).sum())
         .collect();
     // the shortest lag whose local peak of the summed autocorrelation is
     // within 10 % of the highest (a periodic signal peaks again at 2T, 3T)
@@ -951,7 +978,7 @@ fn stride_periods(parts: &mut [Part]) -> [f64; 3] {
         for (k, pk) in power.iter_mut().enumerate() {
             let x: Vec<f64> = seg.iter().map(|w| w[k]).collect();
             let f = fundamental(&x, t);
-            let var = autocorr(&centred(&x), 0).max(1e-300);
+            let var = mean_square(&centred(&x)).max(1e-300);
             *pk += f.iter().map(|v| v * v).sum::<f64>() / f.len() as f64 / var;
         }
     }
@@ -1115,19 +1142,27 @@ mod tests {
         assert_eq!(got, 2.0 * PI * 123.0 / 720.0);
     }
 
-    /// The autocorrelation summed in parts is the pairwise sum, to rounding
-    /// (relative 1e-12 over 10⁴ terms), at lags with and without a remainder.
+    /// The autocorrelation through blocks of FFTs is the pairwise sum at
+    /// every lag, to 1e-12 of the variance (the FFT's rounding, about
+    /// 1e-15·log₂ of its length, relative to the sum of squares), for a
+    /// series of several blocks, lags across a block's edge, and a series
+    /// shorter than one block.
     #[test]
-    fn autocorrelation_in_parts_is_the_pairwise_sum() {
-        let d = centred(&series(10_003));
-        for lag in [0, 1, 7, 8, 500, 5001] {
-            let n = d.len() - lag;
-            let want = (0..n).map(|j| d[j] * d[j + lag]).sum::<f64>() / n as f64;
-            let got = autocorr(&d, lag);
-            assert!(
-                (got - want).abs() <= 1e-12 * want.abs().max(1e-3),
-                "lag {lag}: {got} vs {want}"
-            );
+    fn autocorrelation_by_fft_blocks_is_the_pairwise_sum() {
+        // blocks of 7592, 120 and 472 samples: 2 blocks, 84, and one
+        for (len, max) in [(10_003, 600), (10_003, 8), (97, 40)] {
+            let d = centred(&series(len));
+            let r = autocorrs(&d, max);
+            assert_eq!(r.len(), max + 1);
+            for lag in [0, 1, 7, max / 2, max - 1, max] {
+                let n = d.len() - lag;
+                let want = (0..n).map(|j| d[j] * d[j + lag]).sum::<f64>() / n as f64;
+                assert!(
+                    (r[lag] - want).abs() <= 1e-12 * r[0],
+                    "{len} samples, lag {lag}: {} vs {want}",
+                    r[lag]
+                );
+            }
         }
     }
 
