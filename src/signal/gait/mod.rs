@@ -595,55 +595,49 @@ fn rotate(c: &mut Harmonics, theta: f64) {
 }
 
 /// The shifts [`best_shift`] tries, θ_k = 2πk/720 (rad), each with
-/// (sin h·θ_k, cos h·θ_k) for h = 0..=`hmax`: the same for every stride,
-/// so made once for them all.
+/// sin h·θ_k and cos h·θ_k for h = 0..=`hmax`: the same for every stride,
+/// so made once for them all; by harmonic, then shift, so that one
+/// harmonic's terms of every shift are one pass over two rows.
 struct ShiftGrid {
-    theta: Vec<f64>,                 // rad
-    rotations: Vec<Vec<(f64, f64)>>, // per θ_k, per h: (sin, cos)
+    theta: [f64; ShiftGrid::STEPS],    // rad
+    sin: Vec<[f64; ShiftGrid::STEPS]>, // per h, per θ_k: sin h·θ_k
+    cos: Vec<[f64; ShiftGrid::STEPS]>, // per h, per θ_k: cos h·θ_k
 }
 
 impl ShiftGrid {
     const STEPS: usize = 720;
 
     fn new(hmax: usize) -> Self {
-        let theta: Vec<f64> = (0..Self::STEPS)
-            .map(|k| 2.0 * PI * k as f64 / Self::STEPS as f64)
-            .collect();
-        let rotations = theta
-            .iter()
-            .map(|&th| {
-                (0..=hmax)
-                    .map(|h| (libm::sin(h as f64 * th), libm::cos(h as f64 * th)))
-                    .collect()
-            })
-            .collect();
-        ShiftGrid { theta, rotations }
+        let theta = std::array::from_fn(|k| 2.0 * PI * k as f64 / Self::STEPS as f64);
+        let row = |f: fn(f64) -> f64, h: usize| theta.map(|th| f(h as f64 * th));
+        ShiftGrid {
+            theta,
+            sin: (0..=hmax).map(|h| row(libm::sin, h)).collect(),
+            cos: (0..=hmax).map(|h| row(libm::cos, h)).collect(),
+        }
     }
 }
 
 /// The θ (rad, on `grid`) that maximises the correlation of a stride with
-/// a reference: Σ_axes Σ_h Re(c_h·e^{i·h·θ}·conj(r_h)).
+/// a reference: Σ_axes Σ_h Re(c_h·e^{i·h·θ}·conj(r_h)), summed for every θ
+/// at once in the order of one θ's sum (axes, then h), so the same bits.
 fn best_shift(grid: &ShiftGrid, r: &Harmonics, c: &Harmonics) -> f64 {
-    let correlation = |rot: &[(f64, f64)]| {
-        let mut sum = 0.0;
-        for a in 0..3 {
-            for h in 1..c[a].len() {
-                let (sn, cs) = rot[h];
-                let (re, im) = (
-                    c[a][h].0 * cs - c[a][h].1 * sn,
-                    c[a][h].0 * sn + c[a][h].1 * cs,
-                );
-                sum += re * r[a][h].0 + im * r[a][h].1;
+    let mut sums = [0.0; ShiftGrid::STEPS];
+    for a in 0..3 {
+        for h in 1..c[a].len() {
+            let ((c_re, c_im), (r_re, r_im)) = (c[a][h], r[a][h]);
+            let rows = grid.sin[h].iter().zip(&grid.cos[h]);
+            for (sum, (&sn, &cs)) in sums.iter_mut().zip(rows) {
+                let (re, im) = (c_re * cs - c_im * sn, c_re * sn + c_im * cs);
+                *sum += re * r_re + im * r_im;
             }
         }
-        sum
-    };
+    }
     grid.theta
         .iter()
-        .zip(&grid.rotations)
-        .map(|(&th, rot)| (th, correlation(rot)))
-        .max_by(|x, y| x.1.total_cmp(&y.1))
-        .map_or(0.0, |b| b.0)
+        .zip(&sums)
+        .max_by(|x, y| x.1.total_cmp(y.1))
+        .map_or(0.0, |b| *b.0)
 }
 
 /// Mean |ω| of samples, rad/s.
