@@ -206,7 +206,7 @@ fn acting(stage: &[&str], s: &Summary) -> Vec<String> {
         .collect()
 }
 
-/// E[θ_N²] over the runs of `s`, degrees²: mean² + the population variance.
+/// E\[θ_N²\] over the runs of `s`, degrees²: mean² + the population variance.
 fn mean_square(s: &Summary) -> f64 {
     let f = &s.final_deg;
     let n = s.runs as f64;

@@ -14,7 +14,7 @@ use super::normal::{sample, sample_lanes, sample_split, tables, Tables, LANE_DRA
 use super::{NoiseModel, ResidualBias};
 use crate::rng::{stream, streams, Generator, GeneratorLanes, Source};
 
-/// Samples whose normals [`RunNoise::fill_runs`] draws ahead at a time (3 per sample).
+/// Samples whose normals [`LaneNoise::fill`] draws ahead at a time (3 per sample).
 const CHUNK: usize = LANE_DRAWS / 3;
 
 /// The bias-instability recursion b_{k+1} = a·b_k + c·n_k per axis (and

@@ -631,7 +631,7 @@ fn exp_quat<const L: usize>([hx, hy, hz]: [V<L>; 3]) -> [V<L>; 4] {
 }
 
 /// (cos φ, sin φ / φ) per lane from φ² = |h|²: the Taylor series of
-/// [`super::quat::cos_sinc`] below φ = 1/4, `libm` beyond. Which formula a
+/// [`crate::quat::cos_sinc`] below φ = 1/4, `libm` beyond. Which formula a
 /// lane gets depends on that lane's value alone, never on its neighbours,
 /// so a run's bits do not depend on the runs it is grouped with.
 #[inline(always)]

@@ -405,7 +405,7 @@ fn mean_square(d: &[f64]) -> f64 {
 }
 
 /// Autocorrelation (per overlapping pair) of `d`, a series less its mean
-/// ([`centred`]), at every lag 0..=max: r[l] = Σ_{j+l<n} d[j]·d[j+l] / (n−l).
+/// ([`centred`]), at every lag 0..=max: `r[l] = Σ_{j+l<n} d[j]·d[j+l] / (n−l)`.
 ///
 /// The stride period tries a thousand lags of a recording that may last
 /// half an hour: summed lag by lag that is n·max products (2.7·10⁹ for
