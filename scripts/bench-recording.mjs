@@ -6,12 +6,12 @@
 //   clone       structuredClone of the scenario, its samples one Float64Array as the
 //               page holds them (what each postMessage costs)
 //   cost        cost (the page's main thread, on every input)
-//   plan        plan (in a worker)
-//   breakdown   new Breakdown (each worker, once per load)
+//   breakdown   new Breakdown (each worker, once per scenario)
+//   plan        breakdown.plan() (in the worker that plans)
 //   simulation  breakdown.simulation(part): a part made ready
 //   simulate    simulation.simulate(0, --runs) of the combined part
 //   estimate    breakdown.estimate and summarize of those runs
-//   preview     signalPreview (2000 points)
+//   preview     breakdown.preview(2000)
 //   import      importCsv of its CSV text with the typical stride (the panel)
 //
 // and the module's linear memory (it only grows: its peak) after the steps
@@ -71,14 +71,14 @@ const mb = () => wasm.memory.buffer.byteLength / 1e6;
 for (let i = 0; i < repeat; i++) {
   const sc = time('clone', () => structuredClone(scenario));
   time('cost', () => gd.cost(sc, 2));
-  const plan = time('plan', () => gd.plan(sc));
   const b = time('breakdown', () => new gd.Breakdown(sc));
+  const plan = time('plan', () => b.plan());
   const last = plan.parts.length - 1;
   const sim = time('simulation', () => b.simulation(last));
   const partial = time('simulate', () => sim.simulate(0, plan.parts[last].runs));
   time('estimate', () => b.estimate(last, [partial]));
   time('summarize', () => b.summarize(last, [partial]));
-  time('preview', () => gd.signalPreview(sc, 2000));
+  time('preview', () => b.preview(2000));
   sim.free();
   b.free();
   if (i === 0) memory.runs = mb();

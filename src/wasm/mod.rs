@@ -6,7 +6,7 @@
 //!
 //! | file | what the page calls |
 //! |---|---|
-//! | [`simulation`] | `plan`, `signalPreview`, `Simulation`, `summarize`, `benchRunSteps` |
+//! | [`simulation`] | `Breakdown` (`plan`, `preview`, `simulation`, `summarize`, `estimate`), `Simulation`, `plan`, `benchRunSteps` |
 //! | [`study`] | `Study` (info, run, reduce) |
 //! | [`spec`] | `convertSpec`, `checkSpec`, `analyzeAllan`, `presets`, `convertQuantity` |
 //! | [`answer`] | `headline`, `crossings`, `cost`, `checkTypical` (on the main thread) |
@@ -23,8 +23,8 @@
 //!
 //! ```ignore
 //! // JavaScript (in a worker), after `await init()`:
-//! const plan = gd.plan(scenario);                     // {parts: [{kind, name, runs, noise, key}], samples, fs, …}
 //! const breakdown = new gd.Breakdown(scenario);      // once per scenario (a recording read once)
+//! const plan = breakdown.plan();                     // {parts: [{kind, name, runs, noise, key}], samples, fs, …}
 //! const sim = breakdown.simulation(0);
 //! const part = sim.simulate(0, 100, done => postMessage({done}));
 //! const summary = breakdown.summarize(0, [part]);    // degrees, as the CLI's JSON

@@ -3,8 +3,9 @@
 //! summarised exactly as `gyrodrift simulate --breakdown`.
 //!
 //! ```text
-//! plan(scenario) ─► parts (each error type alone, the measurement stage, combined: Scenario::breakdown)
 //! every worker: b = new Breakdown(scenario) (once per scenario: read, signal built)
+//! one worker:   b.plan() ─► parts (each error type alone, the measurement stage, combined:
+//!               Scenario::breakdown); b.preview(points) ─► the signal for the chart
 //! any worker:   b.simulation(part) (once per part) ─► simulate(a, b, progress)
 //!               ─► {first_run, count, curve_len, metrics: Float64Array, curves: Float64Array
 //!                   [, tilt_metrics, heading_metrics, tilt_curves, heading_curves]}  (the split: with a vertical only)
@@ -82,33 +83,10 @@ struct Plan {
     parts: Vec<PartPlan>,
 }
 
-/// Validates `scenario` and lists its parts in the order of
-/// `Scenario::breakdown` (each error type alone, then combined), each with
-/// its effective number of runs. The echoed scenario leaves a recording's
-/// samples out (`omega: []`): the caller sent them, and they would cost
-/// more to send back than the plan itself.
+/// Validates `scenario` and lists its parts ([`Breakdown::plan`]).
 #[wasm_bindgen]
 pub fn plan(scenario: JsValue) -> Result<JsValue, JsValue> {
-    let b = Breakdown::new(scenario)?;
-    b.scenario.check_work(&b.signal).js()?;
-    let mut parts = Vec::new();
-    for (i, (kind, noise)) in b.parts.iter().enumerate() {
-        let s = b.part(i)?;
-        parts.push(PartPlan {
-            kind: kind.code(),
-            name: kind.name(),
-            runs: noise.effective_runs(s.runs),
-            key: part_key(&s, b.samples.as_deref())?,
-            noise: s.noise,
-        });
-    }
-    to_js(&Plan {
-        scenario: b.scenario.clone(),
-        samples: b.signal.len(),
-        fs: b.signal.fs(),
-        duration: b.signal.duration(),
-        parts,
-    })
+    Breakdown::new(scenario)?.plan()
 }
 
 /// A recording's samples in a few bytes: their count and a 64-bit hash of
@@ -140,36 +118,13 @@ pub fn parse_vertical(text: &str) -> Result<Vec<f64>, JsValue> {
     Ok(crate::sim::split::parse_vertical(text).js()?.to_vec())
 }
 
-/// The reference signal for the chart, thinned to at most `max_points`
-/// points: `{t (s), x, y, z, norm (rad/s)}` as Float64Arrays.
-#[wasm_bindgen(js_name = signalPreview)]
-pub fn signal_preview(scenario: JsValue, max_points: usize) -> Result<JsValue, JsValue> {
-    let sc = scenario_from(scenario)?;
-    let signal = sc.build_signal().js()?;
-    let n = signal.len();
-    let m = max_points.clamp(2, 100_000).min(n);
-    let idx: Vec<usize> = (0..m)
-        .map(|j| if m == 1 { 0 } else { j * (n - 1) / (m - 1) })
-        .collect();
-    let pick = |f: &dyn Fn(usize) -> f64| idx.iter().map(|&k| f(k)).collect::<Vec<f64>>();
-    Ok(Obj::new()
-        .f64s("t", &pick(&|k| k as f64 / signal.fs()))?
-        .f64s("x", &pick(&|k| signal.sample(k).x))?
-        .f64s("y", &pick(&|k| signal.sample(k).y))?
-        .f64s("z", &pick(&|k| signal.sample(k).z))?
-        .f64s("norm", &pick(&|k| signal.sample(k).norm()))?
-        .num("samples", n as f64)?
-        .num("fs", signal.fs())?
-        .num("meanMagnitude", signal.mean_magnitude())?
-        .done())
-}
-
 /// A scenario read and its signal built once, in a worker, for the
 /// simulations and summaries of its parts (`Scenario::breakdown`'s, in its
 /// order). The parts share the signal: a recording's samples are held once.
 ///
 /// ```text
-/// new Breakdown(scenario) ─► simulation(part) ─► Simulation ─► simulate(a, b, progress)
+/// new Breakdown(scenario) ─► plan(), preview(points)
+///                         ─► simulation(part) ─► Simulation ─► simulate(a, b, progress)
 ///                         ─► summarize(part, partials) / estimate(part, partials)
 /// ```
 #[wasm_bindgen]
@@ -199,6 +154,57 @@ impl Breakdown {
             parts,
             prepared,
         })
+    }
+
+    /// Lists the parts in the order of `Scenario::breakdown` (each error
+    /// type alone, then combined), each with its effective number of runs
+    /// and its cache key, after checking the work is within the limits. The
+    /// echoed scenario leaves a recording's samples out (`omega: []`): the
+    /// caller sent them, and they would cost more to send back than the
+    /// plan itself.
+    pub fn plan(&self) -> Result<JsValue, JsValue> {
+        self.scenario.check_work(&self.signal).js()?;
+        let mut parts = Vec::new();
+        for (i, (kind, noise)) in self.parts.iter().enumerate() {
+            let s = self.part(i)?;
+            parts.push(PartPlan {
+                kind: kind.code(),
+                name: kind.name(),
+                runs: noise.effective_runs(s.runs),
+                key: part_key(&s, self.samples.as_deref())?,
+                noise: s.noise,
+            });
+        }
+        to_js(&Plan {
+            scenario: self.scenario.clone(),
+            samples: self.signal.len(),
+            fs: self.signal.fs(),
+            duration: self.signal.duration(),
+            parts,
+        })
+    }
+
+    /// The reference signal for the chart, thinned to at most `max_points`
+    /// points: `{t (s), x, y, z, norm (rad/s), samples, fs (Hz),
+    /// meanMagnitude (rad/s)}`, the arrays as Float64Arrays.
+    pub fn preview(&self, max_points: usize) -> Result<JsValue, JsValue> {
+        let signal = &self.signal;
+        let n = signal.len();
+        let m = max_points.clamp(2, 100_000).min(n);
+        let idx: Vec<usize> = (0..m)
+            .map(|j| if m == 1 { 0 } else { j * (n - 1) / (m - 1) })
+            .collect();
+        let pick = |f: &dyn Fn(usize) -> f64| idx.iter().map(|&k| f(k)).collect::<Vec<f64>>();
+        Ok(Obj::new()
+            .f64s("t", &pick(&|k| k as f64 / signal.fs()))?
+            .f64s("x", &pick(&|k| signal.sample(k).x))?
+            .f64s("y", &pick(&|k| signal.sample(k).y))?
+            .f64s("z", &pick(&|k| signal.sample(k).z))?
+            .f64s("norm", &pick(&|k| signal.sample(k).norm()))?
+            .num("samples", n as f64)?
+            .num("fs", signal.fs())?
+            .num("meanMagnitude", signal.mean_magnitude())?
+            .done())
     }
 
     /// Number of parts.

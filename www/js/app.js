@@ -548,7 +548,7 @@ async function run() {
     controls.phase('planning: the signal and the parts');
     /** @type {import('./pool.js').Plan} */
     const plan = await p.plan(sc, { signal });
-    const previewP = p.one({ op: 'preview', scenario: sc, points: 2000 }, { signal });
+    const previewP = p.preview(sc, plan, 2000, { signal });
     controls.phase(
       `preparing ${plan.parts.length} part${plan.parts.length > 1 ? 's' : ''} of ${plan.samples} samples in ${p.size} worker${p.size > 1 ? 's' : ''}`,
     );

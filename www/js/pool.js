@@ -32,7 +32,8 @@
  * @typedef {{signal?: AbortSignal, onProgress?: Progress}} RunOptions
  * @typedef {{kind: string, name: string, runs: number, noise: any, key: string}} PlanPart `key`: the part's
  *   scenario for the cache (a recording's samples as their count and hash: src/wasm/simulation.rs part_key)
- * @typedef {{scenario: any, samples: number, fs: number, duration: number, parts: PlanPart[]}} Plan the 'plan' answer
+ * @typedef {{scenario: any, samples: number, fs: number, duration: number, parts: PlanPart[], load: string}} Plan
+ *   the 'plan' answer, and the key the planning worker holds the scenario under (`load`)
  * @typedef {{first_run: number, count: number, curve_len: number, metrics: Float64Array, curves: Float64Array,
  *   tilt_metrics?: Float64Array, heading_metrics?: Float64Array, tilt_curves?: Float64Array,
  *   heading_curves?: Float64Array}} Partial runs of a part (rad); the split's fields only with a vertical
@@ -353,19 +354,35 @@ export class Pool {
   }
 
   /**
-   * The plan of `scenario` (src/wasm/simulation.rs, plan): its parts, and
-   * the scenario as read with the defaults filled in, holding the
-   * recording's samples again (the core leaves them out of its answer).
+   * The plan of `scenario` (src/wasm/simulation.rs, Breakdown.plan): its
+   * parts, and the scenario as read with the defaults filled in, holding
+   * the recording's samples again (the core leaves them out of its
+   * answer). The worker that plans keeps the scenario read under the
+   * plan's `load` key, for `preview` and its share of `simulate`: a long
+   * recording is read once there, not three times.
    * @param {any} scenario
    * @param {{signal?: AbortSignal}} [options]
    * @returns {Promise<Plan>}
    */
   async plan(scenario, options = {}) {
+    const key = `scenario ${++this.loads}`;
     /** @type {Plan} */
-    const plan = await this.one({ op: 'plan', scenario }, options);
+    const plan = await this.one({ op: 'plan', key, scenario }, options);
     const samples = plan.scenario.signal.samples;
     if (samples) samples.omega = scenario.signal.samples.omega;
-    return plan;
+    return { ...plan, load: key };
+  }
+
+  /**
+   * The reference signal of `scenario` (planned as `plan`) for the chart,
+   * thinned to `points` points (src/wasm/simulation.rs, Breakdown.preview).
+   * @param {any} scenario
+   * @param {Plan} plan
+   * @param {number} points
+   * @param {{signal?: AbortSignal}} [options]
+   */
+  preview(scenario, plan, points, options = {}) {
+    return this.one({ op: 'preview', key: plan.load, scenario, points }, options);
   }
 
   /**
@@ -409,8 +426,9 @@ export class Pool {
       const todo = plan.parts.flatMap((p, i) => (out[i] ? [] : [i]));
       if (todo.length) {
         const members = await this.start(signal);
-        const key = `scenario ${++this.loads}`;
-        // The scenario goes to each worker once (a recording can be large).
+        const key = plan.load;
+        // The scenario goes to each worker once (a recording can be large);
+        // the worker that planned it holds it already.
         await Promise.all(members.map((m) => m.request({ op: 'load', key, scenario })));
         const done = await this.#parts(members, key, plan, todo, { onProgress, onEstimate });
         todo.forEach((i, j) => {

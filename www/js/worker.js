@@ -2,9 +2,10 @@
 // One worker of the pool: instantiates the wasm module once (from the
 // compiled WebAssembly.Module the page sends), then answers requests:
 //
-//   {id, op: 'plan',      scenario}                     → plan (parts, runs, samples)
-//   {id, op: 'preview',   scenario, points}             → signal for the chart
+//   {id, op: 'plan',      key, scenario}                → plan (parts, runs, samples)
+//   {id, op: 'preview',   key, scenario, points}        → signal for the chart
 //   {id, op: 'load',      key, scenario}                → reads the scenario once (a Breakdown) under `key`
+//   (plan and preview load it too: the worker that plans a scenario reads it once for all three)
 //   {id, op: 'simulate',  key, part, start, end}        → partial runs (Float64Arrays, transferred;
 //                                                          with a vertical also tilt's and heading's)
 //   {id, op: 'summarize', key, part, partials}          → summary of one part (degrees)
@@ -49,16 +50,21 @@ function loadedBreakdown(key) {
 }
 
 /**
- * Replaces the loaded scenario (and frees the last one's simulation).
+ * The scenario loaded under `key`: the one held, or `scenario` read in
+ * its place (the last one's simulation freed).
  * @param {string} key
  * @param {any} scenario
+ * @returns {gd.Breakdown}
  */
 function load(key, scenario) {
+  if (loaded.key === key && loaded.breakdown) return loaded.breakdown;
   if (cached.sim) cached.sim.free();
   cached = { key: null, part: -1, sim: null };
   if (loaded.breakdown) loaded.breakdown.free();
   loaded = { key: null, breakdown: null };
-  loaded = { key, breakdown: new gd.Breakdown(scenario) };
+  const breakdown = new gd.Breakdown(scenario);
+  loaded = { key, breakdown };
+  return breakdown;
 }
 
 /**
@@ -100,9 +106,9 @@ function throttledProgress(id) {
 function handle(m) {
   switch (m.op) {
     case 'plan':
-      return [gd.plan(m.scenario), []];
+      return [load(m.key, m.scenario).plan(), []];
     case 'preview': {
-      const p = gd.signalPreview(m.scenario, m.points);
+      const p = load(m.key, m.scenario).preview(m.points);
       return [p, [p.t.buffer, p.x.buffer, p.y.buffer, p.z.buffer, p.norm.buffer]];
     }
     case 'load':
