@@ -295,7 +295,8 @@ async function load(focus) {
     failure = stopped ? null : e;
     if (!layout) {
       try {
-        layout = await hooks.pool().one({ op: 'columns', bytes });
+        // in a worker of its own, as the import: not the pool's, whose memory would keep the file's size
+        layout = await hooks.pool().alone({ op: 'columns', bytes }, { signal: ctl.signal });
       } catch (_) {
         layout = null; // the import's error says why
       }
