@@ -324,6 +324,11 @@ mod tests {
 
     fn study_js(study: &Study, tasks: &[(usize, u64, u64)]) -> JsValue {
         let mut st = Study::new(study.study.name(), to_js(&study.study.params()).unwrap()).unwrap();
+        run_js(&mut st, tasks)
+    }
+
+    /// `tasks` run in `st`, as a part for `reduce` (its tasks beside it).
+    fn run_js(st: &mut Study, tasks: &[(usize, u64, u64)]) -> JsValue {
         let flat: Vec<f64> = tasks
             .iter()
             .flat_map(|t| [t.0 as f64, t.1 as f64, t.2 as f64])
@@ -408,17 +413,7 @@ mod tests {
             .enumerate()
             .map(|(j, job)| (j, 0, job.runs))
             .collect();
-        let flat: Vec<f64> = tasks
-            .iter()
-            .flat_map(|t| [t.0 as f64, t.1 as f64, t.2 as f64])
-            .collect();
-        let part = st.run(&flat, None).unwrap();
-        js_sys::Reflect::set(
-            &part,
-            &"tasks".into(),
-            &js_sys::Float64Array::from(&flat[..]),
-        )
-        .unwrap();
+        let part = run_js(&mut st, &tasks);
         let got = st.reduce(Array::of1(&part)).unwrap();
         js_sys::Reflect::get(&got, &"csv".into())
             .unwrap()
