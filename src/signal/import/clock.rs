@@ -48,6 +48,7 @@ pub(super) struct Ask<'a> {
     pub gyro: [usize; 3],    // gyro x, y, z columns, 1-based
     pub opts: &'a ImportOptions,
     pub header_line: usize,
+    pub progress: &'a dyn Fn(f64), // the fraction of the bytes read, as rows::read tells it
 }
 
 /// Reads the rows with the first usable time column (see the module doc),
@@ -65,6 +66,7 @@ pub(super) fn read_rows(bytes: &[u8], a: &Ask, warnings: &mut Vec<String>) -> Re
             wraps: time.is_some_and(|t| a.d.names[t.0 - 1].eq_ignore_ascii_case("SampleTimeFine")),
             counter: counter.filter(|_| time.is_none()),
             header_line: a.header_line,
+            progress: a.progress,
         };
         let mut notes = Vec::new();
         let attempt = rows::read(bytes, a.d, &layout).and_then(|mut rows| {

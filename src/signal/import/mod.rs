@@ -485,13 +485,44 @@ struct Table {
 
 /// Imports a recording from its bytes. See the module documentation.
 pub fn import_bytes(bytes: &[u8], opts: &ImportOptions) -> Result<Imported> {
+    import_bytes_telling(bytes, opts, &|_| {})
+}
+
+/// [`import_bytes`], telling `progress` the fraction of the file's bytes
+/// whose rows are read (0 to 1, every 65,536 rows; a file whose time
+/// column proves unusable is read again, from 0) and 1 when the rows are
+/// read; what follows (the signal, the accelerometer's still second)
+/// takes a fraction of that time.
+///
+/// # Example
+///
+/// ```
+/// use gyrodrift::signal::import::{import_bytes_telling, GyroUnit, ImportOptions};
+/// use std::cell::RefCell;
+/// let rows = (0..200_000).map(|k| format!("{},0.1,0,0\n", k as f64 / 100.0));
+/// let text: String = std::iter::once("time,gx,gy,gz\n".to_string()).chain(rows).collect();
+/// let opts = ImportOptions { units: Some(GyroUnit::RadPerS), ..Default::default() };
+/// let told = RefCell::new(Vec::new());
+/// let im = import_bytes_telling(text.as_bytes(), &opts, &|f| told.borrow_mut().push(f));
+/// assert_eq!(im.unwrap().signal.len(), 200_000);
+/// let told = told.into_inner();
+/// assert_eq!(told.len(), 3 + 1); // every 65,536 rows, then the end
+/// assert!(told.windows(2).all(|w| w[0] < w[1]) && told[3] == 1.0);
+/// ```
+pub fn import_bytes_telling(
+    bytes: &[u8],
+    opts: &ImportOptions,
+    progress: &dyn Fn(f64),
+) -> Result<Imported> {
     if let Some(fs) = opts.fs {
         crate::error::positive("fs", fs)?;
     }
     if opts.segment == Some(0) {
         return Err(Error::param("segment", 0, "segments count from 1"));
     }
-    into_signal(bytes, read_table(bytes, opts)?, opts)
+    let table = read_table(bytes, opts, progress)?;
+    progress(1.0);
+    into_signal(bytes, table, opts)
 }
 
 /// Every column's name: `sensor/axis` under a sensor row.
@@ -507,7 +538,7 @@ fn full_names(d: &Dialect) -> Vec<String> {
 }
 
 /// The dialect, the columns and the data rows of `bytes`.
-fn read_table(bytes: &[u8], opts: &ImportOptions) -> Result<Table> {
+fn read_table(bytes: &[u8], opts: &ImportOptions, progress: &dyn Fn(f64)) -> Result<Table> {
     let d = sniff_dialect(bytes)?;
     let mut warnings = Vec::new();
     let header_line = d.header_line.unwrap_or(d.data_line);
@@ -522,6 +553,7 @@ fn read_table(bytes: &[u8], opts: &ImportOptions) -> Result<Table> {
         gyro: gyro.cols,
         opts,
         header_line,
+        progress,
     };
     let read = clock::read_rows(bytes, &ask, &mut warnings)?;
     if read.rows.omega.len() < MIN_SAMPLES {

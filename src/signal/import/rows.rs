@@ -23,7 +23,11 @@ pub(super) struct Layout<'a> {
     pub wraps: bool,         // the time column is SampleTimeFine (µs, wraps at 2³²)
     pub counter: Option<usize>, // packet counter column
     pub header_line: usize,  // line of the header (or of the first row without one)
+    pub progress: &'a dyn Fn(f64), // told the fraction of the bytes read (see `read`)
 }
+
+/// Rows between two calls of a layout's `progress`.
+const PROGRESS_ROWS: usize = 1 << 16;
 
 /// The used cells of every data row, in the file's units.
 pub(super) struct Rows {
@@ -36,7 +40,9 @@ pub(super) struct Rows {
 /// The period of SampleTimeFine, µs.
 const SAMPLE_TIME_FINE_WRAP: f64 = 4_294_967_296.0; // 2³²
 
-/// Reads the data rows of `bytes` (the whole file) as `d` and `layout` say.
+/// Reads the data rows of `bytes` (the whole file) as `d` and `layout`
+/// say, telling `layout.progress` the fraction of the bytes read every
+/// [`PROGRESS_ROWS`] rows.
 pub(super) fn read(bytes: &[u8], d: &Dialect, layout: &Layout) -> Result<Rows> {
     let (mut rdr, delim, line0) = data_reader(bytes, d);
     let width = layout.names.len();
@@ -82,6 +88,10 @@ pub(super) fn read(bytes: &[u8], d: &Dialect, layout: &Layout) -> Result<Rows> {
             rows.counter.push(c);
         }
         rows.omega.push(w);
+        if rows.omega.len().is_multiple_of(PROGRESS_ROWS) {
+            let at = rec.position().map_or(0, |p| p.byte()) as f64;
+            (layout.progress)(at / bytes.len() as f64);
+        }
     }
     Ok(rows)
 }
