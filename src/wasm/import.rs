@@ -7,7 +7,8 @@
 
 use super::marshal::{from_js, to_js, Obj, OrJs};
 use crate::signal::gait::{typical_stride, StrideOptions};
-use crate::signal::import::{file_columns, import_bytes, ImportOptions};
+use crate::signal::import::{file_columns, import_bytes_telling, ImportOptions};
+use js_sys::Function;
 use wasm_bindgen::prelude::*;
 
 /// Imports a CSV/TSV recording from the file's bytes; `options` are
@@ -22,11 +23,23 @@ use wasm_bindgen::prelude::*;
 /// `strides`: the typical stride's `{report, strides: [[start, end)
 /// samples]}`, or `{error}` (a message) when the recording has no steady
 /// strides. Errors carry the line, column and the option (`field`) that
-/// would fix them.
+/// would fix them. `progress(fraction)`, when given, is told the fraction
+/// of the bytes whose rows are read, and 1 when they are
+/// (`import_bytes_telling`): the typical stride, if asked, comes next.
 #[wasm_bindgen(js_name = importCsv)]
-pub fn import_csv(bytes: &[u8], options: JsValue, strides: bool) -> Result<JsValue, JsValue> {
+pub fn import_csv(
+    bytes: &[u8],
+    options: JsValue,
+    strides: bool,
+    progress: Option<Function>,
+) -> Result<JsValue, JsValue> {
     let opts: ImportOptions = from_js(options, "invalid import options", true)?;
-    let im = import_bytes(bytes, &opts).js()?;
+    let tell = |f: f64| {
+        if let Some(p) = &progress {
+            let _ = p.call1(&JsValue::NULL, &JsValue::from_f64(f));
+        }
+    };
+    let im = import_bytes_telling(bytes, &opts, &tell).js()?;
     let omega: Vec<f64> = im.signal.iter().flat_map(|w| [w.x, w.y, w.z]).collect();
     let acc = im.report.accelerometer.as_ref();
     let vertical = acc.and_then(|a| a.vertical);
@@ -63,6 +76,42 @@ mod tests {
     use js_sys::Float64Array;
     use wasm_bindgen_test::*;
 
+    /// `progress` is told the fraction of the bytes read every 65,536
+    /// rows, increasing, then 1 when the rows are read; the import is the
+    /// one without it.
+    #[wasm_bindgen_test]
+    fn import_progress_through_wasm() {
+        use std::{cell::RefCell, rc::Rc};
+        use wasm_bindgen::JsCast;
+        let mut text = String::from("time_s,gx,gy,gz\n");
+        for k in 0..150_000 {
+            text += &format!("{},0.1,0,-0.2\n", k as f64 / 100.0);
+        }
+        let told = Rc::new(RefCell::new(Vec::new()));
+        let sink = told.clone();
+        let f = Closure::<dyn FnMut(f64)>::new(move |x: f64| sink.borrow_mut().push(x));
+        let with = import_csv(
+            text.as_bytes(),
+            JsValue::NULL,
+            false,
+            Some(f.as_ref().unchecked_ref::<Function>().clone()),
+        )
+        .unwrap();
+        let told = told.borrow().clone();
+        assert_eq!(told.len(), 2 + 1, "{told:?}");
+        assert!(
+            told.windows(2).all(|w| w[0] < w[1]) && told[2] == 1.0,
+            "{told:?}"
+        );
+        // rows of 16–19 bytes: 65,536 of 150,000 rows are a little less of the bytes
+        assert!((told[0] - 65_536.0 / 150_000.0).abs() < 0.05, "{told:?}");
+        let without = import_csv(text.as_bytes(), JsValue::NULL, false, None).unwrap();
+        let omega = |r: &JsValue| {
+            Float64Array::from(js_sys::Reflect::get(r, &"omega".into()).unwrap()).to_vec()
+        };
+        assert_eq!(omega(&with), omega(&without));
+    }
+
     /// A CSV read through the wasm surface: rate from the time column, °/s
     /// from the header converted to rad/s; a bad cell is an error naming
     /// its line and column, as text and as the error's properties.
@@ -72,7 +121,7 @@ mod tests {
         for k in 0..20 {
             text += &format!("{:.2},{},0,-90\n", k as f64 / 50.0, k);
         }
-        let r = import_csv(text.as_bytes(), JsValue::NULL, true).unwrap();
+        let r = import_csv(text.as_bytes(), JsValue::NULL, true, None).unwrap();
         let fs = js_sys::Reflect::get(&r, &"fs".into())
             .unwrap()
             .as_f64()
@@ -85,7 +134,7 @@ mod tests {
                 && (w[3 * 7 + 2] + std::f64::consts::FRAC_PI_2).abs() < 1e-15
         );
         let bad = text.replacen("3,0,-90", "3,x,-90", 1);
-        let e = import_csv(bad.as_bytes(), JsValue::NULL, false)
+        let e = import_csv(bad.as_bytes(), JsValue::NULL, false, None)
             .err()
             .unwrap();
         let prop = |k: &str| js_sys::Reflect::get(&e, &k.into()).unwrap().as_f64();
@@ -109,7 +158,7 @@ mod tests {
             serde_wasm_bindgen::from_value(js_sys::Reflect::get(&c, &"sensors".into()).unwrap())
                 .unwrap();
         assert_eq!(sensors, ["left", "right"]);
-        let e = import_csv(text.as_bytes(), JsValue::NULL, false)
+        let e = import_csv(text.as_bytes(), JsValue::NULL, false, None)
             .err()
             .unwrap();
         let field = js_sys::Reflect::get(&e, &"field".into()).unwrap();

@@ -91,11 +91,11 @@ test('a malformed CSV shows an error naming the line and the column', async () =
   assert.deepEqual(problems, []);
 });
 
-test('a long import shows its size and can be cancelled; the next file then reads and runs', async () => {
-  // 1.2 M rows (≈ 80 MB): a few seconds of reading, time to press Cancel.
+test('a long import shows its size and progress and can be cancelled; the next file then reads and runs', async () => {
+  // 2 M rows (≈ 75 MB): about a second of reading, then the typical stride: time to press Cancel.
   const big = path.join(mkdtempSync(path.join(tmpdir(), 'gd-')), 'long.csv');
   const rows = ['t,wx,wy,wz'];
-  for (let k = 0; k < 1_200_000; k++) rows.push(`${k / 500},${Math.sin(k / 300)},0.1,-0.2`);
+  for (let k = 0; k < 2_000_000; k++) rows.push(`${k / 500},${Math.sin(k / 300)},0.1,-0.2`);
   writeFileSync(big, rows.join('\n'));
   const { page, problems } = await open(
     env.browser.context,
@@ -107,7 +107,13 @@ test('a long import shows its size and can be cancelled; the next file then read
   await cancel.waitFor({ state: 'visible' });
   assert.match(
     await page.locator('#csv-status').textContent(),
-    /reading long\.csv \(\d+\.?\d* MB\)…/,
+    /reading long\.csv \(\d+\.?\d* MB\): \d+ % of it…/,
+  );
+  // the share read moves on (or the rows are read and the typical stride is being found)
+  await page.waitForFunction(() =>
+    /: [1-9]\d* % of it…|read; finding its typical stride…/.test(
+      document.querySelector('#csv-status').textContent,
+    ),
   );
   await cancel.click();
   await page.locator('#csv-status').getByText('Reading long.csv was cancelled').waitFor();

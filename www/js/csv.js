@@ -230,19 +230,24 @@ function importOptions() {
  * Imports with the accelerometer asked for (the vertical from its first
  * still second); a file without accelerometer columns imports all the same,
  * its `vertical_from` saying why there is no vertical. In a worker of its
- * own: cancelling stops it alone, and its memory goes with it.
+ * own: cancelling stops it alone, and its memory goes with it. `onProgress`
+ * is told the fraction of the file read (1: the rows are read, the typical
+ * stride comes next).
  * @param {Uint8Array} bytes
  * @param {AbortSignal} signal
+ * @param {(fraction: number) => void} onProgress
  */
-function importRecording(bytes, signal) {
+function importRecording(bytes, signal, onProgress) {
   const options = { ...importOptions(), accelerometer: true };
-  return hooks.pool().alone({ op: 'import', bytes, options, strides: true }, { signal });
+  const msg = { op: 'import', bytes, options, strides: true };
+  return hooks.pool().alone(msg, { signal, onProgress });
 }
 
 /**
- * Says that `name` (`size` bytes) is being read, with the seconds it has
- * taken after the first, and shows Cancel, which aborts `ctl`; returns
- * what hides them again.
+ * Says that `name` (`size` bytes) is being read: the percentage of it read
+ * (`progress`), then that its typical stride is being found, with the
+ * seconds taken after the first, and shows Cancel, which aborts `ctl`.
+ * `done` hides them again.
  * @param {string} name
  * @param {number} size
  * @param {AbortController} ctl
@@ -250,20 +255,34 @@ function importRecording(bytes, signal) {
 function showReading(name, size, ctl) {
   const status = $('csv-status');
   const cancel = $('csv-cancel');
-  const what = `reading ${name} (${fmt(size / 1e6)} MB)…`;
+  const file = `${name} (${fmt(size / 1e6)} MB)`;
   const t0 = performance.now();
-  status.textContent = what;
+  let read = 0;
+  const show = () => {
+    const s = Math.floor((performance.now() - t0) / 1000);
+    const what =
+      read < 1
+        ? `reading ${file}: ${Math.floor(100 * read)} % of it…`
+        : `${file} read; finding its typical stride…`;
+    status.textContent = s ? `${what} ${s} s` : what;
+  };
+  show();
   cancel.hidden = false;
   cancel.onclick = () => ctl.abort();
-  const tick = setInterval(() => {
-    status.textContent = `${what} ${Math.floor((performance.now() - t0) / 1000)} s`;
-  }, 1000);
-  return () => {
-    clearInterval(tick);
-    if (importing === ctl) {
-      cancel.hidden = true;
-      cancel.onclick = null;
-    }
+  const tick = setInterval(show, 1000);
+  return {
+    /** @param {number} fraction */
+    progress(fraction) {
+      read = fraction;
+      show();
+    },
+    done() {
+      clearInterval(tick);
+      if (importing === ctl) {
+        cancel.hidden = true;
+        cancel.onclick = null;
+      }
+    },
   };
 }
 
@@ -282,7 +301,7 @@ async function load(focus) {
   const reading = showReading(name, bytes.length, ctl);
   let stopped = false;
   try {
-    const r = await importRecording(bytes, ctl.signal);
+    const r = await importRecording(bytes, ctl.signal, reading.progress);
     if (mine !== requests) return;
     const { report, fs, omega, strides, vertical, vertical_from } = r;
     loaded = { name, bytes, report, fs, omega, strides, vertical, vertical_from };
@@ -303,7 +322,7 @@ async function load(focus) {
     }
     if (mine !== requests) return;
   } finally {
-    reading();
+    reading.done();
   }
   $('csv-status').textContent = stopped
     ? `Reading ${name} was cancelled: choose the file again, or change an answer below, to read it.`

@@ -337,16 +337,17 @@ export class Pool {
    * file, and aborting `signal` stops that worker alone, not the pool's
    * runs.
    * @param {Record<string, any>} msg
-   * @param {{signal?: AbortSignal}} [options]
+   * @param {{signal?: AbortSignal, onProgress?: (done: number) => void}} [options]
+   *   `onProgress`: what the worker posts as progress (an import: the fraction read)
    */
-  async alone(msg, { signal } = {}) {
+  async alone(msg, { signal, onProgress } = {}) {
     signal?.throwIfAborted();
     const member = new Member(await wasmModule());
     const onAbort = () => member.terminate(signal?.reason ?? abortError());
     signal?.addEventListener('abort', onAbort, { once: true });
     try {
       await member.ready;
-      return await member.request(msg);
+      return await member.request(msg, [], onProgress);
     } finally {
       signal?.removeEventListener('abort', onAbort);
       member.terminate(abortError());

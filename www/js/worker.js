@@ -23,7 +23,8 @@
 //
 // While simulating it posts {id, progress} at most every 50 ms: runs done
 // ('simulate'), run-steps done ('studyRun') or simulations done ('require')
-// of the request.
+// of the request; while importing, the fraction of the file read ('import',
+// 1 once its rows are read).
 // Every failure is answered {id, error: message}; a Rust panic also sets
 // `fatal` (the instance trapped, the pool replaces this worker).
 import init, * as gd from '../pkg/gyrodrift.js';
@@ -127,7 +128,11 @@ function handle(m) {
     case 'estimate':
       return [loadedBreakdown(m.key).estimate(m.part, m.partials), []];
     case 'import': {
-      const r = gd.importCsv(m.bytes, m.options, m.strides === true);
+      // the fraction of the bytes read, at most every 50 ms, and always its end (1: the rows are read)
+      const tell = throttledProgress(m.id);
+      const progress = (/** @type {number} */ f) =>
+        f < 1 ? tell(f) : postMessage({ id: m.id, progress: f });
+      const r = gd.importCsv(m.bytes, m.options, m.strides === true, progress);
       return [r, [r.omega.buffer]];
     }
     case 'columns':
