@@ -301,6 +301,14 @@ test('mounting on an uploaded CSV recording equals the CLI; best and worst are m
     assert.equal(r.params.signal.source.samples.fs, 100);
     const ref = await assertEqualsCli(page, r);
     assert.ok(ref.spread_deg > 0);
+    // Directions read to 6 decimals: the grid's cos 90° (6.12e-17 in the CSV) reads 0.
+    const shown = await page.locator('#results').innerText();
+    assert.doesNotMatch(shown, /e-1\d/);
+    const six = (v) => [v.x, v.y, v.z].map((c) => String(Number(c.toFixed(6)) || 0)).join(', ');
+    assert.ok(
+      shown.includes(`bias along (${six(ref.best)})`),
+      `best (${six(ref.best)}) in: ${shown.slice(0, 300)}`,
+    );
     const m = await page.evaluate(() => {
       const map = window.gyrodriftStudy.map();
       const { best, worst } = window.gyrodriftStudy.result().table;

@@ -367,6 +367,22 @@ const fmt = (x) =>
       : String(x);
 
 /**
+ * A cell of column `col`: the x, y, z of a direction (the sphere's and
+ * the mounting map's unit vectors) to 6 decimals, so that the grid's
+ * cos 90° reads 0, not 6.12323e-17; any other as fmt. The downloads keep
+ * every digit.
+ * @param {string} col
+ * @param {unknown} x
+ */
+const cell = (col, x) =>
+  typeof x === 'number' && ['x', 'y', 'z'].includes(col.split('.').pop() ?? '')
+    ? fmt(Number(x.toFixed(6)))
+    : fmt(x);
+
+/** A direction's x, y, z as cells. @param {{x: number, y: number, z: number}} v */
+const direction = (v) => [cell('x', v.x), cell('y', v.y), cell('z', v.z)].join(', ');
+
+/**
  * @template {keyof HTMLElementTagNameMap} K
  * @param {K} tag
  * @param {string} [text]
@@ -410,7 +426,7 @@ function objectTable(items) {
   const body = el('tbody');
   for (const r of rows) {
     const tr = el('tr');
-    for (const [, v] of r) tr.append(el('td', fmt(v)));
+    for (const [k, v] of r) tr.append(el('td', cell(k, v)));
     body.append(tr);
   }
   t.append(body);
@@ -435,7 +451,7 @@ function rowsTable(r) {
   const first = tablePage * PAGE_ROWS;
   for (const row of r.table.rows.slice(first, first + PAGE_ROWS)) {
     const tr = el('tr');
-    for (const c of cols) tr.append(el('td', fmt(row[c])));
+    for (const c of cols) tr.append(el('td', cell(c, row[c])));
     frag.append(tr);
   }
   table.tBodies[0].replaceChildren(frag);
@@ -684,7 +700,7 @@ function summary(r) {
       box.replaceChildren(
         el(
           'p',
-          `Best mounting (smallest error): bias along (${[t.best.x, t.best.y, t.best.z].map(fmt).join(', ')}), ${fmt(t.best.rms_deg)}°; worst: (${[t.worst.x, t.worst.y, t.worst.z].map(fmt).join(', ')}), ${fmt(t.worst.rms_deg)}°; spread ${fmt(t.spread_deg)}°, mean over directions ${fmt(t.mean_deg)}°.`,
+          `Best mounting (smallest error): bias along (${direction(t.best)}), ${fmt(t.best.rms_deg)}°; worst: (${direction(t.worst)}), ${fmt(t.worst.rms_deg)}°; spread ${fmt(t.spread_deg)}°, mean over directions ${fmt(t.mean_deg)}°.`,
         ),
         objectTable([t.best, t.worst].map((x, i) => ({ which: i ? 'worst' : 'best', ...x }))),
       );
