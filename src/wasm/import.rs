@@ -5,7 +5,7 @@
 //! and the columns of a file that does not import yet, so the panel can
 //! offer them.
 
-use super::marshal::{from_js, to_js, Obj, OrJs};
+use super::marshal::{flat_samples, from_js, to_js, Obj, OrJs};
 use crate::signal::gait::{typical_stride, StrideOptions};
 use crate::signal::import::{file_columns, import_bytes_telling, ImportOptions};
 use js_sys::Function;
@@ -40,14 +40,13 @@ pub fn import_csv(
         }
     };
     let im = import_bytes_telling(bytes, &opts, &tell).js()?;
-    let omega: Vec<f64> = im.signal.iter().flat_map(|w| [w.x, w.y, w.z]).collect();
     let acc = im.report.accelerometer.as_ref();
     let vertical = acc.and_then(|a| a.vertical);
     let vertical_from = acc.map(|a| a.describe());
     let out = Obj::new()
         .set("report", to_js(&im.report)?)?
         .num("fs", im.signal.fs())?
-        .f64s("omega", &omega)?
+        .set("omega", flat_samples(im.signal.samples()))?
         .set("vertical", to_js(&vertical)?)?
         .set("vertical_from", to_js(&vertical_from)?)?;
     if !strides {
